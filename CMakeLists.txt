@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.22)
+project(frfkit VERSION 0.1.0 DESCRIPTION "Identification of flexible robot drive trains" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FRFKIT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FRFKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs (when benchmark is found)" ON)
+option(FRFKIT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings as errors for the project's own code only (never exported).
+add_library(frfkit_warnings INTERFACE)
+target_compile_options(frfkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror)
+if(FRFKIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Where the bundled data sets live in the build tree and once installed.
+set(FRFKIT_SOURCE_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/datasets")
+set(FRFKIT_INSTALL_DATASETS "${CMAKE_INSTALL_FULL_DATADIR}/frfkit/datasets")
+
+add_subdirectory(libfrf)
+add_subdirectory(apps)
+
+if(FRFKIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FRFKIT_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(benchmarks)
+  endif()
+endif()
+
+# Packaging: find_package(frfkit) gives frfkit::frf.
+include(CMakePackageConfigHelpers)
+install(EXPORT frfkitTargets NAMESPACE frfkit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/frfkit)
+configure_package_config_file(cmake/frfkitConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/frfkitConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/frfkit)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/frfkitConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/frfkitConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/frfkitConfigVersion.cmake"
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/frfkit)
+install(DIRECTORY datasets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/frfkit/datasets)

@@ -1,0 +1,6 @@
+file(GLOB FRFKIT_BENCHMARKS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp")
+foreach(src ${FRFKIT_BENCHMARKS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE frfkit::frf benchmark::benchmark frfkit_warnings)
+endforeach()

@@ -1,0 +1,16 @@
+file(GLOB FRF_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+add_library(frf ${FRF_SOURCES})
+add_library(frfkit::frf ALIAS frf)
+set_target_properties(frf PROPERTIES OUTPUT_NAME frfkit_frf EXPORT_NAME frf POSITION_INDEPENDENT_CODE ON)
+target_compile_features(frf PUBLIC cxx_std_20)
+target_include_directories(frf PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(frf
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:frfkit_warnings>)
+
+install(TARGETS frf EXPORT frfkitTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/frf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

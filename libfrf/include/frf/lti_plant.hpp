@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <complex>
+#include <vector>
+
+#include "frf/hold.hpp"
+#include "frf/plant.hpp"
+#include "frf/state_space.hpp"
+
+namespace frf {
+
+/// A continuous LTI plant sampled exactly with a zero- or first-order hold (MATH.md §6).
+///
+/// The system is split into the blocks its A matrix decouples into; a block whose
+/// eigenvectors are well conditioned is realised in modal form (one complex mode per
+/// conjugate pair, O(n) per sample), any other block (a defective eigenvalue, say the
+/// rigid-body double integrator) densely. Give a chain as decoupled_state_space() so
+/// that its rigid-body mode stands apart and the rest is modal.
+///
+///     const frf::Chain chain = frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3);
+///     frf::LtiPlant plant(frf::decoupled_state_space(chain), frf::kChainOutputs,
+///                         {.sample_rate_hz = 1000.0, .hold = frf::Hold::zoh});
+class LtiPlant final : public Plant {
+ public:
+  struct Options {
+    double sample_rate_hz = 1000.0;  ///< [Hz], > 0
+    Hold hold = Hold::zoh;           ///< between-sample torque (MATH.md §6)
+    bool modal = true;               ///< false: one dense Φ for the whole system (O(n²))
+  };
+
+  /// `rows[i]` names the signal of output row i of `sys`; rows that are not plant signals
+  /// are not allowed. Throws std::invalid_argument on bad dimensions or options.
+  LtiPlant(const StateSpace& sys, std::span<const Signal> rows, const Options& options);
+
+  std::vector<Signal> outputs() const override { return signals_; }
+  double sample_rate_hz() const override { return options_.sample_rate_hz; }
+  void reset() override;
+  void step(std::span<const double> tau, const OutputBlock& out) override;
+
+  /// The exact sampled-data system this plant simulates (dense, for reference).
+  const DiscreteStateSpace& discrete() const { return discrete_; }
+  /// Number of complex modes and dense states of the realisation (for tests and benchmarks).
+  std::size_t modal_count() const { return modes_.lambda.size(); }
+  std::size_t dense_states() const { return static_cast<std::size_t>(dense_.Phi.rows()); }
+
+ private:
+  // Modes in structure-of-arrays form: z ← λ z + g0 u_k + g1 (u_{k+1} − u_k) per mode,
+  // output row j gets Re(c_j z) (real modes have a real λ; conjugate pairs carry a factor 2).
+  struct Modes {
+    std::vector<std::complex<double>> lambda, g0, g1, z;
+    std::vector<std::vector<std::complex<double>>> c;  // [row][mode]
+  };
+  struct Dense {
+    Eigen::MatrixXd Phi;
+    Eigen::VectorXd Gamma0, Gamma1, x;
+    Eigen::MatrixXd C;  // rows × dense states
+  };
+
+  Options options_;
+  std::vector<Signal> signals_;
+  DiscreteStateSpace discrete_;
+  Modes modes_;
+  Dense dense_;
+  Eigen::VectorXd D_;
+  double u_prev_ = 0.0;  // u_{k-1}, for the first-order hold
+  bool started_ = false;
+};
+
+}  // namespace frf

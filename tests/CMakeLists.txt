@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# A small external plant program for the FORMATS.md §9 protocol tests.
+add_executable(test_plant_program test_plant_program.cpp)
+target_link_libraries(test_plant_program PRIVATE frfkit::frf frfkit_warnings)
+
+file(GLOB FRF_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+add_executable(frfkit_tests ${FRF_TESTS})
+target_link_libraries(frfkit_tests PRIVATE frfkit::frf GTest::gtest_main frfkit_warnings)
+target_compile_definitions(frfkit_tests PRIVATE
+  FRFKIT_CLI="$<TARGET_FILE:frfkit>"
+  FRFKIT_TEST_PLANT="$<TARGET_FILE:test_plant_program>"
+  FRFKIT_DATASETS="${FRFKIT_SOURCE_DATASETS}")
+add_dependencies(frfkit_tests frfkit test_plant_program)
+gtest_discover_tests(frfkit_tests DISCOVERY_TIMEOUT 60)

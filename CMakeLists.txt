@@ -21,7 +21,10 @@ find_package(CLI11 REQUIRED)
 
 # Warnings as errors for the project's own code only (never exported).
 add_library(frfkit_warnings INTERFACE)
-target_compile_options(frfkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror)
+# -Wrestrict is off: GCC 12 reports false positives inside libstdc++'s std::string at -O3
+# (GCC bug 105329), on code as plain as `"a" + std::string(b)`.
+target_compile_options(frfkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(FRFKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

@@ -1,2 +1,36 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-int main() { return 0; }
+// frfkit: the command line (FORMATS.md §5). Thin: every subcommand lives in its own file.
+#include <iostream>
+#include <vector>
+
+#include "cli.hpp"
+
+int main(int argc, char** argv) {
+  using namespace frfkit::cli;
+  CLI::App root("frfkit " FRFKIT_VERSION
+                " — identify flexible robot drive trains from chirp experiments");
+  root.set_version_flag("--version", "frfkit " FRFKIT_VERSION);
+  root.require_subcommand(0, 1);
+  const std::vector<Command> commands = {add_demo(root), add_simulate(root), add_excite(root),
+                                         add_response(root)};
+  try {
+    root.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return root.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return root.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return root.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    for (char& c : what) {
+      if (c == '\n') c = ' ';
+    }
+    std::cerr << "frfkit: " << what << " (see frfkit --help)\n";
+    return kExitBadInput;
+  }
+  for (const Command& c : commands) {
+    if (c.app->parsed()) return execute(c);
+  }
+  return execute(commands.front());  // no subcommand: the demo
+}

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
-#include <complex>
 #include <vector>
 
 #include "frf/hold.hpp"
@@ -40,30 +39,33 @@ class LtiPlant final : public Plant {
 
   /// The exact sampled-data system this plant simulates (dense, for reference).
   const DiscreteStateSpace& discrete() const { return discrete_; }
-  /// Number of complex modes and dense states of the realisation (for tests and benchmarks).
-  std::size_t modal_count() const { return modes_.lambda.size(); }
-  std::size_t dense_states() const { return static_cast<std::size_t>(dense_.Phi.rows()); }
+  /// Size of the realisation: complex modes (one per real eigenvalue or conjugate pair) and
+  /// states simulated densely (for tests and benchmarks).
+  std::size_t modal_count() const { return modes_.lr.size(); }
+  std::size_t dense_states() const { return dense_.n; }
 
  private:
-  // Modes in structure-of-arrays form: z ← λ z + g0 u_k + g1 (u_{k+1} − u_k) per mode,
-  // output row j gets Re(c_j z) (real modes have a real λ; conjugate pairs carry a factor 2).
+  // Per mode, z_k = λ z_{k−1} + h0 u_{k−1} + h1 u_k (h0 = Γ0 − Γ1, h1 = Γ1 of MATH.md §6
+  // in modal coordinates); output row j adds Re(c_j z). Structure of arrays, row-major c.
   struct Modes {
-    std::vector<std::complex<double>> lambda, g0, g1, z;
-    std::vector<std::vector<std::complex<double>>> c;  // [row][mode]
+    std::vector<double> lr, li, h0r, h0i, h1r, h1i, zr, zi;
+    std::vector<double> cr, ci;  // [row * modes + m]
   };
+  // The blocks that are not diagonalisable, as one dense block (row-major).
   struct Dense {
-    Eigen::MatrixXd Phi;
-    Eigen::VectorXd Gamma0, Gamma1, x;
-    Eigen::MatrixXd C;  // rows × dense states
+    std::size_t n = 0;
+    std::vector<double> Phi, h0, h1, x, x_next, C;  // C: [row * n + i]
   };
+
+  void build_realisation(const StateSpace& sys);
 
   Options options_;
   std::vector<Signal> signals_;
   DiscreteStateSpace discrete_;
   Modes modes_;
   Dense dense_;
-  Eigen::VectorXd D_;
-  double u_prev_ = 0.0;  // u_{k-1}, for the first-order hold
+  std::vector<double> D_;
+  double u_prev_ = 0.0;  // u_{k−1}
   bool started_ = false;
 };
 

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "frf/error.hpp"
+
+namespace frfkit::cli {
+
+std::shared_ptr<bool> add_json_flag(CLI::App& app) {
+  auto flag = std::make_shared<bool>(false);
+  app.add_flag("--json", *flag, "Print the summary as one JSON object on stdout");
+  return flag;
+}
+
+int execute(const Command& command) {
+  const bool json = command.json && *command.json;
+  const std::string name = "frfkit " + command.app->get_name();
+  try {
+    const Outcome out = command.run();
+    if (json) {
+      std::cout << out.summary.dump() << '\n';
+    } else if (!out.human.empty()) {
+      std::cerr << out.human;
+    }
+    return out.exit_code;
+  } catch (const frf::InputError& e) {
+    std::cerr << name << ": " << e.what() << '\n';
+    if (json) {
+      std::cout << nlohmann::json{{"command", command.app->get_name()},
+                                  {"status", "bad_input"},
+                                  {"reason", e.what()}}
+                       .dump()
+                << '\n';
+    }
+    return kExitBadInput;
+  }
+}
+
+std::string datasets_dir() {
+  if (const char* env = std::getenv("FRFKIT_DATASETS"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  if (std::filesystem::is_directory(FRFKIT_SOURCE_DATASETS)) return FRFKIT_SOURCE_DATASETS;
+  return FRFKIT_INSTALL_DATASETS;
+}
+
+}  // namespace frfkit::cli

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The pieces every subcommand shares: registration, summaries, exit codes (FORMATS.md §5).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace frfkit::cli {
+
+/// Exit codes of FORMATS.md §5.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitNumerical = 1;  // a numerical outcome that is not a result
+inline constexpr int kExitBadInput = 2;   // bad input or usage
+
+/// What a subcommand reports: the JSON summary (`--json` on stdout) and the human one (stderr).
+struct Outcome {
+  nlohmann::json summary;
+  std::string human;
+  int exit_code = kExitOk;
+};
+
+/// A subcommand: its CLI11 app and what runs when it is chosen.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<Outcome()> run;
+  std::shared_ptr<bool> json;  // --json given
+};
+
+/// Adds `--json` to a subcommand.
+std::shared_ptr<bool> add_json_flag(CLI::App& app);
+
+/// Runs the command: prints the summary, maps InputError to exit 2 with a one-line reason.
+int execute(const Command& command);
+
+/// Where the bundled data sets are: $FRFKIT_DATASETS, the source tree, or the installed copy.
+std::string datasets_dir();
+
+// The subcommands, one file each.
+Command add_simulate(CLI::App& root);
+Command add_excite(CLI::App& root);
+Command add_response(CLI::App& root);
+Command add_demo(CLI::App& root);
+
+}  // namespace frfkit::cli

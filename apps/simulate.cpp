@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "simulate.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include "frf/chain.hpp"
+#include "frf/error.hpp"
+#include "frf/external_plant.hpp"
+#include "frf/lti_plant.hpp"
+#include "frf/plant_model.hpp"
+#include "frf/runner.hpp"
+#include "frf/sensor.hpp"
+#include "frf/time_log.hpp"
+
+namespace frfkit::cli {
+namespace {
+
+// The damping ratio of the default weak PD servo around the rigid body.
+constexpr double kServoDampingRatio = 0.7;
+
+std::string fmt(double v) { return frf::format_double(v); }
+
+}  // namespace
+
+Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
+  using frf::InputError;
+  if (flags.plant.empty() == flags.plant_command.empty()) {
+    throw InputError("", 0, "--plant", "give exactly one of --plant and --plant-command");
+  }
+  if (flags.output.empty()) throw InputError("", 0, "-o", "an output log file is required");
+  const frf::Hold hold = *frf::hold_from_string(flags.hold);
+  if (hold == frf::Hold::foh && flags.closed_loop) {
+    throw InputError("", 0, "--hold",
+                     "foh needs the next torque sample, so it is open loop only (use zoh with "
+                     "--closed-loop)");
+  }
+  const Excitation exc = make_excitation(flags.excitation);
+  const double fs = flags.excitation.sample_rate_hz;
+
+  frf::RunOptions run;
+  run.output_snr_db = flags.noise_snr_db;
+  run.input_snr_db = flags.input_noise_snr_db;
+  run.seed = flags.seed;
+  run.encoder_counts = flags.encoder_counts;
+  run.closed_loop = flags.closed_loop;
+  run.inject = *frf::injection_from_string(flags.inject);
+
+  std::unique_ptr<frf::Plant> plant;
+  std::string plant_name;
+  std::string model;
+  double J_tot = 0.0;
+  if (!flags.plant.empty()) {
+    const frf::PlantModel pm = frf::read_plant_model(flags.plant);
+    model = pm.model;
+    J_tot = pm.chain.total_inertia();
+    plant_name = std::filesystem::path(flags.plant).stem().string() + " " + model;
+    plant = std::make_unique<frf::LtiPlant>(frf::decoupled_state_space(pm.chain),
+                                            frf::kChainOutputs,
+                                            frf::LtiPlant::Options{fs, hold, true});
+  } else {
+    if (!(flags.plant_timeout_s > 0.0)) {
+      throw InputError("", 0, "--plant-timeout", "must be positive");
+    }
+    model = "external";
+    plant_name = "command " + flags.plant_command;
+    plant = std::make_unique<frf::ExternalPlant>(
+        flags.plant_command, frf::ExternalPlant::Options{fs, flags.plant_timeout_s});
+  }
+  if (flags.closed_loop) {
+    if (flags.servo_kp > 0.0) {
+      run.servo_kp = flags.servo_kp;
+      run.servo_kd = flags.servo_kd;
+    } else {
+      if (J_tot == 0.0) {
+        throw InputError("", 0, "--servo-kp",
+                         "an external plant in closed loop needs --servo-kp and --servo-kd");
+      }
+      if (!(flags.servo_bandwidth_hz > 0.0) || !(flags.servo_bandwidth_hz < fs / 2)) {
+        throw InputError("", 0, "--servo-bandwidth",
+                         "must be positive and below fs/2, got " + fmt(flags.servo_bandwidth_hz));
+      }
+      // A weak PD servo around the rigid body J_tot: ω_c² J_tot and 2 ζ ω_c J_tot.
+      const double wc = 2.0 * std::numbers::pi * flags.servo_bandwidth_hz;
+      run.servo_kp = J_tot * wc * wc;
+      run.servo_kd = 2.0 * kServoDampingRatio * J_tot * wc;
+    }
+    if (flags.servo_kd >= 0.0) run.servo_kd = flags.servo_kd;
+  }
+
+  frf::RunResult result = frf::run_experiment(*plant, exc.samples, run);
+  Outcome out;
+  out.summary = {{"command", "simulate"}, {"plant", plant_name},
+                 {"model", model},        {"excitation", exc.description},
+                 {"hold", flags.hold},    {"sample_rate_hz", fs}};
+  if (result.status != frf::RunResult::Status::ok) {
+    out.summary["status"] = "unstable";
+    out.summary["reason"] = result.message;
+    out.human = "frfkit simulate: unstable: " + result.message + "; no log written\n";
+    out.exit_code = kExitNumerical;
+    return out;
+  }
+  frf::TimeLog& log = result.log;
+  log.set_meta("plant", plant_name);
+  log.set_meta("excitation", exc.description);
+  log.set_meta("hold", flags.hold);
+  if (flags.closed_loop) {
+    log.set_meta("servo", "pd k_p=" + fmt(run.servo_kp) + " k_d=" + fmt(run.servo_kd) +
+                              " delay_samples=1");
+  }
+  if (std::isfinite(run.output_snr_db)) log.set_meta("noise_snr_db", fmt(run.output_snr_db));
+  if (std::isfinite(run.input_snr_db)) log.set_meta("input_noise_snr_db", fmt(run.input_snr_db));
+  if (std::isfinite(run.output_snr_db) || std::isfinite(run.input_snr_db)) {
+    log.set_meta("seed", std::to_string(run.seed));
+  }
+  if (run.encoder_counts > 0) log.set_meta("encoder_counts", std::to_string(run.encoder_counts));
+  frf::write_log(flags.output, log);
+
+  std::ostringstream human;
+  const double duration = static_cast<double>(log.rows()) / fs;
+  human << "frfkit simulate: " << plant_name << ", " << exc.description << ", hold "
+        << flags.hold << (flags.closed_loop ? ", closed loop (" + flags.inject + ")" : "")
+        << "\n  " << log.rows() << " samples, " << fmt(duration) << " s at " << fmt(fs)
+        << " Hz -> " << (flags.output == "-" ? "stdout" : flags.output) << "\n";
+  nlohmann::json columns = nlohmann::json::object();
+  for (std::size_t c = 0; c < log.names.size(); ++c) {
+    const auto& v = log.columns[c];
+    double peak = 0.0;
+    for (const double x : v) peak = std::max(peak, std::abs(x));
+    const double r = frf::rms(v);
+    columns[log.names[c]] = {{"rms", r}, {"peak", peak}};
+    if (log.names[c] != "t") {
+      human << "  " << log.names[c] << ": rms " << fmt(r) << ", peak " << fmt(peak) << "\n";
+    }
+  }
+  if (preview_rows > 0) {
+    human << "  first rows:\n";
+    std::ostringstream csv;
+    frf::TimeLog head = log;
+    for (auto& col : head.columns) col.resize(std::min(col.size(), preview_rows));
+    frf::write_log(csv, head);
+    std::istringstream lines(csv.str());
+    for (std::string line; std::getline(lines, line);) human << "    " << line << "\n";
+  }
+  out.summary["samples"] = log.rows();
+  out.summary["duration_s"] = duration;
+  out.summary["output"] = flags.output;
+  out.summary["columns"] = columns;
+  out.summary["status"] = "ok";
+  out.human = human.str();
+  return out;
+}
+
+Command add_simulate(CLI::App& root) {
+  auto flags = std::make_shared<SimulateFlags>();
+  CLI::App* app = root.add_subcommand("simulate", "Run a chirp experiment on a plant and log it");
+  app->add_option("--plant", flags->plant, "Plant model file (FORMATS.md §4)");
+  app->add_option("--plant-command", flags->plant_command,
+                  "External plant program (FORMATS.md §9 line protocol)");
+  app->add_option("--plant-timeout", flags->plant_timeout_s,
+                  "Longest wait for one answer of an external plant [s]")
+      ->capture_default_str();
+  add_excitation_flags(*app, flags->excitation);
+  app->add_option("--hold", flags->hold, "Torque between samples: zoh (drives) or foh (linear)")
+      ->check(CLI::IsMember({"zoh", "foh"}))
+      ->capture_default_str();
+  app->add_option("--noise-snr-db", flags->noise_snr_db, "Output noise, SNR per channel [dB]");
+  app->add_option("--input-noise-snr-db", flags->input_noise_snr_db,
+                  "Noise on the logged torque, SNR [dB]");
+  app->add_option("--seed", flags->seed, "Noise seed")->capture_default_str();
+  app->add_option("--encoder-counts", flags->encoder_counts,
+                  "Motor encoder counts per revolution (quantises pos_m; vel_m, acc_m from it)");
+  app->add_flag("--closed-loop", flags->closed_loop, "Run under a weak PD position servo");
+  app->add_option("--inject", flags->inject, "Closed loop: add the excitation at the torque or "
+                                             "use it as the position reference")
+      ->check(CLI::IsMember({"torque", "reference"}))
+      ->capture_default_str();
+  app->add_option("--servo-bandwidth", flags->servo_bandwidth_hz,
+                  "Closed loop: servo bandwidth around the plant's total inertia [Hz]")
+      ->capture_default_str();
+  app->add_option("--servo-kp", flags->servo_kp, "Closed loop: servo stiffness [N·m/rad]");
+  app->add_option("--servo-kd", flags->servo_kd, "Closed loop: servo damping [N·m·s/rad]");
+  app->add_option("-o,--output", flags->output, "Output log (FORMATS.md §1), - for stdout");
+  auto json = add_json_flag(*app);
+  return {app, [flags, json] {
+            if (*json && flags->output == "-") {
+              throw frf::InputError("", 0, "--json", "cannot be used with -o -");
+            }
+            return simulate(*flags);
+          },
+          json};
+}
+
+}  // namespace frfkit::cli

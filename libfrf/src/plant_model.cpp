@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "frf/plant_model.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "frf/error.hpp"
+
+namespace frf {
+namespace {
+
+using nlohmann::json;
+
+std::size_t line_at(const std::string& text, std::size_t pos) {
+  pos = std::min(pos, text.size());
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+}
+
+// The line of "key" (after "parent" when given), or 0 if it is not in the text.
+std::size_t line_of_key(const std::string& text, const std::string& key,
+                        const std::string& parent = "") {
+  std::size_t from = 0;
+  if (!parent.empty()) {
+    from = text.find('"' + parent + '"');
+    if (from == std::string::npos) return 0;
+  }
+  const std::size_t at = text.find('"' + key + '"', from);
+  return at == std::string::npos ? 0 : line_at(text, at);
+}
+
+class Reader {
+ public:
+  Reader(const std::string& text, std::string name) : text_(text), name_(std::move(name)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& parent,
+                         const std::string& reason) const {
+    std::size_t line = line_of_key(text_, key, parent);
+    if (line == 0 && !parent.empty()) line = line_of_key(text_, parent);
+    throw InputError(name_, line, parent.empty() ? key : parent + "." + key, reason);
+  }
+
+  enum class Rule { positive, non_negative };
+
+  double number(const json& obj, const std::string& key, Rule rule,
+                const std::string& parent = "parameters") const {
+    const auto it = obj.find(key);
+    if (it == obj.end()) fail(key, parent, "missing");
+    if (!it->is_number()) fail(key, parent, "must be a number, got " + it->dump());
+    const double v = it->get<double>();
+    if (!std::isfinite(v)) fail(key, parent, "must be finite");
+    if (rule == Rule::positive && !(v > 0.0)) {
+      fail(key, parent, "must be positive, got " + format_double(v));
+    }
+    if (rule == Rule::non_negative && !(v >= 0.0)) {
+      fail(key, parent, "must not be negative, got " + format_double(v));
+    }
+    return v;
+  }
+
+  std::vector<double> numbers(const json& obj, const std::string& key, Rule rule) const {
+    const auto it = obj.find(key);
+    if (it == obj.end()) fail(key, "parameters", "missing");
+    if (!it->is_array()) fail(key, "parameters", "must be an array of numbers");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const json& v = (*it)[i];
+      const std::string field = key + "[" + std::to_string(i) + "]";
+      if (!v.is_number()) fail(key, "parameters", field + " must be a number, got " + v.dump());
+      const double x = v.get<double>();
+      if (!std::isfinite(x) || (rule == Rule::positive && !(x > 0.0)) ||
+          (rule == Rule::non_negative && !(x >= 0.0))) {
+        fail(key, "parameters",
+             field + (rule == Rule::positive ? " must be positive" : " must not be negative") +
+                 ", got " + format_double(x));
+      }
+      out.push_back(x);
+    }
+    return out;
+  }
+
+ private:
+  const std::string& text_;
+  std::string name_;
+};
+
+Chain read_chain(const std::string& model, const json& p, const Reader& r) {
+  using Rule = Reader::Rule;
+  if (model == "two_mass") {
+    return two_mass_chain(r.number(p, "J_m", Rule::positive), r.number(p, "J_g", Rule::positive),
+                          r.number(p, "k_g", Rule::positive),
+                          r.number(p, "d_g", Rule::non_negative));
+  }
+  if (model == "three_mass") {
+    return three_mass_chain(
+        r.number(p, "J_m", Rule::positive), r.number(p, "J_g", Rule::positive),
+        r.number(p, "J_l", Rule::positive), r.number(p, "k_g", Rule::positive),
+        r.number(p, "k_l", Rule::positive), r.number(p, "d_g", Rule::non_negative),
+        r.number(p, "d_l", Rule::non_negative));
+  }
+  // multi_mass: explicit arrays, or the lumped link of MATH.md §4.
+  if (p.contains("inertias")) {
+    Chain c{r.numbers(p, "inertias", Rule::positive), r.numbers(p, "stiffnesses", Rule::positive),
+            r.numbers(p, "dampings", Rule::non_negative)};
+    if (c.inertias.size() < 2) r.fail("inertias", "parameters", "needs at least two inertias");
+    if (c.stiffnesses.size() + 1 != c.inertias.size()) {
+      r.fail("stiffnesses", "parameters",
+             "needs one value fewer than inertias (" + std::to_string(c.inertias.size() - 1) +
+                 "), got " + std::to_string(c.stiffnesses.size()));
+    }
+    if (c.dampings.size() != c.stiffnesses.size()) {
+      r.fail("dampings", "parameters",
+             "needs as many values as stiffnesses (" + std::to_string(c.stiffnesses.size()) +
+                 "), got " + std::to_string(c.dampings.size()));
+    }
+    return c;
+  }
+  LumpedLink link;
+  link.J_m = r.number(p, "J_m", Rule::positive);
+  link.J_g = r.number(p, "J_g", Rule::positive);
+  link.k_g = r.number(p, "k_g", Rule::positive);
+  link.d_g = r.number(p, "d_g", Rule::non_negative);
+  link.J_l = r.number(p, "J_l", Rule::positive);
+  link.k_l = r.number(p, "k_l", Rule::positive);
+  link.d_l = r.number(p, "d_l", Rule::non_negative);
+  const double elements = r.number(p, "elements", Rule::positive);
+  if (elements != std::floor(elements) || elements > 10000) {
+    r.fail("elements", "parameters",
+           "must be a whole number from 1 to 10000, got " + format_double(elements));
+  }
+  link.elements = static_cast<int>(elements);
+  if (p.contains("J_tip")) link.J_tip = r.number(p, "J_tip", Rule::non_negative);
+  return lumped_link_chain(link);
+}
+
+}  // namespace
+
+PlantModel parse_plant_model(const std::string& text, const std::string& name) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    if (const auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
+    throw InputError(name, line_at(text, e.byte == 0 ? 0 : e.byte - 1), "json", what);
+  }
+  const Reader r(text, name);
+  if (!doc.is_object()) throw InputError(name, 1, "json", "a model file is a JSON object");
+  const auto fmt = doc.find("format");
+  if (fmt == doc.end()) r.fail("format", "", "missing (expected \"frfkit.model/1\")");
+  if (!fmt->is_string() || fmt->get<std::string>() != "frfkit.model/1") {
+    r.fail("format", "", "expected \"frfkit.model/1\", got " + fmt->dump());
+  }
+  const auto model = doc.find("model");
+  if (model == doc.end()) r.fail("model", "", "missing");
+  const std::string m = model->is_string() ? model->get<std::string>() : model->dump();
+  if (m == "beam_fem") {
+    r.fail("model", "", "beam_fem plants are not available in this version of frfkit");
+  }
+  if (m != "two_mass" && m != "three_mass" && m != "multi_mass") {
+    r.fail("model", "",
+           "unknown model '" + m + "' (expected two_mass, three_mass, multi_mass or beam_fem)");
+  }
+  const auto params = doc.find("parameters");
+  if (params == doc.end()) r.fail("parameters", "", "missing");
+  if (!params->is_object()) r.fail("parameters", "", "must be an object");
+  return {m, read_chain(m, *params, r)};
+}
+
+PlantModel read_plant_model(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "file", std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_plant_model(text.str(), path);
+}
+
+}  // namespace frf

@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "excitation_flags.hpp"
 
+#include <filesystem>
+
+#include "frf/error.hpp"
 #include "frf/excitation.hpp"
+#include "frf/time_log.hpp"
 
 namespace frfkit::cli {
 
@@ -23,9 +27,30 @@ void add_excitation_flags(CLI::App& app, ExcitationFlags& flags) {
       ->capture_default_str();
   app.add_option("--fade", flags.fade_s, "Raised-cosine fade in and out of a chirp [s]")
       ->capture_default_str();
+  app.add_option("--excitation-file", flags.file,
+                 "Play back the tau_m column of a log (FORMATS.md §1) at its own sample rate, "
+                 "e.g. one written by `frfkit excite` or a controller");
 }
 
 Excitation make_excitation(const ExcitationFlags& flags) {
+  if (!flags.file.empty()) {
+    const frf::TimeLog log = frf::read_log(flags.file);
+    if (!log.has("tau_m"))
+      throw frf::InputError(flags.file, 0, "tau_m", "the log has no tau_m column");
+    // The stated rate, else the mean step of t (read_log has checked that one of them is there).
+    double fs = 0.0;
+    if (const auto rate = log.meta("sample_rate_hz"); rate) {
+      fs = std::stod(*rate);
+    } else {
+      const auto& t = log.column("t");
+      fs = t.size() > 1 ? static_cast<double>(t.size() - 1) / (t.back() - t.front()) : 0.0;
+    }
+    if (!(fs > 0.0)) throw frf::InputError(flags.file, 0, "t", "needs at least two samples");
+    const std::string name = std::filesystem::path(flags.file).filename().string();
+    const auto original = log.meta("excitation");
+    return {log.column("tau_m"),
+            "file " + name + (original ? " (" + *original + ")" : std::string()), fs};
+  }
   if (flags.kind == "multisine") {
     frf::MultisineOptions o;
     o.f0_hz = flags.f0_hz;
@@ -33,7 +58,8 @@ Excitation make_excitation(const ExcitationFlags& flags) {
     o.duration_s = flags.duration_s;
     o.amplitude = flags.amplitude;
     o.validate(flags.sample_rate_hz);
-    return {frf::multisine(o, flags.sample_rate_hz), frf::describe(o, flags.sample_rate_hz)};
+    return {frf::multisine(o, flags.sample_rate_hz), frf::describe(o, flags.sample_rate_hz),
+            flags.sample_rate_hz};
   }
   frf::ChirpOptions o;
   o.sweep = *frf::sweep_from_string(flags.sweep);
@@ -43,7 +69,7 @@ Excitation make_excitation(const ExcitationFlags& flags) {
   o.amplitude = flags.amplitude;
   o.fade_s = flags.fade_s;
   o.validate(flags.sample_rate_hz);
-  return {frf::chirp(o, flags.sample_rate_hz), frf::describe(o)};
+  return {frf::chirp(o, flags.sample_rate_hz), frf::describe(o), flags.sample_rate_hz};
 }
 
 }  // namespace frfkit::cli

@@ -18,16 +18,19 @@ struct ExcitationFlags {
   double sample_rate_hz = 1000.0;
   double amplitude = 0.5;
   double fade_s = 1.0;
+  std::string file;  // --excitation-file LOG.csv: play back its tau_m at its own rate
 };
 
 struct Excitation {
   std::vector<double> samples;  // at t_k = k / fs
   std::string description;      // the log's `excitation` metadata
+  double sample_rate_hz = 0.0;  // [Hz]
 };
 
 void add_excitation_flags(CLI::App& app, ExcitationFlags& flags);
 
-/// The excitation the flags ask for; throws frf::InputError naming the flag that breaks a rule.
+/// The excitation the flags ask for; throws frf::InputError naming the flag that breaks a rule,
+/// or the file, line and column of a bad excitation file (FORMATS.md §1).
 Excitation make_excitation(const ExcitationFlags& flags);
 
 }  // namespace frfkit::cli

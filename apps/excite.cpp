@@ -29,7 +29,7 @@ Command add_excite(CLI::App& root) {
               throw frf::InputError("", 0, "--json", "cannot be used with -o -");
             }
             const Excitation exc = make_excitation(flags->excitation);
-            const double fs = flags->excitation.sample_rate_hz;
+            const double fs = exc.sample_rate_hz;
             frf::TimeLog log;
             log.set_meta("sample_rate_hz", frf::format_double(fs));
             log.set_meta("excitation", exc.description);
@@ -39,12 +39,9 @@ Command add_excite(CLI::App& root) {
             log.add_column("tau_m", exc.samples);
             frf::write_log(flags->output, log);
             Outcome out;
-            out.summary = {{"command", "excite"},
-                           {"excitation", exc.description},
-                           {"sample_rate_hz", fs},
-                           {"samples", exc.samples.size()},
-                           {"output", flags->output},
-                           {"status", "ok"}};
+            out.summary = {{"command", "excite"},     {"excitation", exc.description},
+                           {"sample_rate_hz", fs},    {"samples", exc.samples.size()},
+                           {"output", flags->output}, {"status", "ok"}};
             std::ostringstream human;
             human << "frfkit excite: " << exc.description << "\n  " << exc.samples.size()
                   << " samples at " << frf::format_double(fs) << " Hz -> "

@@ -85,9 +85,9 @@ Command add_response(CLI::App& root) {
         }
         const frf::Hold hold = *frf::hold_from_string(f.hold);
         const Eigen::MatrixXcd G =
-            sampled ? frf::frequency_response(frf::discretise(sys, 1.0 / f.sample_rate_hz, hold),
-                                              omega)
-                    : frf::frequency_response(sys, omega);
+            sampled
+                ? frf::frequency_response(frf::discretise(sys, 1.0 / f.sample_rate_hz, hold), omega)
+                : frf::frequency_response(sys, omega);
         frf::Frf out_frf;
         const std::string plant_name =
             std::filesystem::path(f.plant).stem().string() + " " + pm.model;
@@ -104,9 +104,12 @@ Command add_response(CLI::App& root) {
         frf::write_frf(f.output, out_frf);
 
         Outcome out;
-        out.summary = {{"command", "response"}, {"plant", plant_name},
-                       {"output_signal", f.output_signal}, {"points", f.points},
-                       {"band_hz", {f.f0_hz, f.f1_hz}},   {"output", f.output},
+        out.summary = {{"command", "response"},
+                       {"plant", plant_name},
+                       {"output_signal", f.output_signal},
+                       {"points", f.points},
+                       {"band_hz", {f.f0_hz, f.f1_hz}},
+                       {"output", f.output},
                        {"status", "ok"}};
         if (sampled) {
           out.summary["sample_rate_hz"] = f.sample_rate_hz;
@@ -116,8 +119,7 @@ Command add_response(CLI::App& root) {
         human << "frfkit response: " << plant_name << ", tau_m -> " << f.output_signal << ", "
               << f.points << " lines " << frf::format_double(f.f0_hz) << "-"
               << frf::format_double(f.f1_hz) << " Hz, "
-              << (sampled ? "sampled at " + frf::format_double(f.sample_rate_hz) + " Hz, " +
-                                f.hold
+              << (sampled ? "sampled at " + frf::format_double(f.sample_rate_hz) + " Hz, " + f.hold
                           : std::string("continuous"))
               << " -> " << (f.output == "-" ? "stdout" : f.output) << "\n";
         out.human = human.str();

@@ -39,7 +39,7 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
                      "--closed-loop)");
   }
   const Excitation exc = make_excitation(flags.excitation);
-  const double fs = flags.excitation.sample_rate_hz;
+  const double fs = exc.sample_rate_hz;
 
   frf::RunOptions run;
   run.output_snr_db = flags.noise_snr_db;
@@ -58,9 +58,9 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
     model = pm.model;
     J_tot = pm.chain.total_inertia();
     plant_name = std::filesystem::path(flags.plant).stem().string() + " " + model;
-    plant = std::make_unique<frf::LtiPlant>(frf::decoupled_state_space(pm.chain),
-                                            frf::kChainOutputs,
-                                            frf::LtiPlant::Options{fs, hold, true});
+    plant =
+        std::make_unique<frf::LtiPlant>(frf::decoupled_state_space(pm.chain), frf::kChainOutputs,
+                                        frf::LtiPlant::Options{fs, hold, true});
   } else {
     if (!(flags.plant_timeout_s > 0.0)) {
       throw InputError("", 0, "--plant-timeout", "must be positive");
@@ -93,9 +93,8 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
 
   frf::RunResult result = frf::run_experiment(*plant, exc.samples, run);
   Outcome out;
-  out.summary = {{"command", "simulate"}, {"plant", plant_name},
-                 {"model", model},        {"excitation", exc.description},
-                 {"hold", flags.hold},    {"sample_rate_hz", fs}};
+  out.summary = {{"command", "simulate"},         {"plant", plant_name}, {"model", model},
+                 {"excitation", exc.description}, {"hold", flags.hold},  {"sample_rate_hz", fs}};
   if (result.status != frf::RunResult::Status::ok) {
     out.summary["status"] = "unstable";
     out.summary["reason"] = result.message;
@@ -108,8 +107,8 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
   log.set_meta("excitation", exc.description);
   log.set_meta("hold", flags.hold);
   if (flags.closed_loop) {
-    log.set_meta("servo", "pd k_p=" + fmt(run.servo_kp) + " k_d=" + fmt(run.servo_kd) +
-                              " delay_samples=1");
+    log.set_meta("servo",
+                 "pd k_p=" + fmt(run.servo_kp) + " k_d=" + fmt(run.servo_kd) + " delay_samples=1");
   }
   if (std::isfinite(run.output_snr_db)) log.set_meta("noise_snr_db", fmt(run.output_snr_db));
   if (std::isfinite(run.input_snr_db)) log.set_meta("input_noise_snr_db", fmt(run.input_snr_db));
@@ -121,10 +120,10 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
 
   std::ostringstream human;
   const double duration = static_cast<double>(log.rows()) / fs;
-  human << "frfkit simulate: " << plant_name << ", " << exc.description << ", hold "
-        << flags.hold << (flags.closed_loop ? ", closed loop (" + flags.inject + ")" : "")
-        << "\n  " << log.rows() << " samples, " << fmt(duration) << " s at " << fmt(fs)
-        << " Hz -> " << (flags.output == "-" ? "stdout" : flags.output) << "\n";
+  human << "frfkit simulate: " << plant_name << ", " << exc.description << ", hold " << flags.hold
+        << (flags.closed_loop ? ", closed loop (" + flags.inject + ")" : "") << "\n  " << log.rows()
+        << " samples, " << fmt(duration) << " s at " << fmt(fs) << " Hz -> "
+        << (flags.output == "-" ? "stdout" : flags.output) << "\n";
   nlohmann::json columns = nlohmann::json::object();
   for (std::size_t c = 0; c < log.names.size(); ++c) {
     const auto& v = log.columns[c];
@@ -174,8 +173,9 @@ Command add_simulate(CLI::App& root) {
   app->add_option("--encoder-counts", flags->encoder_counts,
                   "Motor encoder counts per revolution (quantises pos_m; vel_m, acc_m from it)");
   app->add_flag("--closed-loop", flags->closed_loop, "Run under a weak PD position servo");
-  app->add_option("--inject", flags->inject, "Closed loop: add the excitation at the torque or "
-                                             "use it as the position reference")
+  app->add_option("--inject", flags->inject,
+                  "Closed loop: add the excitation at the torque or "
+                  "use it as the position reference")
       ->check(CLI::IsMember({"torque", "reference"}))
       ->capture_default_str();
   app->add_option("--servo-bandwidth", flags->servo_bandwidth_hz,
@@ -185,7 +185,8 @@ Command add_simulate(CLI::App& root) {
   app->add_option("--servo-kd", flags->servo_kd, "Closed loop: servo damping [N·m·s/rad]");
   app->add_option("-o,--output", flags->output, "Output log (FORMATS.md §1), - for stdout");
   auto json = add_json_flag(*app);
-  return {app, [flags, json] {
+  return {app,
+          [flags, json] {
             if (*json && flags->output == "-") {
               throw frf::InputError("", 0, "--json", "cannot be used with -o -");
             }

@@ -14,3 +14,12 @@ target_compile_definitions(frfkit_tests PRIVATE
   FRFKIT_DATASETS="${FRFKIT_SOURCE_DATASETS}")
 add_dependencies(frfkit_tests frfkit test_plant_program)
 gtest_discover_tests(frfkit_tests DISCOVERY_TIMEOUT 60)
+
+# find_package(frfkit) from an installed tree (not with sanitizers: the consumer has none).
+if(NOT FRFKIT_SANITIZE)
+  add_test(NAME find_package_consumer
+    COMMAND "${CMAKE_COMMAND}" -DBUILD_DIR=${CMAKE_BINARY_DIR}
+      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_work
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
+endif()

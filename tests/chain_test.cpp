@@ -22,7 +22,6 @@ using Complex = std::complex<double>;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // Rows of the chain state spaces (chain.hpp, kChainOutputs).
-constexpr Eigen::Index kPosM = 0;
 constexpr Eigen::Index kAccM = 2;
 constexpr Eigen::Index kPosL = 3;
 
@@ -75,15 +74,14 @@ constexpr ThreeMass kAppendixC65{6e-3, 30e-3, 60e-3, 65.0, 20.0, 30e-3, 30e-3};
 std::vector<double> three_mass_numerator(const ThreeMass& p) {
   const auto [J_m, J_g, J_l, k_g, k_l, d_g, d_l] = p;
   (void)J_m;
-  return {J_g * J_l, J_g * d_l + J_l * d_g + J_l * d_l, J_g * k_l + J_l * k_g + J_l * k_l + d_g * d_l,
-          d_g * k_l + d_l * k_g, k_g * k_l};
+  return {J_g * J_l, J_g * d_l + J_l * d_g + J_l * d_l,
+          J_g * k_l + J_l * k_g + J_l * k_l + d_g * d_l, d_g * k_l + d_l * k_g, k_g * k_l};
 }
 
 std::vector<double> three_mass_denominator(const ThreeMass& p) {
   const auto [J_m, J_g, J_l, k_g, k_l, d_g, d_l] = p;
   const double J_tot = J_m + J_g + J_l;
-  return {J_m * J_g * J_l,
-          J_g * J_l * d_g + J_m * J_g * d_l + J_m * J_l * d_g + J_m * J_l * d_l,
+  return {J_m * J_g * J_l, J_g * J_l * d_g + J_m * J_g * d_l + J_m * J_l * d_g + J_m * J_l * d_l,
           J_g * J_l * k_g + J_m * J_g * k_l + J_m * J_l * k_g + J_m * J_l * k_l + J_tot * d_g * d_l,
           J_tot * (d_g * k_l + d_l * k_g), J_tot * k_g * k_l};
 }
@@ -155,47 +153,92 @@ frf::LumpedLink thesis_multi_mass(int elements) {
   return link;
 }
 
-void expect_two_mass_frf(const TwoMass& p) {
+using Realisation = frf::StateSpace (*)(const frf::Chain&);
+
+void expect_two_mass_acceleration_frf(const TwoMass& p, Realisation realise) {
   const auto [J_m, J_g, k_g, d_g] = p;
   const std::vector<double> omega = log_omegas(0.05, 200.0, 400);
-  const Eigen::MatrixXcd G = frf::frequency_response(frf::physical_state_space(chain_of(p)), omega);
+  const Eigen::MatrixXcd G = frf::frequency_response(realise(chain_of(p)), omega);
   // MATH.md §2.
-  auto den = [&](Complex s) { return J_m * J_g * s * s + (J_m + J_g) * d_g * s + (J_m + J_g) * k_g; };
-  EXPECT_LE(max_relative_error(G, kAccM, omega,
-                               [&](Complex s) { return (J_g * s * s + d_g * s + k_g) / den(s); }),
-            1e-12);
-  // Link acceleration (jω)² φ_l / τ: compare φ_l / τ = (d_g s + k_g) / (s² den).
-  EXPECT_LE(max_relative_error(G, kPosL, omega,
-                               [&](Complex s) { return (d_g * s + k_g) / (s * s * den(s)); }),
-            1e-12);
+  EXPECT_LE(
+      max_relative_error(G, kAccM, omega,
+                         [&](Complex s) {
+                           return (J_g * s * s + d_g * s + k_g) /
+                                  (J_m * J_g * s * s + (J_m + J_g) * d_g * s + (J_m + J_g) * k_g);
+                         }),
+      1e-12);
 }
 
-void expect_three_mass_frf(const ThreeMass& p) {
+void expect_three_mass_acceleration_frf(const ThreeMass& p, Realisation realise) {
   const std::vector<double> omega = log_omegas(0.05, 200.0, 400);
-  const Eigen::MatrixXcd G = frf::frequency_response(frf::physical_state_space(chain_of(p)), omega);
+  const Eigen::MatrixXcd G = frf::frequency_response(realise(chain_of(p)), omega);
   const std::vector<double> N = three_mass_numerator(p);
   const std::vector<double> D = three_mass_denominator(p);
   EXPECT_LE(max_relative_error(G, kAccM, omega,
                                [&](Complex s) { return polynomial(N, s) / polynomial(D, s); }),
             1e-12);
-  EXPECT_LE(max_relative_error(G, kPosL, omega,
-                               [&](Complex s) {
-                                 return (p.d_g * s + p.k_g) * (p.d_l * s + p.k_l) /
-                                        (s * s * polynomial(D, s));
-                               }),
-            1e-12);
+}
+
+// Link acceleration (jω)² φ_l / τ of MATH.md §2 / §3 against row pos_l times (jω)².
+void expect_two_mass_link_frf(const TwoMass& p, Realisation realise) {
+  const auto [J_m, J_g, k_g, d_g] = p;
+  const std::vector<double> omega = log_omegas(0.05, 200.0, 400);
+  Eigen::MatrixXcd G = frf::frequency_response(realise(chain_of(p)), omega);
+  for (std::size_t i = 0; i < omega.size(); ++i) {
+    G(kPosL, static_cast<Eigen::Index>(i)) *= -omega[i] * omega[i];
+  }
+  EXPECT_LE(
+      max_relative_error(G, kPosL, omega,
+                         [&](Complex s) {
+                           return (d_g * s + k_g) /
+                                  (J_m * J_g * s * s + (J_m + J_g) * d_g * s + (J_m + J_g) * k_g);
+                         }),
+      1e-12);
+}
+
+void expect_three_mass_link_frf(const ThreeMass& p, Realisation realise) {
+  const std::vector<double> omega = log_omegas(0.05, 200.0, 400);
+  Eigen::MatrixXcd G = frf::frequency_response(realise(chain_of(p)), omega);
+  for (std::size_t i = 0; i < omega.size(); ++i) {
+    G(kPosL, static_cast<Eigen::Index>(i)) *= -omega[i] * omega[i];
+  }
+  const std::vector<double> D = three_mass_denominator(p);
+  EXPECT_LE(
+      max_relative_error(
+          G, kPosL, omega,
+          [&](Complex s) { return (p.d_g * s + p.k_g) * (p.d_l * s + p.k_l) / polynomial(D, s); }),
+      1e-12);
 }
 
 }  // namespace
 
-TEST(ChainFrf, TwoMassFig27MatchesMath2TransferFunctions) { expect_two_mass_frf(kFig27); }
+// Over 0.05–200 Hz, 1e-12 relative; Fig 2.7 / Appendix B (k_g 32), Fig 2.10 / Appendix C
+// (k_g 65, k_l 20).
+TEST(ChainFrf, PhysicalTwoMassAccelerationMatchesMath2TransferFunction) {
+  expect_two_mass_acceleration_frf(kFig27, frf::physical_state_space);
+  expect_two_mass_acceleration_frf(kAppendixB32, frf::physical_state_space);
+}
 
-TEST(ChainFrf, TwoMassAppendixBMatchesMath2TransferFunctions) { expect_two_mass_frf(kAppendixB32); }
+TEST(ChainFrf, PhysicalTwoMassLinkAccelerationMatchesMath2TransferFunction) {
+  expect_two_mass_link_frf(kFig27, frf::physical_state_space);
+  expect_two_mass_link_frf(kAppendixB32, frf::physical_state_space);
+}
 
-TEST(ChainFrf, ThreeMassFig210MatchesMath3TransferFunctions) { expect_three_mass_frf(kFig210); }
+TEST(ChainFrf, PhysicalThreeMassAccelerationMatchesMath3TransferFunction) {
+  expect_three_mass_acceleration_frf(kFig210, frf::physical_state_space);
+  expect_three_mass_acceleration_frf(kAppendixC65, frf::physical_state_space);
+}
 
-TEST(ChainFrf, ThreeMassAppendixCMatchesMath3TransferFunctions) {
-  expect_three_mass_frf(kAppendixC65);
+TEST(ChainFrf, PhysicalThreeMassLinkAccelerationMatchesMath3TransferFunction) {
+  expect_three_mass_link_frf(kFig210, frf::physical_state_space);
+  expect_three_mass_link_frf(kAppendixC65, frf::physical_state_space);
+}
+
+TEST(ChainFrf, DecoupledStateSpaceAccelerationMatchesMath2And3TransferFunctions) {
+  expect_two_mass_acceleration_frf(kFig27, frf::decoupled_state_space);
+  expect_two_mass_acceleration_frf(kAppendixB32, frf::decoupled_state_space);
+  expect_three_mass_acceleration_frf(kFig210, frf::decoupled_state_space);
+  expect_three_mass_acceleration_frf(kAppendixC65, frf::decoupled_state_space);
 }
 
 TEST(ChainUndamped, TwoMassZeroAndPoleFollowMath2) {
@@ -243,7 +286,8 @@ TEST(ChainDecoupled, HasTheSameFrfAsThePhysicalStateSpaceOnAllOutputs) {
                                           frf::lumped_link_chain(thesis_multi_mass(15))};
   const std::vector<double> omega = log_omegas(0.05, 200.0, 300);
   for (std::size_t c = 0; c < chains.size(); ++c) {
-    const Eigen::MatrixXcd Gp = frf::frequency_response(frf::physical_state_space(chains[c]), omega);
+    const Eigen::MatrixXcd Gp =
+        frf::frequency_response(frf::physical_state_space(chains[c]), omega);
     const Eigen::MatrixXcd Gd =
         frf::frequency_response(frf::decoupled_state_space(chains[c]), omega);
     ASSERT_EQ(Gd.rows(), 4);
@@ -305,18 +349,36 @@ TEST(LumpedLinkChain, OneElementIsTheThreeMassChain) {
   EXPECT_EQ((Gl - G3).cwiseAbs().maxCoeff(), 0.0);
 }
 
-TEST(LumpedLinkChain, FirstLinkModeConvergesFromBelowAsElementsGrow) {
+TEST(LumpedLinkChain, FirstLinkModeRisesStrictlyTowardsItsLimitAsElementsGrow) {
   const std::vector<int> elements = {1, 2, 3, 5, 10, 15, 30, 60};
-  std::vector<double> w;
-  for (const int n : elements) w.push_back(first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(n))));
   const double limit = first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(400)));
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    EXPECT_LT(w[i], limit) << "elements " << elements[i];
-    if (i > 0) {
-      EXPECT_GT(w[i], w[i - 1]) << "elements " << elements[i];
-    }
-    if (i > 1) {
-      EXPECT_LT(w[i] - w[i - 1], w[i - 1] - w[i - 2]) << "elements " << elements[i];
-    }
+  double previous = 0.0;
+  for (const int n : elements) {
+    const double w = first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(n)));
+    EXPECT_LT(w, limit) << "elements " << n;
+    EXPECT_GT(w, previous) << "elements " << n;
+    previous = w;
   }
+}
+
+// MATH.md §4 puts each element's inertia at the outer end of its segment, a first-order
+// lumping: ω_1(n_e) ≈ ω_1(∞) − c/n_e. So the increments shrink with the step in 1/n_e (the
+// steps 10→15 and 15→30 are both 1/30 and give equal increments to leading order), and
+// n_e·(ω_1(∞) − ω_1(n_e)) tends to a constant. ω_1(∞) by Richardson from n_e = 400 and 800.
+TEST(LumpedLinkChain, FirstLinkModeConvergesFromBelowAtFirstOrderInOneOverElements) {
+  const double w400 = first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(400)));
+  const double w800 = first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(800)));
+  const double limit = 2.0 * w800 - w400;
+  const double c60 =
+      60.0 * (limit - first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(60))));
+  EXPECT_GT(c60, 0.0);
+  for (const int n : {10, 15, 30}) {
+    const double cn = n * (limit - first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(n))));
+    EXPECT_NEAR(cn, c60, 0.01 * c60) << "elements " << n;
+  }
+  // Halving 1/n_e halves the increment: 15 → 30 → 60.
+  const double w15 = first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(15)));
+  const double w30 = first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(30)));
+  const double w60 = first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(60)));
+  EXPECT_NEAR((w30 - w15) / (w60 - w30), 2.0, 0.02);
 }

@@ -46,8 +46,8 @@ std::vector<double> chirp_torque() {
   return tau;
 }
 
-struct Run {
-  explicit Run(std::size_t n) : pos_m(n), vel_m(n), acc_m(n), pos_l(n) {}
+struct Record {
+  explicit Record(std::size_t n) : pos_m(n), vel_m(n), acc_m(n), pos_l(n) {}
 
   frf::OutputBlock block(std::size_t begin, std::size_t count) {
     return {.pos_m = std::span(pos_m).subspan(begin, count),
@@ -60,15 +60,23 @@ struct Run {
 };
 
 // The same plant as the test program's, in process.
-Run reference_run(const std::vector<double>& tau) {
+Record reference_record(const std::vector<double>& tau) {
   frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3)),
                       frf::kChainOutputs, {.sample_rate_hz = kFs, .hold = frf::Hold::zoh});
-  Run run(tau.size());
+  Record run(tau.size());
   plant.step(tau, run.block(0, tau.size()));
   return run;
 }
 
-void expect_same(const Run& got, const Run& want) {
+// A block with only some outputs wanted. (Designated initializers that leave out members of
+// OutputBlock warn with -Wmissing-field-initializers on GCC 12.)
+frf::OutputBlock acc_block(std::span<double> acc) {
+  frf::OutputBlock out;
+  out.acc_m = acc;
+  return out;
+}
+
+void expect_same(const Record& got, const Record& want) {
   EXPECT_EQ(got.acc_m, want.acc_m);
   EXPECT_EQ(got.pos_m, want.pos_m);
   EXPECT_EQ(got.vel_m, want.vel_m);
@@ -91,7 +99,7 @@ std::string run_error(const std::string& flag, double timeout_s = 10.0) {
   return input_error([&] {
     frf::ExternalPlant plant(plant_command(flag), {.sample_rate_hz = kFs, .timeout_s = timeout_s});
     const std::vector<double> tau = chirp_torque();
-    Run run(tau.size());
+    Record run(tau.size());
     plant.step(tau, run.block(0, tau.size()));
   });
 }
@@ -108,41 +116,41 @@ TEST(ExternalPlant, NamesTheOutputsTheProgramAnnounces) {
 TEST(ExternalPlant, MatchesTheInProcessPlantBitForBitInOneBlock) {
   const std::vector<double> tau = chirp_torque();
   frf::ExternalPlant plant(plant_command(), {.sample_rate_hz = kFs});
-  Run run(tau.size());
+  Record run(tau.size());
   plant.step(tau, run.block(0, tau.size()));
-  expect_same(run, reference_run(tau));
+  expect_same(run, reference_record(tau));
 }
 
 TEST(ExternalPlant, MatchesTheInProcessPlantBitForBitInSeveralBlocks) {
   const std::vector<double> tau = chirp_torque();
   frf::ExternalPlant plant(plant_command(), {.sample_rate_hz = kFs});
-  Run run(tau.size());
+  Record run(tau.size());
   std::size_t begin = 0;
   for (const std::size_t count : {1, 1, 2, 97, 1000, 1, 899}) {
     plant.step(std::span(tau).subspan(begin, count), run.block(begin, count));
     begin += count;
   }
   plant.step(std::span(tau).subspan(begin), run.block(begin, tau.size() - begin));
-  expect_same(run, reference_run(tau));
+  expect_same(run, reference_record(tau));
 }
 
 TEST(ExternalPlant, ResetStartsTheSameRunAgain) {
   const std::vector<double> tau = chirp_torque();
   frf::ExternalPlant plant(plant_command(), {.sample_rate_hz = kFs});
-  Run first(tau.size());
+  Record first(tau.size());
   plant.step(std::span(tau).first(1234), first.block(0, 1234));
   plant.reset();
-  Run again(tau.size());
+  Record again(tau.size());
   plant.step(tau, again.block(0, tau.size()));
-  expect_same(again, reference_run(tau));
+  expect_same(again, reference_record(tau));
 }
 
 TEST(ExternalPlant, WritesOnlyTheRequestedOutputs) {
   const std::vector<double> tau = chirp_torque();
   frf::ExternalPlant plant(plant_command(), {.sample_rate_hz = kFs});
   std::vector<double> acc(tau.size());
-  plant.step(tau, {.acc_m = acc});
-  EXPECT_EQ(acc, reference_run(tau).acc_m);
+  plant.step(tau, acc_block(acc));
+  EXPECT_EQ(acc, reference_record(tau).acc_m);
 }
 
 TEST(ExternalPlant, AskingForAnOutputThePlantDoesNotNameIsALogicError) {
@@ -151,24 +159,26 @@ TEST(ExternalPlant, AskingForAnOutputThePlantDoesNotNameIsALogicError) {
   std::vector<double> acc(tau.size());
   std::vector<double> pos_l(tau.size());
   try {
-    plant.step(tau, {.acc_m = acc, .pos_l = pos_l});
+    frf::OutputBlock out = acc_block(acc);
+    out.pos_l = pos_l;
+    plant.step(tau, out);
     ADD_FAILURE() << "no std::logic_error";
   } catch (const std::logic_error& e) {
     EXPECT_STREQ(e.what(),
                  "ExternalPlant::step: the plant does not provide pos_l (it names acc_m)");
   }
-  plant.step(tau, {.acc_m = acc});  // the refused call sent nothing
-  EXPECT_EQ(acc, reference_run(tau).acc_m);
+  plant.step(tau, acc_block(acc));  // the refused call sent nothing
+  EXPECT_EQ(acc, reference_record(tau).acc_m);
 }
 
 TEST(ExternalPlant, OutputSpansOfAnotherSizeOrANonFiniteTorqueAreInvalidArguments) {
   frf::ExternalPlant plant(plant_command(), {.sample_rate_hz = kFs});
   std::vector<double> tau = {0.0, 0.5, 1.0};
   std::vector<double> acc(2);
-  EXPECT_THROW(plant.step(tau, {.acc_m = acc}), std::invalid_argument);
+  EXPECT_THROW(plant.step(tau, acc_block(acc)), std::invalid_argument);
   acc.resize(3);
   tau[1] = std::nan("");
-  EXPECT_THROW(plant.step(tau, {.acc_m = acc}), std::invalid_argument);
+  EXPECT_THROW(plant.step(tau, acc_block(acc)), std::invalid_argument);
 }
 
 TEST(ExternalPlant, OptionsOutOfRangeAreInvalidArguments) {
@@ -238,10 +248,10 @@ TEST(ExternalPlant, PlantThatNamesNoOutputsIsAnError) {
 
 TEST(ExternalPlant, AnswerBeforeItsSampleWasSentIsAnError) {
   const std::vector<double> tau = chirp_torque();
-  const Run want = reference_run(tau);
+  const Record want = reference_record(tau);
   const std::string command = plant_command("--extra-line");
   frf::ExternalPlant plant(command, {.sample_rate_hz = kFs});
-  Run run(tau.size());
+  Record run(tau.size());
   plant.step(std::span(tau).first(1), run.block(0, 1));
   EXPECT_EQ(input_error([&] { plant.step(std::span(tau).subspan(1, 1), run.block(1, 1)); }),
             file_of(command) + ":3: outputs: an answer before sample 1 was sent: '" +
@@ -253,7 +263,7 @@ TEST(ExternalPlant, StepAfterAFailureIsALogicErrorUntilReset) {
   const std::vector<double> tau = chirp_torque();
   const std::string command = plant_command("--bad-count");
   frf::ExternalPlant plant(command, {.sample_rate_hz = kFs});
-  Run run(tau.size());
+  Record run(tau.size());
   EXPECT_THROW(plant.step(tau, run.block(0, tau.size())), frf::InputError);
   try {
     plant.step(tau, run.block(0, tau.size()));
@@ -263,9 +273,9 @@ TEST(ExternalPlant, StepAfterAFailureIsALogicErrorUntilReset) {
               "ExternalPlant::step: " + file_of(command) + " failed; reset() starts it again");
   }
   plant.reset();
-  Run again(5);
+  Record again(5);
   plant.step(std::span(tau).first(5), again.block(0, 5));  // the plant misbehaves at sample 5
-  const Run want = reference_run(std::vector<double>(tau.begin(), tau.begin() + 5));
+  const Record want = reference_record(std::vector<double>(tau.begin(), tau.begin() + 5));
   expect_same(again, want);
 }
 
@@ -284,7 +294,7 @@ TEST(ExternalPlant, RestartedPlantMustNameTheSameOutputs) {
 
 TEST(ExternalPlant, DestructorStopsAPlantThatIgnoresItsInput) {
   const auto start = std::chrono::steady_clock::now();
-  { const frf::ExternalPlant plant("echo acc_m; exec sleep 60", {}); }
+  { const frf::ExternalPlant plant("echo acc_m; sleep 60", {}); }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(seconds, 10.0);

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>  // mkdtemp (POSIX)
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -221,19 +221,21 @@ TEST(TimeLogRead, ReadsAFileByPath) {
 
 TEST(TimeLogRead, ReadsRowsLongerThanTheReadBuffer) {
   // A header wider than the reader's 1 MiB chunk and many rows across chunk boundaries.
-  const int columns = 70000;
-  std::string text;
-  for (int i = 0; i < columns; ++i) text += (i > 0 ? ",c" : "t,c") + std::to_string(i);
+  const int columns = 40000;
+  std::string text = "t";
+  for (int i = 0; i < columns; ++i) text += ",a_rather_long_column_name_" + std::to_string(i);
   text += '\n';
   for (int r = 0; r < 3; ++r) {
     text += std::to_string(r);
-    for (int i = 0; i < columns; ++i) text += ",0.125";
+    for (int i = 0; i < columns; ++i) text += ",0.0001220703125";
     text += '\n';
   }
+  ASSERT_GT(text.size(), std::size_t{3} << 20);
   const frf::TimeLog log = parse(text);
   ASSERT_EQ(log.names.size(), static_cast<std::size_t>(columns) + 1);
   EXPECT_EQ(log.rows(), 3U);
-  EXPECT_EQ(log.column("c69999"), (std::vector<double>{0.125, 0.125, 0.125}));
+  EXPECT_EQ(log.column("a_rather_long_column_name_39999"),
+            (std::vector<double>{0.0001220703125, 0.0001220703125, 0.0001220703125}));
 }
 
 // ---------------------------------------------------------------- reading: errors
@@ -413,7 +415,7 @@ std::vector<double> awkward_doubles(std::size_t n, std::uint64_t seed) {
                            9007199254740993.0};
   std::mt19937_64 random(seed);
   while (v.size() < n) {
-    const double x = std::bit_cast<double>(random());
+    const auto x = std::bit_cast<double>(random());
     if (std::isfinite(x)) v.push_back(x);
   }
   return v;

@@ -13,6 +13,7 @@
 #include <ostream>
 #include <random>
 #include <streambuf>
+#include <utility>
 #include <vector>
 
 #include "frf/error.hpp"

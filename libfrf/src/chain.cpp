@@ -21,10 +21,12 @@ void Chain::check() const {
     if (!(J > 0.0) || !std::isfinite(J)) throw std::invalid_argument("Chain: inertia must be > 0");
   }
   for (const double k : stiffnesses) {
-    if (!(k > 0.0) || !std::isfinite(k)) throw std::invalid_argument("Chain: stiffness must be > 0");
+    if (!(k > 0.0) || !std::isfinite(k))
+      throw std::invalid_argument("Chain: stiffness must be > 0");
   }
   for (const double d : dampings) {
-    if (!(d >= 0.0) || !std::isfinite(d)) throw std::invalid_argument("Chain: damping must be >= 0");
+    if (!(d >= 0.0) || !std::isfinite(d))
+      throw std::invalid_argument("Chain: damping must be >= 0");
   }
 }
 
@@ -91,10 +93,10 @@ StateSpace physical_state_space(const Chain& chain) {
   s.B = Eigen::VectorXd::Zero(2 * N);
   s.B(N) = inv_J(0);
   s.C = Eigen::MatrixXd::Zero(4, 2 * N);
-  s.C(0, 0) = 1.0;                      // pos_m
-  s.C(1, N) = 1.0;                      // vel_m
-  s.C.row(2) = s.A.row(N);              // acc_m
-  s.C(3, N - 1) = 1.0;                  // pos_l
+  s.C(0, 0) = 1.0;          // pos_m
+  s.C(1, N) = 1.0;          // vel_m
+  s.C.row(2) = s.A.row(N);  // acc_m
+  s.C(3, N - 1) = 1.0;      // pos_l
   s.D = Eigen::VectorXd::Zero(4);
   s.D(2) = inv_J(0);
   return s;

@@ -68,9 +68,10 @@ struct BinRange {
 
 BinRange band_bins(double f0, double f1, std::size_t n, double fs) {
   const double per_hz = static_cast<double>(n) / fs;  // bins per Hz
+  const std::size_t below_nyquist = (n - 1) / 2;      // the last bin m < N/2
   const double lo = std::max(1.0, std::ceil(f0 * per_hz - kLineTolerance));
   const double hi =
-      std::min(static_cast<double>((n - 1) / 2), std::floor(f1 * per_hz + kLineTolerance));
+      std::min(static_cast<double>(below_nyquist), std::floor(f1 * per_hz + kLineTolerance));
   return {static_cast<std::size_t>(lo), static_cast<std::size_t>(hi)};  // f1 > 0, so hi ≥ 0
 }
 

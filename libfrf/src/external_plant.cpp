@@ -4,7 +4,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <pthread.h>
-#include <signal.h>
 #include <spawn.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -16,6 +15,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <optional>
 #include <stdexcept>
@@ -234,8 +234,8 @@ struct ExternalPlant::Impl {
   Fd from_plant;  // the plant's stdout
   bool eof = false;
   bool failed = true;  // no running plant that step() may talk to
-  std::size_t answered =
-      0;  // samples answered since the start: the next answer is line answered + 2
+  // Samples answered since the start: the next answer is line answered + 2.
+  std::size_t answered = 0;
 
   // Bytes read from the plant, [read_begin, read_end) not yet taken as lines.
   std::vector<char> read_buf;
@@ -293,9 +293,11 @@ void ExternalPlant::Impl::spawn() {
   posix_spawn_file_actions_adddup2(&actions, plant_stdin.read_end.get(), STDIN_FILENO);
   posix_spawn_file_actions_adddup2(&actions, plant_stdout.write_end.get(), STDOUT_FILENO);
 
-  // The plant starts with SIGPIPE at its default action and unblocked, whatever this thread has.
+  // The plant starts with SIGPIPE at its default action and unblocked, whatever this thread has,
+  // in a process group of its own, so that stopping it reaches what the shell started too.
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
+  posix_spawnattr_setpgroup(&attr, 0);
   sigset_t defaults;
   sigemptyset(&defaults);
   sigaddset(&defaults, SIGPIPE);
@@ -304,7 +306,8 @@ void ExternalPlant::Impl::spawn() {
   pthread_sigmask(SIG_BLOCK, nullptr, &mask);
   sigdelset(&mask, SIGPIPE);
   posix_spawnattr_setsigmask(&attr, &mask);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  posix_spawnattr_setflags(&attr,
+                           POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
 
   std::string sh = "sh";
   std::string dash_c = "-c";
@@ -331,12 +334,12 @@ ExternalPlant::Impl::Ended ExternalPlant::Impl::stop(std::chrono::milliseconds g
   if (pid < 0) return ended;
   std::optional<int> status = wait_for(pid, grace);
   if (!status) {
-    ::kill(pid, SIGTERM);
+    ::kill(-pid, SIGTERM);
     ended.signalled = true;
     status = wait_for(pid, kExitGrace);
   }
   if (!status) {
-    ::kill(pid, SIGKILL);
+    ::kill(-pid, SIGKILL);
     int killed = 0;
     while (::waitpid(pid, &killed, 0) < 0 && errno == EINTR) {
     }

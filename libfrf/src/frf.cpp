@@ -27,15 +27,15 @@ void write_frf(const std::string& path, const Frf& frf) {
       if (k != "format") out << "# " << k << ": " << v << '\n';
     }
     const bool with_std = !frf.std_re.empty() && !frf.std_im.empty();
-    out << "freq_hz,re,im,mag_db,phase_deg,coherence" << (with_std ? ",std_re,std_im" : "")
-        << '\n';
+    out << "freq_hz,re,im,mag_db,phase_deg,coherence" << (with_std ? ",std_re,std_im" : "") << '\n';
     for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
       const std::complex<double> g = frf.G[i];
       out << format_double(frf.freq_hz[i]) << ',' << format_double(g.real()) << ','
-          << format_double(g.imag()) << ',' << format_double(20.0 * std::log10(std::abs(g)))
-          << ',' << format_double(std::arg(g) * 180.0 / std::numbers::pi) << ','
+          << format_double(g.imag()) << ',' << format_double(20.0 * std::log10(std::abs(g))) << ','
+          << format_double(std::arg(g) * 180.0 / std::numbers::pi) << ','
           << format_double(frf.coherence.empty() ? 1.0 : frf.coherence[i]);
-      if (with_std) out << ',' << format_double(frf.std_re[i]) << ',' << format_double(frf.std_im[i]);
+      if (with_std)
+        out << ',' << format_double(frf.std_re[i]) << ',' << format_double(frf.std_im[i]);
       out << '\n';
     }
   });

@@ -112,14 +112,19 @@ void LtiPlant::build_realisation(const StateSpace& sys) {
   std::vector<Eigen::Index> dense_idx;
   std::vector<std::vector<Complex>> c_modes(static_cast<std::size_t>(p));
 
-  const auto blocks = options_.modal ? coupled_blocks(sys.A)
-                                     : std::vector<std::vector<Eigen::Index>>{};
+  const auto blocks =
+      options_.modal ? coupled_blocks(sys.A) : std::vector<std::vector<Eigen::Index>>{};
   if (!options_.modal) {
     dense_idx.resize(static_cast<std::size_t>(sys.states()));
     std::iota(dense_idx.begin(), dense_idx.end(), Eigen::Index{0});
   }
   for (const auto& block : blocks) {
-    const StateSpace s = sub_system(sys, block);
+    StateSpace s = sub_system(sys, block);
+    // Balance: x = D x̃, so Ã = D⁻¹ A D, B̃ = D⁻¹ B, C̃ = C D.
+    const Eigen::VectorXd bal = balancing_scales(s.A);
+    s.A = bal.cwiseInverse().asDiagonal() * s.A * bal.asDiagonal();
+    s.B = s.B.cwiseQuotient(bal);
+    s.C = s.C * bal.asDiagonal();
     const Eigen::EigenSolver<Eigen::MatrixXd> es(s.A, true);
     bool modal = es.info() == Eigen::Success;
     Eigen::MatrixXcd V;

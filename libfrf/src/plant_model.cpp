@@ -18,7 +18,8 @@ using nlohmann::json;
 
 std::size_t line_at(const std::string& text, std::size_t pos) {
   pos = std::min(pos, text.size());
-  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+  return 1 + static_cast<std::size_t>(
+                 std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
 }
 
 // The line of "key" (after "parent" when given), or 0 if it is not in the text.
@@ -96,11 +97,11 @@ Chain read_chain(const std::string& model, const json& p, const Reader& r) {
                           r.number(p, "d_g", Rule::non_negative));
   }
   if (model == "three_mass") {
-    return three_mass_chain(
-        r.number(p, "J_m", Rule::positive), r.number(p, "J_g", Rule::positive),
-        r.number(p, "J_l", Rule::positive), r.number(p, "k_g", Rule::positive),
-        r.number(p, "k_l", Rule::positive), r.number(p, "d_g", Rule::non_negative),
-        r.number(p, "d_l", Rule::non_negative));
+    return three_mass_chain(r.number(p, "J_m", Rule::positive), r.number(p, "J_g", Rule::positive),
+                            r.number(p, "J_l", Rule::positive), r.number(p, "k_g", Rule::positive),
+                            r.number(p, "k_l", Rule::positive),
+                            r.number(p, "d_g", Rule::non_negative),
+                            r.number(p, "d_l", Rule::non_negative));
   }
   // multi_mass: explicit arrays, or the lumped link of MATH.md §4.
   if (p.contains("inertias")) {

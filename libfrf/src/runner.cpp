@@ -10,7 +10,9 @@
 
 namespace frf {
 
-std::string_view to_string(Injection i) { return i == Injection::reference ? "reference" : "torque"; }
+std::string_view to_string(Injection i) {
+  return i == Injection::reference ? "reference" : "torque";
+}
 
 std::optional<Injection> injection_from_string(std::string_view name) {
   if (name == "torque") return Injection::torque;
@@ -87,8 +89,7 @@ RunResult run_experiment(Plant& plant, std::span<const double> excitation,
   }
   auto slice = [&](std::size_t from, std::size_t count) {
     auto part = [&](std::span<double> s) { return s.empty() ? s : s.subspan(from, count); };
-    return OutputBlock{part(whole.pos_m), part(whole.vel_m), part(whole.acc_m),
-                       part(whole.pos_l)};
+    return OutputBlock{part(whole.pos_m), part(whole.vel_m), part(whole.acc_m), part(whole.pos_l)};
   };
 
   plant.reset();
@@ -129,13 +130,14 @@ RunResult run_experiment(Plant& plant, std::span<const double> excitation,
 
   std::uint64_t channel = 0;
   std::vector<double> tau_logged = tau;
-  if (std::isfinite(options.input_snr_db)) add_noise(tau_logged, options.input_snr_db, options.seed + channel);
+  if (std::isfinite(options.input_snr_db))
+    add_noise(tau_logged, options.input_snr_db, options.seed + channel);
   ++channel;
   log.add_column("tau_m", std::move(tau_logged));
 
   if (options.encoder_counts > 0) {
-    EncoderSignals enc = encoder(y[static_cast<std::size_t>(Signal::pos_m)],
-                                 options.encoder_counts, fs);
+    EncoderSignals enc =
+        encoder(y[static_cast<std::size_t>(Signal::pos_m)], options.encoder_counts, fs);
     y[static_cast<std::size_t>(Signal::pos_m)] = std::move(enc.pos);
     if (!y[static_cast<std::size_t>(Signal::vel_m)].empty()) {
       y[static_cast<std::size_t>(Signal::vel_m)] = std::move(enc.vel);
@@ -147,7 +149,8 @@ RunResult run_experiment(Plant& plant, std::span<const double> excitation,
   for (const Signal s : kLogOrder) {
     auto& v = y[static_cast<std::size_t>(s)];
     if (v.empty()) continue;
-    if (std::isfinite(options.output_snr_db)) add_noise(v, options.output_snr_db, options.seed + channel);
+    if (std::isfinite(options.output_snr_db))
+      add_noise(v, options.output_snr_db, options.seed + channel);
     ++channel;
     log.add_column(std::string(to_string(s)), std::move(v));
   }

@@ -15,6 +15,39 @@ void StateSpace::check_dimensions() const {
   }
 }
 
+Eigen::VectorXd balancing_scales(const Eigen::MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = 0.0;  // column i of B, off the diagonal
+      double r = 0.0;  // row i of B, off the diagonal
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j == i) continue;
+        c += std::abs(A(j, i)) * d(i) / d(j);
+        r += std::abs(A(i, j)) * d(j) / d(i);
+      }
+      if (c == 0.0 || r == 0.0) continue;
+      const double sum = c + r;
+      double f = 1.0;  // d_i ← f d_i scales column i by f and row i by 1/f
+      while (c < r / 2.0) {
+        f *= 2.0;
+        c *= 4.0;
+      }
+      while (c >= r * 2.0) {
+        f /= 2.0;
+        c /= 4.0;
+      }
+      if ((c + r) / f < 0.95 * sum) {
+        d(i) *= f;
+        changed = true;
+      }
+    }
+  }
+  return d;
+}
+
 DiscreteStateSpace discretise(const StateSpace& sys, double period_s, Hold hold) {
   sys.check_dimensions();
   if (!(period_s > 0.0)) throw std::invalid_argument("discretise: period must be positive");
@@ -42,13 +75,16 @@ namespace {
 
 using Complex = std::complex<double>;
 
-// C (sI − A)⁻¹ b + D for one complex s and input vector b.
-Eigen::VectorXcd resolvent_response(const Eigen::MatrixXd& A, const Eigen::VectorXcd& b,
-                                    const Eigen::MatrixXd& C, const Eigen::VectorXd& D, Complex s) {
-  Eigen::MatrixXcd sI_A = -A.cast<Complex>();
+// C (sI − A)⁻¹ b + D for one complex s and input vector b, solved in balanced coordinates
+// x = diag(d) x̃ (C D (sI − D⁻¹AD)⁻¹ D⁻¹ b), which keeps small responses accurate.
+Eigen::VectorXcd resolvent_response(const Eigen::MatrixXd& A, const Eigen::VectorXd& d,
+                                    const Eigen::VectorXcd& b, const Eigen::MatrixXd& C,
+                                    const Eigen::VectorXd& D, Complex s) {
+  Eigen::MatrixXcd sI_A = -(d.cwiseInverse().asDiagonal() * A * d.asDiagonal()).cast<Complex>();
   sI_A.diagonal().array() += s;
-  const Eigen::VectorXcd x = sI_A.partialPivLu().solve(b);
-  return C.cast<Complex>() * x + D.cast<Complex>();
+  const Eigen::VectorXcd x =
+      sI_A.partialPivLu().solve(d.cwiseInverse().cast<Complex>().asDiagonal() * b);
+  return (C * d.asDiagonal()).cast<Complex>() * x + D.cast<Complex>();
 }
 
 }  // namespace
@@ -57,9 +93,10 @@ Eigen::MatrixXcd frequency_response(const StateSpace& sys, std::span<const doubl
   sys.check_dimensions();
   Eigen::MatrixXcd G(sys.outputs(), static_cast<Eigen::Index>(omega_rad_s.size()));
   const Eigen::VectorXcd b = sys.B.cast<Complex>();
+  const Eigen::VectorXd d = balancing_scales(sys.A);
   for (std::size_t i = 0; i < omega_rad_s.size(); ++i) {
     G.col(static_cast<Eigen::Index>(i)) =
-        resolvent_response(sys.A, b, sys.C, sys.D, Complex(0.0, omega_rad_s[i]));
+        resolvent_response(sys.A, d, b, sys.C, sys.D, Complex(0.0, omega_rad_s[i]));
   }
   return G;
 }
@@ -67,11 +104,11 @@ Eigen::MatrixXcd frequency_response(const StateSpace& sys, std::span<const doubl
 Eigen::MatrixXcd frequency_response(const DiscreteStateSpace& sys,
                                     std::span<const double> omega_rad_s) {
   Eigen::MatrixXcd G(sys.C.rows(), static_cast<Eigen::Index>(omega_rad_s.size()));
+  const Eigen::VectorXd d = balancing_scales(sys.Phi);
   for (std::size_t i = 0; i < omega_rad_s.size(); ++i) {
     const Complex z = std::polar(1.0, omega_rad_s[i] * sys.period_s);
-    const Eigen::VectorXcd b =
-        sys.Gamma0.cast<Complex>() + (z - 1.0) * sys.Gamma1.cast<Complex>();
-    G.col(static_cast<Eigen::Index>(i)) = resolvent_response(sys.Phi, b, sys.C, sys.D, z);
+    const Eigen::VectorXcd b = sys.Gamma0.cast<Complex>() + (z - 1.0) * sys.Gamma1.cast<Complex>();
+    G.col(static_cast<Eigen::Index>(i)) = resolvent_response(sys.Phi, d, b, sys.C, sys.D, z);
   }
   return G;
 }

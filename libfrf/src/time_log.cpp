@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <istream>
+#include <iterator>
 #include <ostream>
 #include <stdexcept>
 #include <system_error>
@@ -336,8 +337,9 @@ void check_writable(const TimeLog& log) {
   for (const auto& [key, value] : log.metadata) {
     if (key.empty() || !clean_text(key) || key.find(": ") != std::string::npos ||
         !clean_text(value)) {
-      throw std::invalid_argument("write_log: metadata '" + key + ": " + value +
-                                  "' would not read back");
+      std::string what = "write_log: metadata '";
+      what.append(key).append(": ").append(value).append("' would not read back");
+      throw std::invalid_argument(what);
     }
   }
 }
@@ -415,7 +417,7 @@ void write_log(std::ostream& out, const TimeLog& log) {
   check_writable(log);
   std::string text = "# format: " + std::string(kFormat) + "\n";
   for (const auto& [key, value] : log.metadata) {
-    if (key != "format") text += "# " + key + ": " + value + "\n";
+    if (key != "format") text.append("# ").append(key).append(": ").append(value).append("\n");
   }
   for (std::size_t i = 0; i < log.names.size(); ++i) {
     if (i > 0) text += ',';

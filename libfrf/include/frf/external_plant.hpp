@@ -13,15 +13,16 @@ namespace frf {
 
 /// A plant that is another program, driven over the line protocol of FORMATS.md §9.
 ///
-/// The constructor runs `/bin/sh -c COMMAND` with its stdin and stdout connected to
-/// frfkit (stderr is inherited), writes the header `frfkit.plant/1 <sample_rate_hz>` and
-/// reads one line naming the plant's outputs, space separated (`acc_m pos_m vel_m pos_l`):
-/// known Signal names, at least one, none twice. step() then writes `t_k tau_k` for each
-/// sample k (t_k = k / sample_rate_hz, shortest round-trip text as frf::format_double,
-/// one line per sample) and reads one line back per sample with one finite number per
-/// named output, in that order, with the alignment of FORMATS.md §1. The requests of a
-/// block are written ahead of the answers as far as the pipes take them; a plant that
-/// reads one line and answers one line in lockstep is what the protocol asks for.
+/// The constructor runs `/bin/sh -c COMMAND` in a process group of its own, with its
+/// stdin and stdout connected to frfkit (stderr is inherited), writes the header line
+/// `frfkit.plant/1 <sample_rate_hz>` and reads one line naming the plant's outputs,
+/// space separated (`acc_m pos_m vel_m pos_l`): known Signal names, at least one, none
+/// twice. step() then writes `t_k tau_k` for each sample k (t_k = k / sample_rate_hz,
+/// shortest round-trip text as frf::format_double, one line per sample) and reads one
+/// line back per sample with one finite number per named output, in that order, with
+/// the alignment of FORMATS.md §1. The requests of a block are written ahead of the
+/// answers as far as the pipes take them; a plant that reads one line and answers one
+/// line in lockstep is what the protocol asks for.
 ///
 /// Errors in what the plant writes are frf::InputError with file "plant command
 /// 'COMMAND'", the 1-based line of the plant's output (the outputs line is 1, the answer to
@@ -41,7 +42,9 @@ namespace frf {
 ///
 ///     frf::ExternalPlant plant("python3 my_plant.py", {.sample_rate_hz = 1000});
 ///     std::vector<double> tau = frf::chirp(opts), acc(tau.size());
-///     plant.step(tau, {.acc_m = acc});
+///     frf::OutputBlock out;
+///     out.acc_m = acc;
+///     plant.step(tau, out);
 class ExternalPlant final : public Plant {
  public:
   struct Options {
@@ -52,8 +55,8 @@ class ExternalPlant final : public Plant {
   /// Starts the command and reads its outputs line. Throws std::invalid_argument for
   /// options out of range, frf::InputError when the plant does not name its outputs.
   ExternalPlant(std::string command, const Options& options);
-  /// Closes the plant's stdin and waits for it to exit; after a short grace period the
-  /// plant gets SIGTERM, then SIGKILL.
+  /// Closes the plant's pipes and waits for it to exit; after a grace period of 1 s its
+  /// process group (the shell and what it started) gets SIGTERM, 1 s later SIGKILL.
   ~ExternalPlant() override;
 
   ExternalPlant(const ExternalPlant&) = delete;

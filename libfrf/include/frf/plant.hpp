@@ -11,10 +11,10 @@ namespace frf {
 /// Caller-owned storage for one block of plant outputs. A span left empty is a
 /// signal the caller does not want; every other span has one element per torque sample.
 struct OutputBlock {
-  std::span<double> pos_m;
-  std::span<double> vel_m;
-  std::span<double> acc_m;
-  std::span<double> pos_l;
+  std::span<double> pos_m{};
+  std::span<double> vel_m{};
+  std::span<double> acc_m{};
+  std::span<double> pos_l{};
 
   std::span<double> get(Signal s) const;
 };

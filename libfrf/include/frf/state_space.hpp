@@ -40,6 +40,11 @@ struct DiscreteStateSpace {
   Hold hold = Hold::zoh;
 };
 
+/// Parlett–Reinsch balancing (LAPACK's gebal without permutation): powers of two d_i such
+/// that D⁻¹ A D, entries A_ij d_j / d_i, has comparable row and column norms. Solving and
+/// computing eigenvectors in those coordinates keeps small responses and modes accurate.
+Eigen::VectorXd balancing_scales(const Eigen::MatrixXd& A);
+
 /// Exact discretisation by one matrix exponential of the augmented system, O(n³).
 DiscreteStateSpace discretise(const StateSpace& sys, double period_s, Hold hold);
 

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Simulated samples per second of LtiPlant (zoh, 1 kHz), a block of 4096 samples per
+// step() call: the thesis two-mass plant (Fig 2.7) and the 15-element lumped link of
+// MATH.md §13 / Appendix D, modal (default) and dense, acc_m alone and all four signals.
+// Targets on one core: ≥ 2e7 samples/s two-mass, ≥ 5e6 samples/s 15-element chain.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "frf/chain.hpp"
+#include "frf/lti_plant.hpp"
+
+namespace {
+
+constexpr std::size_t kBlock = 4096;
+
+frf::Chain two_mass() { return frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3); }
+
+frf::Chain lumped_15() {
+  frf::LumpedLink link;
+  link.J_m = 6e-3;
+  link.J_g = 30e-3;
+  link.d_g = 30e-3;
+  link.k_g = 65.0;
+  link.J_l = 60e-3;
+  link.d_l = 30e-3;
+  link.k_l = 20.0;
+  link.elements = 15;
+  return frf::lumped_link_chain(link);
+}
+
+// A persistent excitation (three sines), so no state decays into subnormal numbers.
+std::vector<double> torque() {
+  std::vector<double> u(kBlock);
+  for (std::size_t k = 0; k < kBlock; ++k) {
+    const double t = static_cast<double>(k) * 1e-3;
+    u[k] = std::sin(2.0 * std::numbers::pi * 1.0 * t) +
+           0.5 * std::sin(2.0 * std::numbers::pi * 17.0 * t) +
+           0.2 * std::sin(2.0 * std::numbers::pi * 123.0 * t);
+  }
+  return u;
+}
+
+void run(benchmark::State& state, const frf::Chain& chain, bool modal, bool all_signals) {
+  frf::LtiPlant plant(frf::decoupled_state_space(chain), frf::kChainOutputs,
+                      {.sample_rate_hz = 1000.0, .hold = frf::Hold::zoh, .modal = modal});
+  const std::vector<double> tau = torque();
+  std::vector<double> pos_m(kBlock), vel_m(kBlock), acc_m(kBlock), pos_l(kBlock);
+  const frf::OutputBlock out =
+      all_signals ? frf::OutputBlock{.pos_m = pos_m, .vel_m = vel_m, .acc_m = acc_m, .pos_l = pos_l}
+                  : frf::OutputBlock{.acc_m = acc_m};
+  state.counters["modes"] = static_cast<double>(plant.modal_count());
+  state.counters["dense_states"] = static_cast<double>(plant.dense_states());
+  for (auto _ : state) {
+    plant.step(tau, out);
+    benchmark::DoNotOptimize(acc_m.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kBlock));
+}
+
+void BM_TwoMassModalAccOnly(benchmark::State& state) { run(state, two_mass(), true, false); }
+void BM_TwoMassModalAllSignals(benchmark::State& state) { run(state, two_mass(), true, true); }
+void BM_Lumped15ModalAccOnly(benchmark::State& state) { run(state, lumped_15(), true, false); }
+void BM_Lumped15ModalAllSignals(benchmark::State& state) { run(state, lumped_15(), true, true); }
+void BM_Lumped15DenseAccOnly(benchmark::State& state) { run(state, lumped_15(), false, false); }
+void BM_Lumped15DenseAllSignals(benchmark::State& state) { run(state, lumped_15(), false, true); }
+
+BENCHMARK(BM_TwoMassModalAccOnly);
+BENCHMARK(BM_TwoMassModalAllSignals);
+BENCHMARK(BM_Lumped15ModalAccOnly);
+BENCHMARK(BM_Lumped15ModalAllSignals);
+BENCHMARK(BM_Lumped15DenseAccOnly);
+BENCHMARK(BM_Lumped15DenseAllSignals);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,274 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// End-to-end tests of the frfkit command line (FORMATS.md §5): exit codes, one-line errors
+// naming file, line and field, and no output file after bad input.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "frf/chain.hpp"
+#include "frf/excitation.hpp"
+#include "frf/lti_plant.hpp"
+#include "frf/runner.hpp"
+#include "frf/time_log.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("frfkit_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path path(const std::string& name) const { return dir_ / name; }
+
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name), std::ios::binary) << text;
+    return path(name);
+  }
+
+  CliRun run(const std::string& args) const {
+    const std::string cmd = std::string(FRFKIT_CLI) + " " + args + " >" +
+                            path("stdout.txt").string() + " 2>" + path("stderr.txt").string();
+    const int rc = std::system(cmd.c_str());
+    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(path("stdout.txt")),
+            slurp(path("stderr.txt"))};
+  }
+
+  // Bad input: exit 2, exactly this one line on stderr, and no output file.
+  void expect_bad_input(const std::string& args, const std::string& message) const {
+    const CliRun r = run(args + " -o " + path("out.csv").string());
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(r.err, message + "\n") << args;
+    EXPECT_FALSE(fs::exists(path("out.csv"))) << args;
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      EXPECT_EQ(entry.path().filename().string().find("out.csv"), std::string::npos)
+          << "left behind: " << entry.path();
+    }
+  }
+
+  std::string plant_file(const std::string& parameters, const std::string& model = "two_mass") {
+    return write("plant.json", "{\n  \"format\": \"frfkit.model/1\",\n  \"model\": \"" + model +
+                                   "\",\n  \"parameters\": {\n" + parameters + "\n  }\n}\n")
+        .string();
+  }
+
+  fs::path dir_;
+};
+
+const std::string kTwoMass =
+    "    \"J_m\": 0.006,\n    \"J_g\": 0.030,\n    \"k_g\": 5.0,\n    \"d_g\": 0.030";
+
+TEST_F(Cli, ModelFileMissingAParameterIsRejectedNamingTheKey) {
+  const std::string p = plant_file("    \"J_m\": 0.006,\n    \"J_g\": 0.030,\n    \"d_g\": 0.030");
+  expect_bad_input("simulate --duration 4 --plant " + p,
+                   "frfkit simulate: " + p + ":4: parameters.k_g: missing");
+}
+
+TEST_F(Cli, NonPositiveInertiaIsRejectedWithItsLine) {
+  const std::string p =
+      plant_file("    \"J_m\": 0.006,\n    \"J_g\": -0.03,\n    \"k_g\": 5.0,\n    \"d_g\": 0.030");
+  expect_bad_input("simulate --duration 4 --plant " + p,
+                   "frfkit simulate: " + p + ":6: parameters.J_g: must be positive, got -0.03");
+}
+
+TEST_F(Cli, ZeroInertiaIsRejectedToo) {
+  const std::string p =
+      plant_file("    \"J_m\": 0,\n    \"J_g\": 0.03,\n    \"k_g\": 5.0,\n    \"d_g\": 0.030");
+  expect_bad_input("response --plant " + p,
+                   "frfkit response: " + p + ":5: parameters.J_m: must be positive, got 0");
+}
+
+TEST_F(Cli, UnknownModelIsRejected) {
+  const std::string p = plant_file(kTwoMass, "four_mass");
+  expect_bad_input("simulate --duration 4 --plant " + p,
+                   "frfkit simulate: " + p +
+                       ":3: model: unknown model 'four_mass' (expected two_mass, three_mass, "
+                       "multi_mass or beam_fem)");
+}
+
+TEST_F(Cli, ChirpAtOrAboveNyquistIsRejected) {
+  const std::string p = plant_file(kTwoMass);
+  expect_bad_input("simulate --plant " + p + " --fs 1000 --f1 500",
+                   "frfkit simulate: --f1: must be below the Nyquist frequency 500 Hz, got 500");
+  expect_bad_input("excite --fs 200 --f1 150",
+                   "frfkit excite: --f1: must be below the Nyquist frequency 100 Hz, got 150");
+}
+
+TEST_F(Cli, StartFrequencyNotBelowEndFrequencyIsRejected) {
+  const std::string p = plant_file(kTwoMass);
+  expect_bad_input("simulate --plant " + p + " --f0 20 --f1 20",
+                   "frfkit simulate: --f1: must be above --f0 (20 Hz), got 20");
+  expect_bad_input("excite --excitation multisine --f0 5 --f1 2",
+                   "frfkit excite: --f1: must be above --f0 (5 Hz), got 2");
+}
+
+TEST_F(Cli, LogWithNanIsRejectedNamingLineAndColumn) {
+  const std::string p = plant_file(kTwoMass);
+  const auto log = write("exc.csv", "# format: frfkit.log/1\nt,tau_m\n0,0\n0.001,nan\n0.002,1\n");
+  expect_bad_input("simulate --plant " + p + " --excitation-file " + log.string(),
+                   "frfkit simulate: " + log.string() + ":4: tau_m: nan is not a finite number");
+}
+
+TEST_F(Cli, LogWithTextInANumberIsRejected) {
+  const std::string p = plant_file(kTwoMass);
+  const auto log = write("exc.csv", "t,tau_m\n0,0\n0.001,0.5\n0.002,abc\n");
+  expect_bad_input("simulate --plant " + p + " --excitation-file " + log.string(),
+                   "frfkit simulate: " + log.string() + ":4: tau_m: 'abc' is not a number");
+}
+
+TEST_F(Cli, LogWithAWrongFieldCountIsRejected) {
+  const std::string p = plant_file(kTwoMass);
+  const auto log = write("exc.csv", "# sample_rate_hz: 1000\nt,tau_m\n0,0\n0.001,0.5,7\n");
+  expect_bad_input("simulate --plant " + p + " --excitation-file " + log.string(),
+                   "frfkit simulate: " + log.string() + ":4: row: expected 2 fields, got 3");
+}
+
+TEST_F(Cli, LogWhoseTimeDoesNotIncreaseIsRejected) {
+  const std::string p = plant_file(kTwoMass);
+  const auto log = write("exc.csv", "t,tau_m\n0,0\n0.001,0.5\n0.001,0.25\n");
+  expect_bad_input(
+      "simulate --plant " + p + " --excitation-file " + log.string(),
+      "frfkit simulate: " + log.string() + ":4: t: time does not increase (0.001 after 0.001)");
+}
+
+TEST_F(Cli, FirstOrderHoldInClosedLoopIsRejected) {
+  const std::string p = plant_file(kTwoMass);
+  expect_bad_input("simulate --plant " + p + " --hold foh --closed-loop",
+                   "frfkit simulate: --hold: foh needs the next torque sample, so it is open loop "
+                   "only (use zoh with --closed-loop)");
+}
+
+TEST_F(Cli, UnknownFlagIsAUsageError) {
+  const CliRun r = run("simulate --no-such-flag");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("--no-such-flag"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, SimulateWritesTheLogTheLibraryComputes) {
+  const std::string p = plant_file(kTwoMass);
+  const CliRun r = run("simulate --plant " + p + " --duration 3 --fade 0.5 --hold foh -o " +
+                       path("log.csv").string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["status"], "ok");
+  EXPECT_EQ(summary["samples"], 3000);
+  EXPECT_EQ(summary["hold"], "foh");
+
+  const frf::TimeLog log = frf::read_log(path("log.csv").string());
+  EXPECT_EQ(log.names,
+            (std::vector<std::string>{"t", "tau_m", "acc_m", "pos_m", "vel_m", "pos_l"}));
+  EXPECT_EQ(log.meta("hold"), "foh");
+  EXPECT_EQ(log.meta("plant"), "plant two_mass");
+  EXPECT_EQ(log.meta("excitation"),
+            "chirp linear f0_hz=0.1 f1_hz=20 duration_s=3 amplitude_Nm=0.5 fade_s=0.5");
+
+  frf::ChirpOptions chirp;
+  chirp.duration_s = 3;
+  chirp.fade_s = 0.5;
+  const std::vector<double> tau = frf::chirp(chirp, 1000.0);
+  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(0.006, 0.03, 5.0, 0.03)),
+                      frf::kChainOutputs, {1000.0, frf::Hold::foh, true});
+  const frf::RunResult expected = frf::run_experiment(plant, tau, {});
+  ASSERT_EQ(expected.status, frf::RunResult::Status::ok);
+  for (const std::string c : {"tau_m", "acc_m", "pos_m", "vel_m", "pos_l"}) {
+    EXPECT_EQ(log.column(c), expected.log.column(c)) << c;  // bit-exact through the file
+  }
+}
+
+TEST_F(Cli, ClosedLoopSimulationLogsTheReference) {
+  const std::string p = plant_file(kTwoMass);
+  const CliRun r = run("simulate --plant " + p +
+                       " --duration 4 --closed-loop --inject reference --amplitude 0.01 -o " +
+                       path("log.csv").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const frf::TimeLog log = frf::read_log(path("log.csv").string());
+  ASSERT_TRUE(log.has("ref"));
+  EXPECT_EQ(log.meta("injection"), "reference");
+  // A 1 Hz servo follows a slow reference: the motor angle stays within the reference's range.
+  double peak_ref = 0.0, peak_pos = 0.0;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    peak_ref = std::max(peak_ref, std::abs(log.column("ref")[k]));
+    peak_pos = std::max(peak_pos, std::abs(log.column("pos_m")[k]));
+  }
+  EXPECT_NEAR(peak_ref, 0.01, 1e-6);
+  EXPECT_GT(peak_pos, 0.0);
+  EXPECT_LT(peak_pos, 2.0 * peak_ref);
+}
+
+TEST_F(Cli, ExciteWritesTimeAndTorqueOnly) {
+  const CliRun r = run("excite --duration 2 --fs 500 --f1 50 -o " + path("exc.csv").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const frf::TimeLog log = frf::read_log(path("exc.csv").string());
+  EXPECT_EQ(log.names, (std::vector<std::string>{"t", "tau_m"}));
+  EXPECT_EQ(log.rows(), 1000U);
+  EXPECT_EQ(log.meta("sample_rate_hz"), "500");
+}
+
+TEST_F(Cli, ResponseWritesTheExactFrfOfTheTwoMassPlant) {
+  const std::string p = plant_file(kTwoMass);
+  const CliRun r =
+      run("response --plant " + p + " --f0 1 --f1 10 --points 3 -o " + path("frf.csv").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream in(slurp(path("frf.csv")));
+  std::string line;
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    rows.push_back(line);
+  }
+  ASSERT_EQ(rows.size(), 4U);
+  EXPECT_EQ(rows[0], "freq_hz,re,im,mag_db,phase_deg,coherence");
+  // MATH.md §2 at f = 1 Hz: G = (J_g s² + d_g s + k_g) / (J_m J_g s² + (J_m+J_g)(d_g s + k_g)).
+  const std::complex<double> s(0.0, 2.0 * M_PI);
+  const std::complex<double> G =
+      (0.03 * s * s + 0.03 * s + 5.0) / (0.006 * 0.03 * s * s + 0.036 * (0.03 * s + 5.0));
+  double f = 0, re = 0, im = 0;
+  char comma = 0;
+  std::istringstream row(rows[1]);
+  row >> f >> comma >> re >> comma >> im;
+  EXPECT_DOUBLE_EQ(f, 1.0);
+  EXPECT_NEAR(re, G.real(), 1e-12 * std::abs(G));
+  EXPECT_NEAR(im, G.imag(), 1e-12 * std::abs(G));
+}
+
+TEST_F(Cli, DemoSimulatesTheBundledThesisPlant) {
+  const CliRun r = run("demo --json -o " + path("demo.csv").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["plant"], "thesis_fig_2_7 two_mass");
+  EXPECT_EQ(summary["samples"], 60000);
+  // FORMATS.md §1's example rows are the start of this very log.
+  const frf::TimeLog log = frf::read_log(path("demo.csv").string());
+  EXPECT_NEAR(log.column("acc_m")[1], 1.29407e-07, 1e-12);
+  EXPECT_NEAR(log.column("pos_l")[2], 2.2432e-17, 1e-21);
+}
+
+}  // namespace

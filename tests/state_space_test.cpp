@@ -208,3 +208,28 @@ TEST(StateSpace, DiscretisedPolesAreTheExponentialsOfTheContinuousOnes) {
     EXPECT_LE(nearest, 1e-12) << "λ " << lc(i);
   }
 }
+
+// decoupled_state_space() separates the rigid-body double integrator exactly (zeros in A),
+// so the exact Φ has the block [1 T; 0 1] there and Γ0 = [T²/2; T] / J_tot, however stiff
+// the elastic part. On the 15-element thesis chain ‖A T‖ ≈ 1.4e4.
+TEST(StateSpace, DiscretiseKeepsTheRigidBodyBlockOfAStiffChainExact) {
+  frf::LumpedLink link;
+  link.J_m = 6e-3;
+  link.J_g = 30e-3;
+  link.d_g = 30e-3;
+  link.k_g = 65.0;
+  link.J_l = 60e-3;
+  link.d_l = 30e-3;
+  link.k_l = 20.0;
+  link.elements = 15;
+  const frf::Chain chain = frf::lumped_link_chain(link);
+  const frf::StateSpace s = frf::decoupled_state_space(chain);
+  const Eigen::Index N = s.states() / 2;  // r is state 0, ṙ state N
+  const double T = 1e-3, J_tot = chain.total_inertia();
+  const frf::DiscreteStateSpace d = frf::discretise(s, T, frf::Hold::zoh);
+  EXPECT_NEAR(d.Phi(0, 0), 1.0, 1e-15);
+  EXPECT_NEAR(d.Phi(N, N), 1.0, 1e-15);
+  EXPECT_NEAR(d.Phi(0, N), T, 1e-15 * T);
+  EXPECT_NEAR(d.Gamma0(0), T * T / (2.0 * J_tot), 1e-15 * T * T / (2.0 * J_tot));
+  EXPECT_NEAR(d.Gamma0(N), T / J_tot, 1e-15 * T / J_tot);
+}

@@ -11,13 +11,7 @@
 namespace frf {
 
 void Frf::set_meta(std::string key, std::string value) {
-  for (auto& [k, v] : metadata) {
-    if (k == key) {
-      v = std::move(value);
-      return;
-    }
-  }
-  metadata.emplace_back(std::move(key), std::move(value));
+  frf::set_meta(metadata, std::move(key), std::move(value));
 }
 
 void write_frf(const std::string& path, const Frf& frf) {

@@ -58,7 +58,12 @@ DiscreteStateSpace discretise(const StateSpace& sys, double period_s, Hold hold)
   M.topLeftCorner(n, n) = sys.A * period_s;
   M.block(0, n, n, 1) = sys.B * period_s;
   M(n, n + 1) = period_s;
-  const Eigen::MatrixXd E = M.exp();
+  // Balanced, exp(M) = D exp(D⁻¹ M D) D⁻¹ needs far fewer squarings on a stiff chain
+  // (‖AT‖ 1e4 → ~10), which keeps the rigid-body block exact to rounding.
+  const Eigen::VectorXd scale = balancing_scales(M);
+  const Eigen::MatrixXd Mb = scale.cwiseInverse().asDiagonal() * M * scale.asDiagonal();
+  const Eigen::MatrixXd E =
+      scale.asDiagonal() * Eigen::MatrixXd(Mb.exp()) * scale.cwiseInverse().asDiagonal();
   DiscreteStateSpace d;
   d.Phi = E.topLeftCorner(n, n);
   d.Gamma0 = E.block(0, n, n, 1);

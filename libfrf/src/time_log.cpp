@@ -380,20 +380,11 @@ std::vector<double>& TimeLog::add_column(std::string name, std::vector<double> v
 }
 
 std::optional<std::string> TimeLog::meta(std::string_view key) const {
-  for (const auto& [k, v] : metadata) {
-    if (k == key) return v;
-  }
-  return std::nullopt;
+  return find_meta(metadata, key);
 }
 
 void TimeLog::set_meta(std::string key, std::string value) {
-  for (auto& [k, v] : metadata) {
-    if (k == key) {
-      v = std::move(value);
-      return;
-    }
-  }
-  metadata.emplace_back(std::move(key), std::move(value));
+  frf::set_meta(metadata, std::move(key), std::move(value));
 }
 
 TimeLog read_log(std::istream& in, const std::string& name_for_errors,

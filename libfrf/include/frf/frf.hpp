@@ -6,11 +6,13 @@
 #include <utility>
 #include <vector>
 
+#include "frf/metadata.hpp"
+
 namespace frf {
 
 /// A frequency response, output over input, on strictly increasing lines (FORMATS.md §2).
 struct Frf {
-  std::vector<std::pair<std::string, std::string>> metadata;  ///< "# key: value", file order
+  Metadata metadata;  ///< "# key: value" lines, file order
   std::vector<double> freq_hz;
   std::vector<std::complex<double>> G;
   std::vector<double> coherence;  ///< 0…1 per line, or empty when not known

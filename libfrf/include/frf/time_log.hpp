@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "frf/metadata.hpp"
+
 namespace frf {
 
 /// A time log (FORMATS.md §1): metadata, then named columns of equal length, one value per
@@ -19,7 +21,7 @@ namespace frf {
 ///     const std::vector<double>& tau = log.column("tau_m");
 struct TimeLog {
   /// "# key: value" lines in file order (`format` first once written), keys unique.
-  std::vector<std::pair<std::string, std::string>> metadata;
+  Metadata metadata;
   /// Column names in file order, unique.
   std::vector<std::string> names;
   /// columns[i] holds the samples of names[i]; all have rows() entries.

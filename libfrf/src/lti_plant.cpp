@@ -138,7 +138,7 @@ void LtiPlant::build_realisation(const StateSpace& sys) {
       dense_idx.insert(dense_idx.end(), block.begin(), block.end());
       continue;
     }
-    const Eigen::VectorXcd lambda = es.eigenvalues();
+    const Eigen::VectorXcd& lambda = es.eigenvalues();
     const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V);
     const Eigen::VectorXcd b = lu.solve(s.B.cast<Complex>());
     const Eigen::MatrixXcd c = s.C.cast<Complex>() * V;

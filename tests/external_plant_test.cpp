@@ -215,13 +215,15 @@ TEST(ExternalPlant, PlantThatExitsEarlyGivesItsExitStatus) {
 }
 
 TEST(ExternalPlant, PlantThatStopsAnsweringTimesOut) {
+  // 3 s: long enough for the test plant to start and answer its first lines on a loaded
+  // machine under the sanitizers (0.5 s was not), short enough to keep the suite quick.
   const auto start = std::chrono::steady_clock::now();
-  EXPECT_EQ(run_error("--hang", 0.5),
-            file_of(plant_command("--hang")) + ":4: outputs: no answer within 0.5 s");
+  EXPECT_EQ(run_error("--hang", 3.0),
+            file_of(plant_command("--hang")) + ":4: outputs: no answer within 3 s");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_GE(seconds, 0.5);
-  EXPECT_LT(seconds, 5.0);
+  EXPECT_GE(seconds, 3.0);
+  EXPECT_LT(seconds, 15.0);
 }
 
 TEST(ExternalPlant, CommandThatDoesNotExistExitsBeforeNamingOutputs) {

@@ -2,13 +2,56 @@
 #include "frf/frf.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <ostream>
 
+#include "csv_table.hpp"
 #include "frf/atomic_file.hpp"
 #include "frf/error.hpp"
 
 namespace frf {
+namespace {
+
+constexpr std::string_view kFormat = "frfkit.frf/1";
+
+std::string frequency_rule(double f, const double* previous) {
+  if (previous == nullptr) {
+    if (f > 0.0) return {};
+    return "frequency " + format_double(f) + " is not positive";
+  }
+  if (f > *previous) return {};
+  return "frequencies do not increase (" + format_double(f) + " after " + format_double(*previous) +
+         ")";
+}
+
+std::string coherence_rule(double c, const double* /*previous*/) {
+  if (c >= 0.0 && c <= 1.0) return {};
+  return "coherence " + format_double(c) + " is outside [0, 1]";
+}
+
+std::string std_rule(double s, const double* /*previous*/) {
+  if (s >= 0.0) return {};
+  return "standard deviation " + format_double(s) + " is negative";
+}
+
+const detail::CsvTableOptions& frf_table_options() {
+  static const detail::CsvTableOptions options{.format = kFormat,
+                                               .required = {"freq_hz", "re", "im"},
+                                               .checks = {{"freq_hz", &frequency_rule},
+                                                          {"coherence", &coherence_rule},
+                                                          {"std_re", &std_rule},
+                                                          {"std_im", &std_rule}}};
+  return options;
+}
+
+/// The column of that name moved out of the table, or empty when there is none.
+std::vector<double> take(detail::CsvTable& table, std::string_view name) {
+  const std::size_t i = table.find(name);
+  return i == detail::CsvTable::npos ? std::vector<double>{} : std::move(table.columns[i]);
+}
+
+}  // namespace
 
 void Frf::set_meta(std::string key, std::string value) {
   frf::set_meta(metadata, std::move(key), std::move(value));
@@ -33,6 +76,26 @@ void write_frf(const std::string& path, const Frf& frf) {
       out << '\n';
     }
   });
+}
+
+Frf read_frf(std::istream& in, const std::string& name_for_errors) {
+  detail::CsvTable table = detail::read_csv_table(in, name_for_errors, frf_table_options());
+  Frf frf;
+  frf.metadata = std::move(table.metadata);
+  frf.freq_hz = take(table, "freq_hz");
+  const std::vector<double> re = take(table, "re");
+  const std::vector<double> im = take(table, "im");
+  frf.G.resize(re.size());
+  for (std::size_t i = 0; i < re.size(); ++i) frf.G[i] = {re[i], im[i]};
+  frf.coherence = take(table, "coherence");
+  frf.std_re = take(table, "std_re");
+  frf.std_im = take(table, "std_im");
+  return frf;
+}
+
+Frf read_frf(const std::string& path) {
+  std::ifstream in = detail::open_input(path);
+  return read_frf(in, path);
 }
 
 }  // namespace frf

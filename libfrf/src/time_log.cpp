@@ -3,18 +3,16 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <istream>
-#include <iterator>
 #include <ostream>
 #include <stdexcept>
 #include <system_error>
 #include <unordered_set>
 
+#include "csv_table.hpp"
 #include "frf/atomic_file.hpp"
 #include "frf/error.hpp"
 
@@ -22,86 +20,9 @@ namespace frf {
 namespace {
 
 constexpr std::string_view kFormat = "frfkit.log/1";
-constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 constexpr double kMaxJitter = 1e-6;  // FORMATS.md §1
 
-bool is_blank(char c) { return c == ' ' || c == '\t'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-/// Splits a stream into lines (without '\n') through one large buffer that grows only for a
-/// line longer than itself. The text after the last '\n' is a line only if it is not empty.
-class LineReader {
- public:
-  LineReader(std::istream& in, const std::string& file) : in_(in), file_(file), buf_(kChunkBytes) {}
-
-  bool next(std::string_view& line) {
-    for (;;) {
-      const char* first = buf_.data() + begin_;
-      if (const void* nl = std::memchr(first, '\n', end_ - begin_)) {
-        const auto* last = static_cast<const char*>(nl);
-        line = {first, static_cast<std::size_t>(last - first)};
-        begin_ += line.size() + 1;
-        return true;
-      }
-      if (at_end_) {
-        if (begin_ == end_) return false;
-        line = {first, end_ - begin_};
-        begin_ = end_;
-        return true;
-      }
-      refill();
-    }
-  }
-
- private:
-  void refill() {
-    const std::size_t kept = end_ - begin_;
-    std::memmove(buf_.data(), buf_.data() + begin_, kept);
-    begin_ = 0;
-    end_ = kept;
-    if (end_ == buf_.size()) buf_.resize(2 * buf_.size());
-    errno = 0;
-    in_.read(buf_.data() + end_, static_cast<std::streamsize>(buf_.size() - end_));
-    if (in_.bad()) {
-      const int err = errno;
-      throw InputError(file_, 0, "file",
-                       "cannot read: " + std::string(err != 0 ? std::strerror(err) : "read error"));
-    }
-    end_ += static_cast<std::size_t>(in_.gcount());
-    if (!in_) at_end_ = true;
-  }
-
-  std::istream& in_;
-  const std::string& file_;
-  std::vector<char> buf_;
-  std::size_t begin_ = 0;
-  std::size_t end_ = 0;
-  bool at_end_ = false;
-};
-
-/// Maps row indices to file lines; rows are contiguous except where comments interrupt them.
-class RowLines {
- public:
-  void add(std::size_t row, std::size_t line) {
-    if (starts_.empty() || starts_.back().second + (row - starts_.back().first) != line) {
-      starts_.emplace_back(row, line);
-    }
-  }
-  std::size_t line(std::size_t row) const {
-    const auto it = std::upper_bound(starts_.begin(), starts_.end(), row,
-                                     [](std::size_t r, const auto& s) { return r < s.first; });
-    const auto& [first_row, first_line] = *std::prev(it);
-    return first_line + (row - first_row);
-  }
-
- private:
-  std::vector<std::pair<std::size_t, std::size_t>> starts_;
-};
+using detail::trim;
 
 std::string short_number(double x) {
   std::array<char, 32> buf{};
@@ -110,199 +31,52 @@ std::string short_number(double x) {
   return {buf.data(), res.ptr};
 }
 
-class LogParser {
- public:
-  LogParser(const std::string& file, const ReadLogOptions& options)
-      : file_(file), options_(options) {}
+std::string time_increases(double t, const double* previous) {
+  if (previous == nullptr || t > *previous) return {};
+  return "time does not increase (" + format_double(t) + " after " + format_double(*previous) + ")";
+}
 
-  TimeLog parse(std::istream& in) {
-    LineReader reader(in, file_);
-    std::string_view line;
-    std::size_t line_no = 0;
-    std::size_t pending_empty = 0;  // line of an empty line not yet known to be at the end
-    while (reader.next(line)) {
-      ++line_no;
-      if (line_no == 1 && line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-      if (trim(line).empty()) {
-        if (pending_empty == 0) pending_empty = line_no;
-        continue;
-      }
-      if (pending_empty != 0) {
-        throw InputError(file_, pending_empty, "row",
-                         "empty line (allowed only at the end of the file)");
-      }
-      if (line.front() == '#') {
-        comment(line, line_no);
-      } else if (header_line_ == 0) {
-        header(line, line_no);
-      } else {
-        row(line, line_no);
-      }
-    }
-    return finish();
+const detail::CsvTableOptions& log_table_options() {
+  static const detail::CsvTableOptions options{
+      .format = kFormat, .required = {}, .checks = {{"t", &time_increases}}};
+  return options;
+}
+
+void check_sample_rate(const detail::CsvTable& table, const std::string& file) {
+  const std::optional<std::string> rate = find_meta(table.metadata, "sample_rate_hz");
+  if (!rate) {
+    if (table.find("t") != detail::CsvTable::npos) return;
+    throw InputError(file, 0, "sample_rate_hz",
+                     "missing: a log without a 't' column needs '# sample_rate_hz: <Hz>'");
   }
+  const std::string_view text = *rate;
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v) || v <= 0.0) {
+    throw InputError(file, table.meta_line("sample_rate_hz"), "sample_rate_hz",
+                     "'" + *rate + "' is not a positive number");
+  }
+}
 
- private:
-  void comment(std::string_view line, std::size_t line_no) {
-    if (!line.starts_with("# ")) return;
-    const std::string_view text = line.substr(2);
-    const std::size_t colon = text.find(": ");
-    if (colon == std::string_view::npos) return;
-    const std::string_view key = trim(text.substr(0, colon));
-    if (key.empty()) return;
-    const std::string_view value = trim(text.substr(colon + 2));
-    if (key == "format" && value != kFormat) {
-      throw InputError(file_, line_no, "format",
-                       "unsupported format '" + std::string(value) + "' (expected " +
-                           std::string(kFormat) + ")");
-    }
-    const auto it = std::find_if(log_.metadata.begin(), log_.metadata.end(),
-                                 [&](const auto& kv) { return kv.first == key; });
-    if (it == log_.metadata.end()) {
-      log_.metadata.emplace_back(key, value);
-      meta_lines_.push_back(line_no);
-    } else {
-      it->second = value;
-      meta_lines_[static_cast<std::size_t>(it - log_.metadata.begin())] = line_no;
+void check_even_time(const detail::CsvTable& table, const std::vector<double>& t,
+                     const std::string& file) {
+  if (t.size() < 3) return;
+  const double mean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  double worst = 0.0;
+  std::size_t worst_row = 0;
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    const double deviation = std::abs((t[k] - t[k - 1]) - mean) / mean;
+    if (deviation > worst) {
+      worst = deviation;
+      worst_row = k;
     }
   }
-
-  void header(std::string_view line, std::size_t line_no) {
-    header_line_ = line_no;
-    std::unordered_set<std::string_view> seen;
-    std::size_t pos = 0;
-    for (;;) {
-      const std::size_t comma = std::min(line.find(',', pos), line.size());
-      const std::string_view name = trim(line.substr(pos, comma - pos));
-      if (name.empty()) {
-        throw InputError(file_, line_no, "header",
-                         "column " + std::to_string(log_.names.size() + 1) + " has no name");
-      }
-      if (!seen.insert(name).second) {
-        throw InputError(file_, line_no, "header", "duplicate column '" + std::string(name) + "'");
-      }
-      log_.names.emplace_back(name);
-      if (comma == line.size()) break;
-      pos = comma + 1;
-    }
-    log_.columns.resize(log_.names.size());
-    const auto t = std::find(log_.names.begin(), log_.names.end(), "t");
-    if (t != log_.names.end()) t_index_ = static_cast<std::size_t>(t - log_.names.begin());
+  if (worst > kMaxJitter) {
+    throw InputError(file, 0, "t",
+                     "uneven sampling: step at line " + std::to_string(table.line(worst_row)) +
+                         " deviates by " + short_number(worst) + " of the mean step (limit 1e-6)");
   }
-
-  void row(std::string_view line, std::size_t line_no) {
-    const std::size_t n = log_.names.size();
-    const auto fields = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-    if (fields != n) {
-      throw InputError(file_, line_no, "row",
-                       "expected " + std::to_string(n) + " fields, got " + std::to_string(fields));
-    }
-    const std::size_t row_index = log_.columns.front().size();
-    std::size_t pos = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t comma = std::min(line.find(',', pos), line.size());
-      const double v = number(trim(line.substr(pos, comma - pos)), line_no, log_.names[i]);
-      if (i == t_index_ && row_index > 0) {
-        const double previous = log_.columns[i].back();
-        if (!(v > previous)) {
-          throw InputError(file_, line_no, "t",
-                           "time does not increase (" + format_double(v) + " after " +
-                               format_double(previous) + ")");
-        }
-      }
-      log_.columns[i].push_back(v);
-      pos = comma + 1;
-    }
-    row_lines_.add(row_index, line_no);
-  }
-
-  double number(std::string_view text, std::size_t line_no, const std::string& column) const {
-    if (text.empty()) throw InputError(file_, line_no, column, "empty field");
-    std::string_view digits = text;
-    if (digits.size() > 1 && digits.front() == '+' && digits[1] != '-') digits.remove_prefix(1);
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-    if (ec == std::errc::result_out_of_range && end == digits.data() + digits.size()) {
-      throw InputError(file_, line_no, column,
-                       "'" + std::string(text) + "' is out of the range of a double");
-    }
-    if (ec != std::errc() || end != digits.data() + digits.size()) {
-      throw InputError(file_, line_no, column, "'" + std::string(text) + "' is not a number");
-    }
-    if (!std::isfinite(v)) {
-      throw InputError(file_, line_no, column, std::string(text) + " is not a finite number");
-    }
-    return v;
-  }
-
-  std::size_t meta_line(std::string_view key) const {
-    for (std::size_t i = 0; i < log_.metadata.size(); ++i) {
-      if (log_.metadata[i].first == key) return meta_lines_[i];
-    }
-    return 0;
-  }
-
-  void check_sample_rate() const {
-    const std::optional<std::string> rate = log_.meta("sample_rate_hz");
-    if (!rate) {
-      if (t_index_ != kNone) return;
-      throw InputError(file_, 0, "sample_rate_hz",
-                       "missing: a log without a 't' column needs '# sample_rate_hz: <Hz>'");
-    }
-    const std::string_view text = *rate;
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v) || v <= 0.0) {
-      throw InputError(file_, meta_line("sample_rate_hz"), "sample_rate_hz",
-                       "'" + *rate + "' is not a positive number");
-    }
-  }
-
-  void check_even_time() const {
-    const std::vector<double>& t = log_.columns[t_index_];
-    if (t.size() < 3) return;
-    const double mean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-    double worst = 0.0;
-    std::size_t worst_row = 0;
-    for (std::size_t k = 1; k < t.size(); ++k) {
-      const double deviation = std::abs((t[k] - t[k - 1]) - mean) / mean;
-      if (deviation > worst) {
-        worst = deviation;
-        worst_row = k;
-      }
-    }
-    if (worst > kMaxJitter) {
-      throw InputError(file_, 0, "t",
-                       "uneven sampling: step at line " +
-                           std::to_string(row_lines_.line(worst_row)) + " deviates by " +
-                           short_number(worst) + " of the mean step (limit 1e-6)");
-    }
-  }
-
-  TimeLog finish() {
-    if (header_line_ == 0) {
-      throw InputError(file_, 0, "file", "no header line (the file is empty or only comments)");
-    }
-    if (log_.columns.front().empty()) {
-      throw InputError(file_, 0, "file",
-                       "no data rows after the header (line " + std::to_string(header_line_) + ")");
-    }
-    check_sample_rate();
-    if (t_index_ != kNone && options_.require_even_time) check_even_time();
-    return std::move(log_);
-  }
-
-  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
-
-  const std::string& file_;
-  const ReadLogOptions& options_;
-  TimeLog log_;
-  std::vector<std::size_t> meta_lines_;  // file line of each metadata entry
-  std::size_t header_line_ = 0;
-  std::size_t t_index_ = kNone;
-  RowLines row_lines_;
-};
+}
 
 bool clean_text(std::string_view s) {
   return s.find_first_of("\n\r") == std::string_view::npos && trim(s) == s;
@@ -389,18 +163,21 @@ void TimeLog::set_meta(std::string key, std::string value) {
 
 TimeLog read_log(std::istream& in, const std::string& name_for_errors,
                  const ReadLogOptions& options) {
-  return LogParser(name_for_errors, options).parse(in);
+  detail::CsvTable table = detail::read_csv_table(in, name_for_errors, log_table_options());
+  check_sample_rate(table, name_for_errors);
+  const std::size_t t = table.find("t");
+  if (t != detail::CsvTable::npos && options.require_even_time) {
+    check_even_time(table, table.columns[t], name_for_errors);
+  }
+  TimeLog log;
+  log.metadata = std::move(table.metadata);
+  log.names = std::move(table.names);
+  log.columns = std::move(table.columns);
+  return log;
 }
 
 TimeLog read_log(const std::string& path, const ReadLogOptions& options) {
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InputError(
-        path, 0, "file",
-        "cannot open: " + std::string(err != 0 ? std::strerror(err) : "unknown error"));
-  }
+  std::ifstream in = detail::open_input(path);
   return read_log(in, path, options);
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <complex>
+#include <iosfwd>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,5 +27,23 @@ struct Frf {
 /// mag_db, phase_deg, coherence (1 when unknown) and std_re, std_im when present, with
 /// round-trip digits; atomically, "-" for stdout. Throws InputError when it cannot write.
 void write_frf(const std::string& path, const Frf& frf);
+
+/// Reads FORMATS.md §2 strictly, with the CSV rules of a time log (FORMATS.md §1: comments and
+/// "# key: value" metadata, any column order, CRLF, one finite number per column per row).
+///
+/// Columns `freq_hz`, `re`, `im` are required and give freq_hz and G = re + i·im; optional
+/// `coherence`, `std_re`, `std_im` fill the members of those names (left empty when absent);
+/// `mag_db`, `phase_deg` (derived from G) and unknown columns are read as numbers and dropped.
+/// All metadata is kept, `format` included.
+///
+/// Throws frf::InputError(file, line, field, reason), lines counted from 1 with comments and
+/// header included, for everything read_log rejects as malformed (file, header, row and number
+/// errors) and for: a `format` other than "frfkit.frf/1"; a missing required column
+/// ("frf.csv:5: header: missing column 're'"); a frequency that is not positive or does not
+/// increase strictly ("frf.csv:9: freq_hz: frequencies do not increase (2.5 after 2.5)"); a
+/// coherence outside [0, 1]; a negative std_re or std_im; no data rows.
+Frf read_frf(const std::string& path);
+/// As above, from a stream; `name_for_errors` is the file named in errors.
+Frf read_frf(std::istream& in, const std::string& name_for_errors);
 
 }  // namespace frf

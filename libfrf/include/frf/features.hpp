@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "frf/frf.hpp"
+
+namespace frf {
+
+/// What `extract_features` looks at (the `features` subcommand's flags, FORMATS.md §5).
+struct FeatureOptions {
+  /// Band [Hz] (`--band LO:HI`); 0, 0 takes the whole FRF. Otherwise 0 ≤ LO < HI, and the band
+  /// must lie within the FRF's first and last line (else extract_features throws InputError).
+  double band_lo_hz = 0.0, band_hi_hz = 0.0;
+  /// Lines with coherence below this (0…1) are not used for picking or fitting (`--min-coherence`).
+  double min_coherence = 0.5;
+  /// The largest number of zero/pole pairs tried (`--max-pairs`), 1…10.
+  int max_pairs = 6;
+
+  /// Throws InputError("", 0, FLAG, REASON) naming the flag and the rule, e.g.
+  /// "--max-pairs: must be between 1 and 10, got 0".
+  void validate() const;
+};
+
+/// One second-order section s²/ω_n² + 2ζ s/ω_n + 1 of the fitted product (MATH.md §7).
+struct Section {
+  double omega_rad_s;  ///< natural frequency |s| of the zero or pole [rad/s]
+  double freq_hz;      ///< the same in Hz
+  double zeta;         ///< damping ratio ζ = −Re s / |s|
+  double peak_freq_hz;  ///< the section's |G| extremum ω_n √(1 − 2ζ²)/(2π); NaN when ζ² ≥ ½
+};
+
+/// Resonances and anti-resonances of a collocated FRF, motor acceleration over torque.
+struct Features {
+  enum class Status {
+    ok,               ///< at least one pair fitted; the fields below are the result
+    no_pair_in_band,  ///< the band holds no anti-resonance/resonance pair; see message
+  };
+  Status status = Status::no_pair_in_band;
+  std::string message;                        ///< one line: what was found, or why nothing was
+  double band_lo_hz = 0.0, band_hi_hz = 0.0;  ///< the band used [Hz]
+  double dc_gain = 0.0;                       ///< 1/J_tot from the fit [(rad/s²)/(N·m)]
+  double hf_gain = 0.0;                  ///< 1/J_m = Π(ω_p²/ω_z²)/J_tot [(rad/s²)/(N·m)]
+  std::vector<Section> anti_resonances;  ///< zeros, sorted by frequency
+  std::vector<Section> resonances;       ///< poles, sorted by frequency
+  /// Not interlacing, low coherence around a pair, a close pair, a rejected (cancelling) fit,
+  /// the pair count chosen by the criterion, picks dropped at the band's edges.
+  std::vector<std::string> warnings;
+  /// Why this number of pairs: BIC and rms log error per candidate count, and rejections.
+  std::string model_selection;
+  double rms_log_error = 0.0;  ///< rms of the weighted complex log residual of the chosen fit
+};
+
+/// "ok" or "no_pair_in_band".
+std::string_view to_string(Features::Status s);
+/// The status named `name`, or nothing.
+std::optional<Features::Status> features_status_from_string(std::string_view name);
+
+/// Resonances and anti-resonances of `frf` in the band (MATH.md §7, §8).
+///
+/// The FRF must be motor acceleration over torque of a collocated chain,
+///
+///     G(s) = (1/J_tot) Π_i (s²/ω_zi² + 2ζ_zi s/ω_zi + 1) / (s²/ω_pi² + 2ζ_pi s/ω_pi + 1).
+///
+/// 1. Local minima and maxima of log|G| on the coherence-gated lines in the band, ranked by
+///    persistence (the adjacent min/max couple with the smallest level difference goes first;
+///    wiggles at the band edges against the edge value), paired as z1 < p1 < z2 < p2 ….
+/// 2. For m = 1 … max_pairs (the m most persistent pairs), Levenberg–Marquardt on
+///    Σ w_k |log G_θ(jω_k) − log Ĝ_k|², θ = (log J_tot, log ω_zi, ζ_zi, log ω_pi, ζ_pi),
+///    w_k = γ_k²/(1 − min(γ_k², 0.999)) (1 without coherence), started from the picks with ζ
+///    from the half-power width (0.05 when there is none).
+/// 3. m by BIC = n ln(RSS/n) + p ln n over the n = 2K real residuals and p = 1 + 4m
+///    parameters; a fit with a pair whose zero and pole cancel (|ω_z − ω_p|/ω_p < 1e-3, ζ
+///    within half of each other) or that leaves the band is rejected as spurious.
+///
+/// Returns status no_pair_in_band (with a message) when the band holds no min/max pair or no
+/// fit survives; never an empty success. Throws InputError ("--band", "frf") when the band is
+/// outside the FRF's lines or the FRF is malformed (sizes, non-finite or zero values), and as
+/// FeatureOptions::validate. Cost: O(max_pairs · iterations · K · m²) for K lines.
+Features extract_features(const Frf& frf, const FeatureOptions& options);
+
+/// Writes FORMATS.md §3 atomically ("-" for stdout): format, band_hz, dc_gain, hf_gain,
+/// anti_resonances and resonances (omega_rad_s, freq_hz, zeta, and peak_freq_hz where
+/// defined), warnings, plus "hold" (from `source`'s metadata, omitted when absent),
+/// "model_selection" and "status". Writes nothing when f.status is not ok (the caller reports).
+/// Throws InputError when it cannot write.
+void write_features(const std::string& path, const Features& f, const Frf& source);
+
+}  // namespace frf

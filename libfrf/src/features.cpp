@@ -1,0 +1,710 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "frf/features.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <iomanip>
+#include <limits>
+#include <numbers>
+#include <ostream>
+#include <sstream>
+#include <utility>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "frf/atomic_file.hpp"
+#include "frf/error.hpp"
+#include "frf/metadata.hpp"
+
+namespace frf {
+namespace {
+
+using Complex = std::complex<double>;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr int kMaxPairsLimit = 10;
+constexpr double kBandTolerance = 1e-9;  // relative slack at the FRF's first and last line
+constexpr double kCancelOmega = 1e-3;    // |ω_z − ω_p|/ω_p below this: a cancelling pair
+constexpr double kCancelZeta = 0.5;      // … with |ζ_z − ζ_p| ≤ this · max(ζ_z, ζ_p)
+constexpr double kCloseSections = 0.05;  // neighbouring sections closer than 5 %: a warning
+constexpr double kRmsFloor = 1e-10;      // rms log residual treated as exact in the BIC
+constexpr double kZetaMin = 1e-7;        // ζ kept in [kZetaMin, kZetaMax] during the fit
+constexpr double kZetaMax = 10.0;
+constexpr double kZetaDefault = 0.05;  // start when the half-power width is not found
+constexpr int kMaxIterations = 200;
+constexpr std::size_t kMinLines = 6;  // fewer gated lines in band: nothing to pick
+
+[[noreturn]] void fail(const std::string& field, const std::string& reason) {
+  throw InputError("", 0, field, reason);
+}
+
+/// Six significant digits, for messages.
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(6) << v;
+  return s.str();
+}
+
+/// A line used for picking and fitting: ω [rad/s], the measured G, its weight (MATH.md §8).
+struct Line {
+  double omega;
+  Complex g;
+  double weight;
+};
+
+/// A local extremum of log|G| at line `index` of the gated lines.
+struct Extremum {
+  std::size_t index;
+  bool is_max;
+};
+
+/// Local extrema of y (plateaus count once, at their middle); they alternate min/max.
+std::vector<Extremum> turning_points(const std::vector<double>& y) {
+  // Runs of equal values, then the runs lower or higher than both neighbours.
+  std::vector<std::pair<std::size_t, std::size_t>> runs;
+  for (std::size_t i = 0; i < y.size();) {
+    std::size_t j = i;
+    while (j + 1 < y.size() && y[j + 1] == y[i]) ++j;
+    runs.emplace_back(i, j);
+    i = j + 1;
+  }
+  std::vector<Extremum> out;
+  for (std::size_t r = 1; r + 1 < runs.size(); ++r) {
+    const double v = y[runs[r].first];
+    const double before = y[runs[r - 1].first];
+    const double after = y[runs[r + 1].first];
+    const std::size_t mid = (runs[r].first + runs[r].second) / 2;
+    if (v > before && v > after) out.push_back({mid, true});
+    if (v < before && v < after) out.push_back({mid, false});
+  }
+  return out;
+}
+
+/// Persistence simplification: repeatedly drop the adjacent min/max couple with the smallest
+/// level difference, or an extremum at either end whose difference to the end line's level is
+/// the smallest. Returns, for each pair count m = floor(size/2), the most simplified sequence
+/// with that count (index m; entry 0 unused).
+std::vector<std::vector<Extremum>> simplify(const std::vector<double>& y, std::vector<Extremum> e) {
+  std::vector<std::vector<Extremum>> by_count(e.size() / 2 + 1);
+  while (!e.empty()) {
+    by_count[e.size() / 2] = e;
+    const double first = y.front();
+    const double last = y.back();
+    double best = std::abs(first - y[e.front().index]);
+    std::size_t where = 0;
+    bool couple = false;
+    for (std::size_t i = 0; i + 1 < e.size(); ++i) {
+      const double d = std::abs(y[e[i].index] - y[e[i + 1].index]);
+      if (d < best) {
+        best = d;
+        where = i;
+        couple = true;
+      }
+    }
+    if (std::abs(last - y[e.back().index]) < best) {
+      where = e.size() - 1;
+      couple = false;
+    }
+    const auto at = e.begin() + static_cast<std::ptrdiff_t>(where);
+    e.erase(at, at + (couple ? 2 : 1));
+  }
+  return by_count;
+}
+
+/// ζ from the half-power width around extremum `x` (MATH.md §7: ζ ≈ Δω/(2ω)); the crossing of
+/// log|G| = y_x ∓ ½ ln 2 is looked for within a factor 2 in ω on each side.
+double half_power_zeta(const std::vector<Line>& lines, const std::vector<double>& y,
+                       const Extremum& x) {
+  const double level = y[x.index] + (x.is_max ? -0.5 : 0.5) * std::log(2.0);
+  const double w0 = lines[x.index].omega;
+  auto crossed = [&](std::size_t i) { return x.is_max ? y[i] <= level : y[i] >= level; };
+  auto beyond = [&](std::size_t i) { return x.is_max ? y[i] > y[x.index] : y[i] < y[x.index]; };
+  auto crossing = [&](std::size_t inside, std::size_t outside) {
+    const double t = (level - y[inside]) / (y[outside] - y[inside]);
+    return lines[inside].omega + t * (lines[outside].omega - lines[inside].omega);
+  };
+  double lo = std::numeric_limits<double>::quiet_NaN();
+  double hi = lo;
+  for (std::size_t i = x.index; i > 0 && lines[i - 1].omega > w0 / 2.0; --i) {
+    if (beyond(i - 1)) break;
+    if (crossed(i - 1)) {
+      lo = crossing(i, i - 1);
+      break;
+    }
+  }
+  for (std::size_t i = x.index; i + 1 < lines.size() && lines[i + 1].omega < 2.0 * w0; ++i) {
+    if (beyond(i + 1)) break;
+    if (crossed(i + 1)) {
+      hi = crossing(i, i + 1);
+      break;
+    }
+  }
+  double zeta = kZetaDefault;
+  if (std::isfinite(lo) && std::isfinite(hi)) {
+    zeta = (hi - lo) / (2.0 * w0);
+  } else if (std::isfinite(lo)) {
+    zeta = (w0 - lo) / w0;
+  } else if (std::isfinite(hi)) {
+    zeta = (hi - w0) / w0;
+  }
+  return std::clamp(zeta, 1e-4, 0.7);
+}
+
+/// The product model's sections: θ = [log J_tot, (log ω_z, ζ_z, log ω_p, ζ_p) per pair].
+struct Model {
+  Eigen::VectorXd theta;
+  int pairs() const { return static_cast<int>((theta.size() - 1) / 4); }
+  double omega_z(int i) const { return std::exp(theta(1 + 4 * i)); }
+  double zeta_z(int i) const { return theta(2 + 4 * i); }
+  double omega_p(int i) const { return std::exp(theta(3 + 4 * i)); }
+  double zeta_p(int i) const { return theta(4 + 4 * i); }
+};
+
+/// s²/ω_n² + 2ζ s/ω_n + 1 at s = jω.
+Complex section(double omega, double omega_n, double zeta) {
+  const double x = omega / omega_n;
+  return {1.0 - x * x, 2.0 * zeta * x};
+}
+
+/// Imaginary part wrapped into (−π, π].
+Complex wrap(Complex v) { return {v.real(), std::remainder(v.imag(), kTwoPi)}; }
+
+/// The weighted complex log residuals √w (log G_θ − log Ĝ), real parts then imaginary parts,
+/// and optionally the Jacobian.
+void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& r,
+               Eigen::MatrixXd* jac) {
+  const auto k = static_cast<Eigen::Index>(lines.size());
+  const int n = m.pairs();
+  r.resize(2 * k);
+  if (jac != nullptr) jac->resize(2 * k, m.theta.size());
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Line& l = lines[static_cast<std::size_t>(i)];
+    const double sw = std::sqrt(l.weight);
+    Complex log_g = -m.theta(0);
+    for (int p = 0; p < n; ++p) {
+      const std::array<std::pair<double, double>, 2> sec = {std::pair{m.omega_z(p), m.zeta_z(p)},
+                                                            std::pair{m.omega_p(p), m.zeta_p(p)}};
+      for (int z = 0; z < 2; ++z) {
+        const double sign = z == 0 ? 1.0 : -1.0;
+        const auto [wn, zeta] = sec[static_cast<std::size_t>(z)];
+        const Complex q = section(l.omega, wn, zeta);
+        log_g += sign * std::log(q);
+        if (jac != nullptr) {
+          const double x = l.omega / wn;
+          const Complex d_log_omega = Complex(2.0 * x * x, -2.0 * zeta * x) / q;
+          const Complex d_zeta = Complex(0.0, 2.0 * x) / q;
+          const Eigen::Index col = 1 + 4 * p + 2 * z;
+          (*jac)(i, col) = sw * sign * d_log_omega.real();
+          (*jac)(i + k, col) = sw * sign * d_log_omega.imag();
+          (*jac)(i, col + 1) = sw * sign * d_zeta.real();
+          (*jac)(i + k, col + 1) = sw * sign * d_zeta.imag();
+        }
+      }
+    }
+    const Complex e = wrap(log_g - std::log(l.g));
+    r(i) = sw * e.real();
+    r(i + k) = sw * e.imag();
+    if (jac != nullptr) {
+      (*jac)(i, 0) = -sw;
+      (*jac)(i + k, 0) = 0.0;
+    }
+  }
+}
+
+void clamp_zetas(Model& m) {
+  for (int p = 0; p < m.pairs(); ++p) {
+    m.theta(2 + 4 * p) = std::clamp(m.theta(2 + 4 * p), kZetaMin, kZetaMax);
+    m.theta(4 + 4 * p) = std::clamp(m.theta(4 + 4 * p), kZetaMin, kZetaMax);
+  }
+}
+
+/// Levenberg–Marquardt (Marquardt's diagonal scaling, each step from the damped normal
+/// equations; at most 25 parameters). Returns the final sum of squares and the iteration count.
+std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& lines) {
+  Eigen::VectorXd r;
+  Eigen::MatrixXd jac;
+  residuals(m, lines, r, &jac);
+  double cost = r.squaredNorm();
+  double lambda = 1e-3;
+  int iter = 0;
+  for (; iter < kMaxIterations; ++iter) {
+    const Eigen::MatrixXd normal = jac.transpose() * jac;
+    const Eigen::VectorXd gradient = jac.transpose() * r;
+    const Eigen::VectorXd scale = normal.diagonal().cwiseMax(1e-24);
+    bool accepted = false;
+    Eigen::VectorXd step;
+    while (lambda < 1e16) {
+      Eigen::MatrixXd damped = normal;
+      damped.diagonal() += lambda * scale;
+      step = -damped.ldlt().solve(gradient);
+      Model trial{m.theta + step};
+      clamp_zetas(trial);
+      Eigen::VectorXd r_trial;
+      residuals(trial, lines, r_trial, nullptr);
+      const double c = r_trial.squaredNorm();
+      if (std::isfinite(c) && c <= cost) {
+        step = trial.theta - m.theta;
+        m = std::move(trial);
+        const double gain = cost - c;
+        cost = c;
+        lambda = std::max(lambda / 4.0, 1e-15);
+        accepted = true;
+        // Converged: the step is negligible, or the cost no longer falls (a noisy minimum).
+        if (gain <= 1e-12 * (cost + gain) || step.lpNorm<Eigen::Infinity>() < 1e-12) {
+          return {cost, iter + 1};
+        }
+        break;
+      }
+      lambda *= 4.0;
+    }
+    if (!accepted) break;
+    residuals(m, lines, r, &jac);
+  }
+  return {cost, iter};
+}
+
+/// The pairs of one candidate count: the picks and the notes about dropped edge extrema.
+struct Picks {
+  std::vector<std::pair<Extremum, Extremum>> pairs;  // (anti-resonance, resonance)
+  std::vector<std::string> notes;
+  bool pole_first = false;  // the sequence starts with a maximum: not a collocated pattern
+};
+
+double hz(double omega) { return omega / kTwoPi; }
+
+Picks make_pairs(std::vector<Extremum> seq, const std::vector<Line>& lines) {
+  Picks out;
+  if (seq.size() % 2 == 1) {
+    if (seq.front().is_max) {
+      out.notes.push_back("the resonance picked at " + num(hz(lines[seq.front().index].omega)) +
+                          " Hz has no anti-resonance below it in the band; not used");
+      seq.erase(seq.begin());
+    } else {
+      out.notes.push_back("the anti-resonance picked at " + num(hz(lines[seq.back().index].omega)) +
+                          " Hz has no resonance above it in the band; not used");
+      seq.pop_back();
+    }
+  }
+  out.pole_first = !seq.empty() && seq.front().is_max;
+  for (std::size_t i = 0; i + 1 < seq.size(); i += 2) {
+    const Extremum a = seq[i];
+    const Extremum b = seq[i + 1];
+    out.pairs.emplace_back(a.is_max ? b : a, a.is_max ? a : b);
+  }
+  return out;
+}
+
+/// The start of the fit: sections from the picks, log J_tot the weighted mean of the rest.
+Model start_model(const Picks& picks, const std::vector<Line>& lines,
+                  const std::vector<double>& y) {
+  const auto n = static_cast<Eigen::Index>(picks.pairs.size());
+  Model m{Eigen::VectorXd::Zero(1 + 4 * n)};
+  for (Eigen::Index p = 0; p < n; ++p) {
+    const auto& [z, pk] = picks.pairs[static_cast<std::size_t>(p)];
+    const double zz = half_power_zeta(lines, y, z);
+    const double zp = half_power_zeta(lines, y, pk);
+    // The section's |G| extremum lies at ω_n √(1 − 2ζ²) (MATH.md §7).
+    m.theta(1 + 4 * p) = std::log(lines[z.index].omega / std::sqrt(1.0 - 2.0 * zz * zz));
+    m.theta(2 + 4 * p) = zz;
+    m.theta(3 + 4 * p) = std::log(lines[pk.index].omega / std::sqrt(1.0 - 2.0 * zp * zp));
+    m.theta(4 + 4 * p) = zp;
+  }
+  Eigen::VectorXd r;
+  residuals(m, lines, r, nullptr);  // with log J_tot = 0: r_re = √w (Re log P − ln|Ĝ|)
+  double sum = 0.0;
+  double wsum = 0.0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const double sw = std::sqrt(lines[i].weight);
+    if (sw > 0.0) {
+      sum += sw * r(static_cast<Eigen::Index>(i));
+      wsum += lines[i].weight;
+    }
+  }
+  m.theta(0) = sum / wsum;
+  return m;
+}
+
+/// One candidate count's outcome.
+struct Candidate {
+  int pairs = 0;
+  Model model;
+  Picks picks;
+  double rss = 0.0;
+  double bic = 0.0;
+  int iterations = 0;
+  std::string rejected;   // why it was rejected, or empty
+  bool extended = false;  // started from the previous fit and its residual, not from picks
+};
+
+/// The model plus one pair started where it misses most: a pole at the largest excess of
+/// ln|Ĝ| over the model, a zero at the largest deficit, ζ = 0.05.
+Model extend(const Model& m, const std::vector<Line>& lines) {
+  Eigen::VectorXd r;
+  residuals(m, lines, r, nullptr);
+  std::size_t over = 0;
+  std::size_t under = 0;
+  double best_over = -std::numeric_limits<double>::infinity();
+  double best_under = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (!(lines[i].weight > 0.0)) continue;
+    const double e = r(static_cast<Eigen::Index>(i)) / std::sqrt(lines[i].weight);  // model − data
+    if (-e > best_over) {
+      best_over = -e;
+      over = i;
+    }
+    if (-e < best_under) {
+      best_under = -e;
+      under = i;
+    }
+  }
+  Model out{Eigen::VectorXd(m.theta.size() + 4)};
+  out.theta.head(m.theta.size()) = m.theta;
+  out.theta.tail(4) << std::log(lines[under].omega), kZetaDefault, std::log(lines[over].omega),
+      kZetaDefault;
+  return out;
+}
+
+Section make_section(double omega, double zeta) {
+  const double c = 1.0 - 2.0 * zeta * zeta;
+  return {omega, hz(omega), zeta,
+          c > 0.0 ? hz(omega * std::sqrt(c)) : std::numeric_limits<double>::quiet_NaN()};
+}
+
+std::string why_rejected(const Model& m, double omega_lo, double omega_hi) {
+  for (Eigen::Index i = 0; i < m.theta.size(); ++i) {
+    if (!std::isfinite(m.theta(i))) return "the fit diverged";
+  }
+  for (int i = 0; i < m.pairs(); ++i) {
+    for (const double w : {m.omega_z(i), m.omega_p(i)}) {
+      if (w < omega_lo / 2.0 || w > 2.0 * omega_hi) {
+        return "a section moved out of the band, to " + num(hz(w)) + " Hz";
+      }
+    }
+    for (int j = 0; j < m.pairs(); ++j) {
+      const double wz = m.omega_z(i);
+      const double wp = m.omega_p(j);
+      const double zz = m.zeta_z(i);
+      const double zp = m.zeta_p(j);
+      if (std::abs(wz - wp) / wp < kCancelOmega &&
+          std::abs(zz - zp) <= kCancelZeta * std::max(zz, zp)) {
+        return "the anti-resonance at " + num(hz(wz)) + " Hz and the resonance at " + num(hz(wp)) +
+               " Hz cancel (spurious pair)";
+      }
+    }
+  }
+  return {};
+}
+
+void check_frf(const Frf& frf) {
+  const std::size_t n = frf.freq_hz.size();
+  if (frf.G.size() != n) {
+    fail("frf", "has " + std::to_string(n) + " frequencies but " + std::to_string(frf.G.size()) +
+                    " values");
+  }
+  if (!frf.coherence.empty() && frf.coherence.size() != n) {
+    fail("frf", "has " + std::to_string(n) + " frequencies but " +
+                    std::to_string(frf.coherence.size()) + " coherence values");
+  }
+  if (n < 3) fail("frf", "needs at least 3 lines, got " + std::to_string(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double f = frf.freq_hz[i];
+    if (!(std::isfinite(f) && f > 0.0)) {
+      fail("frf", "line " + std::to_string(i + 1) + ": frequency must be positive, got " + num(f));
+    }
+    if (i > 0 && !(f > frf.freq_hz[i - 1])) {
+      fail("frf", "line " + std::to_string(i + 1) + ": frequencies must increase strictly");
+    }
+    const Complex g = frf.G[i];
+    if (!(std::isfinite(g.real()) && std::isfinite(g.imag()) && std::abs(g) > 0.0)) {
+      fail("frf", "line " + std::to_string(i + 1) + " (" + num(f) +
+                      " Hz): the response must be finite and non-zero");
+    }
+    if (!frf.coherence.empty() && !(frf.coherence[i] >= 0.0 && frf.coherence[i] <= 1.0)) {
+      fail("frf", "line " + std::to_string(i + 1) + ": coherence must be in 0…1, got " +
+                      num(frf.coherence[i]));
+    }
+  }
+}
+
+std::string band_text(double lo, double hi) { return num(lo) + "–" + num(hi) + " Hz"; }
+
+}  // namespace
+
+void FeatureOptions::validate() const {
+  if (!(std::isfinite(band_lo_hz) && std::isfinite(band_hi_hz) && band_lo_hz >= 0.0 &&
+        band_hi_hz >= 0.0)) {
+    fail("--band", "the limits must be finite and non-negative, got " + num(band_lo_hz) + ":" +
+                       num(band_hi_hz));
+  }
+  if (!(band_lo_hz == 0.0 && band_hi_hz == 0.0) && !(band_lo_hz < band_hi_hz)) {
+    fail("--band", "LO must be below HI, got " + num(band_lo_hz) + ":" + num(band_hi_hz));
+  }
+  if (!(min_coherence >= 0.0 && min_coherence <= 1.0)) {
+    fail("--min-coherence", "must be between 0 and 1, got " + num(min_coherence));
+  }
+  if (max_pairs < 1 || max_pairs > kMaxPairsLimit) {
+    fail("--max-pairs", "must be between 1 and " + std::to_string(kMaxPairsLimit) + ", got " +
+                            std::to_string(max_pairs));
+  }
+}
+
+std::string_view to_string(Features::Status s) {
+  return s == Features::Status::ok ? "ok" : "no_pair_in_band";
+}
+
+std::optional<Features::Status> features_status_from_string(std::string_view name) {
+  if (name == "ok") return Features::Status::ok;
+  if (name == "no_pair_in_band") return Features::Status::no_pair_in_band;
+  return std::nullopt;
+}
+
+Features extract_features(const Frf& frf, const FeatureOptions& options) {
+  options.validate();
+  check_frf(frf);
+  const double f_first = frf.freq_hz.front();
+  const double f_last = frf.freq_hz.back();
+  Features out;
+  out.status = Features::Status::no_pair_in_band;
+  out.band_lo_hz = f_first;
+  out.band_hi_hz = f_last;
+  if (options.band_hi_hz > 0.0) {
+    if (options.band_lo_hz < f_first * (1.0 - kBandTolerance) ||
+        options.band_hi_hz > f_last * (1.0 + kBandTolerance)) {
+      fail("--band", num(options.band_lo_hz) + ":" + num(options.band_hi_hz) +
+                         " Hz is outside the FRF's " + band_text(f_first, f_last));
+    }
+    out.band_lo_hz = options.band_lo_hz;
+    out.band_hi_hz = options.band_hi_hz;
+  }
+  const double lo = out.band_lo_hz * (1.0 - kBandTolerance);
+  const double hi = out.band_hi_hz * (1.0 + kBandTolerance);
+
+  // (a) The coherence-gated lines in the band, and log|G| on them.
+  std::vector<Line> lines;
+  std::size_t in_band = 0;
+  for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
+    const double f = frf.freq_hz[i];
+    if (f < lo || f > hi) continue;
+    ++in_band;
+    double w = 1.0;
+    if (!frf.coherence.empty()) {
+      const double c = frf.coherence[i];
+      if (c < options.min_coherence) continue;
+      w = c / (1.0 - std::min(c, 0.999));  // MATH.md §8: γ²/(1 − min(γ², 0.999))
+    }
+    lines.push_back({kTwoPi * f, frf.G[i], w});
+  }
+  const std::string band = band_text(out.band_lo_hz, out.band_hi_hz);
+  if (lines.size() < kMinLines) {
+    out.message = "no anti-resonance/resonance pair in " + band + ": only " +
+                  std::to_string(lines.size()) + " of its " + std::to_string(in_band) +
+                  " lines have coherence >= " + num(options.min_coherence);
+    return out;
+  }
+  std::vector<double> y(lines.size());
+  for (std::size_t i = 0; i < lines.size(); ++i) y[i] = std::log(std::abs(lines[i].g));
+  const std::vector<std::vector<Extremum>> by_count = simplify(y, turning_points(y));
+
+  // (b) One fit per candidate count.
+  const double omega_lo = lines.front().omega;
+  const double omega_hi = lines.back().omega;
+  std::vector<Candidate> candidates;
+  const int available = static_cast<int>(by_count.size()) - 1;
+  const double n_res = 2.0 * static_cast<double>(lines.size());
+  auto finish = [&](Candidate& c) {
+    const auto [rss, iterations] = levenberg_marquardt(c.model, lines);
+    c.rss = rss;
+    c.iterations = iterations;
+    c.rejected = why_rejected(c.model, omega_lo, omega_hi);
+    const double floor = n_res * kRmsFloor * kRmsFloor;
+    c.bic =
+        n_res * std::log(std::max(rss, floor) / n_res) + (1.0 + 4.0 * c.pairs) * std::log(n_res);
+  };
+  for (int m = 1; m <= std::min(options.max_pairs, available); ++m) {
+    Candidate c;
+    c.pairs = m;
+    c.picks = make_pairs(by_count[static_cast<std::size_t>(m)], lines);
+    c.model = start_model(c.picks, lines, y);
+    finish(c);
+    candidates.push_back(std::move(c));
+  }
+  // Pairs that leave no extremum in |G| (a zero and pole close together, well damped): one
+  // more pair at a time, started where the last fit misses most, while the BIC improves.
+  while (!candidates.empty() && candidates.back().pairs < options.max_pairs) {
+    const Candidate& last = candidates.back();
+    const Candidate* before = candidates.size() < 2 ? nullptr : &candidates[candidates.size() - 2];
+    const bool improving = before == nullptr || !before->rejected.empty() || last.bic < before->bic;
+    if (!last.rejected.empty() || !improving || last.rss <= 100.0 * n_res * kRmsFloor * kRmsFloor) {
+      break;
+    }
+    Candidate c;
+    c.pairs = last.pairs + 1;
+    c.picks = last.picks;
+    c.extended = true;
+    c.model = extend(last.model, lines);
+    finish(c);
+    candidates.push_back(std::move(c));
+  }
+  if (candidates.empty()) {
+    out.message = "no anti-resonance/resonance pair in " + band +
+                  ": |G| has no local minimum and maximum on the " + std::to_string(lines.size()) +
+                  " lines used";
+    return out;
+  }
+
+  // (c) The count by BIC among the fits that are not rejected.
+  std::ostringstream sel;
+  sel << "BIC = n ln(RSS/n) + p ln n over n = " << lines.size() << " complex lines (2n real "
+      << "log residuals), p = 1 + 4m, RSS floored at rms " << kRmsFloor << ":";
+  const Candidate* best = nullptr;
+  for (const Candidate& c : candidates) {
+    sel << " m=" << c.pairs << (c.extended ? " (one pair more, started from the residual)" : "")
+        << ": ";
+    if (!c.rejected.empty()) {
+      sel << "rejected (" << c.rejected << ");";
+      continue;
+    }
+    sel << "BIC " << num(c.bic) << ", rms log error " << num(std::sqrt(c.rss / n_res)) << ", "
+        << c.iterations << " iterations;";
+    if (best == nullptr || c.bic < best->bic) best = &c;
+  }
+  if (best == nullptr) {
+    out.model_selection = sel.str();
+    out.message = "no anti-resonance/resonance pair in " + band +
+                  ": every fit was rejected as spurious (" + candidates.back().rejected + ")";
+    return out;
+  }
+  sel << " chosen m=" << best->pairs;
+  out.model_selection = sel.str();
+
+  // (d) The result.
+  const Model& m = best->model;
+  std::vector<std::pair<double, double>> zeros;
+  std::vector<std::pair<double, double>> poles;
+  double ratio = 1.0;
+  for (int p = 0; p < m.pairs(); ++p) {
+    zeros.emplace_back(m.omega_z(p), m.zeta_z(p));
+    poles.emplace_back(m.omega_p(p), m.zeta_p(p));
+    ratio *= (m.omega_p(p) * m.omega_p(p)) / (m.omega_z(p) * m.omega_z(p));
+  }
+  std::sort(zeros.begin(), zeros.end());
+  std::sort(poles.begin(), poles.end());
+  for (const auto& [w, z] : zeros) out.anti_resonances.push_back(make_section(w, z));
+  for (const auto& [w, z] : poles) out.resonances.push_back(make_section(w, z));
+  const double j_tot = std::exp(m.theta(0));
+  out.dc_gain = 1.0 / j_tot;
+  out.hf_gain = ratio / j_tot;
+  out.rms_log_error = std::sqrt(best->rss / n_res);
+  out.status = Features::Status::ok;
+
+  for (const std::string& note : best->picks.notes) out.warnings.push_back(note);
+  if (best->picks.pole_first) {
+    out.warnings.emplace_back(
+        "the lowest extremum in the band is a maximum: the band starts above an "
+        "anti-resonance, or the plant is not collocated");
+  }
+  bool interlaced = true;
+  for (std::size_t i = 0; i < zeros.size(); ++i) {
+    if (!(zeros[i].first < poles[i].first)) interlaced = false;
+    if (i + 1 < zeros.size() && !(poles[i].first < zeros[i + 1].first)) interlaced = false;
+  }
+  if (!interlaced) {
+    std::ostringstream w;
+    w << "not interlacing (a collocated chain has z1 < p1 < z2 < …): anti-resonances";
+    for (const auto& z : zeros) w << ' ' << num(hz(z.first));
+    w << " Hz, resonances";
+    for (const auto& p : poles) w << ' ' << num(hz(p.first));
+    w << " Hz";
+    out.warnings.push_back(w.str());
+  }
+  // Neighbouring sections close together (a weakly coupled mode, or two modes close by).
+  std::vector<std::pair<double, bool>> all;
+  all.reserve(zeros.size() + poles.size());
+  for (const auto& z : zeros) all.emplace_back(z.first, false);
+  for (const auto& p : poles) all.emplace_back(p.first, true);
+  std::sort(all.begin(), all.end());
+  for (std::size_t i = 0; i + 1 < all.size(); ++i) {
+    const double gap = (all[i + 1].first - all[i].first) / all[i + 1].first;
+    if (gap < kCloseSections) {
+      out.warnings.push_back(
+          std::string("close pair: the ") + (all[i].second ? "resonance" : "anti-resonance") +
+          " at " + num(hz(all[i].first)) + " Hz and the " +
+          (all[i + 1].second ? "resonance" : "anti-resonance") + " at " +
+          num(hz(all[i + 1].first)) + " Hz are " + num(100.0 * gap) + " % apart");
+    }
+  }
+  int picked = 0;
+  for (const Candidate& c : candidates) {
+    if (!c.extended) picked = c.pairs;
+  }
+  if (best->pairs < picked) {
+    out.warnings.push_back("pair count chosen by BIC: " + std::to_string(best->pairs) + " of " +
+                           std::to_string(picked) + " candidate pairs kept (see model_selection)");
+  }
+  for (const Candidate& c : candidates) {
+    if (!c.rejected.empty() && !c.extended) {
+      out.warnings.push_back("the fit with " + std::to_string(c.pairs) +
+                             " pairs was rejected: " + c.rejected);
+    }
+  }
+  // Lines gated out by coherence around a section: what it reports there is less certain.
+  if (!frf.coherence.empty()) {
+    auto check = [&](const Section& s, const char* what) {
+      const double width = std::max(2.0 * s.zeta, 0.02);
+      std::size_t near = 0;
+      std::size_t low = 0;
+      for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
+        const double f = frf.freq_hz[i];
+        if (f < lo || f > hi || std::abs(f - s.freq_hz) > width * s.freq_hz) continue;
+        ++near;
+        if (frf.coherence[i] < options.min_coherence) ++low;
+      }
+      if (low > 0) {
+        out.warnings.push_back("low coherence around the " + std::string(what) + " at " +
+                               num(s.freq_hz) + " Hz: " + std::to_string(low) + " of " +
+                               std::to_string(near) + " lines below " + num(options.min_coherence) +
+                               " were not used");
+      }
+    };
+    for (const Section& s : out.anti_resonances) check(s, "anti-resonance");
+    for (const Section& s : out.resonances) check(s, "resonance");
+  }
+  out.message = std::to_string(best->pairs) + (best->pairs == 1 ? " pair" : " pairs") + " in " +
+                band + " (chosen by BIC), rms log error " + num(out.rms_log_error);
+  return out;
+}
+
+void write_features(const std::string& path, const Features& f, const Frf& source) {
+  if (f.status != Features::Status::ok) return;
+  nlohmann::ordered_json j;
+  j["format"] = "frfkit.features/1";
+  j["band_hz"] = {f.band_lo_hz, f.band_hi_hz};
+  j["dc_gain"] = f.dc_gain;
+  j["hf_gain"] = f.hf_gain;
+  auto sections = [](const std::vector<Section>& list) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (const Section& s : list) {
+      nlohmann::ordered_json e;
+      e["omega_rad_s"] = s.omega_rad_s;
+      e["freq_hz"] = s.freq_hz;
+      e["zeta"] = s.zeta;
+      if (std::isfinite(s.peak_freq_hz)) e["peak_freq_hz"] = s.peak_freq_hz;
+      a.push_back(std::move(e));
+    }
+    return a;
+  };
+  j["anti_resonances"] = sections(f.anti_resonances);
+  j["resonances"] = sections(f.resonances);
+  j["warnings"] = f.warnings;
+  if (const auto hold = find_meta(source.metadata, "hold")) j["hold"] = *hold;
+  j["model_selection"] = f.model_selection;
+  j["status"] = std::string(to_string(f.status));
+  const std::string text = j.dump(2);
+  write_file_atomically(path, [&](std::ostream& os) { os << text << '\n'; });
+}
+
+}  // namespace frf

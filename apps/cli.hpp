@@ -44,5 +44,7 @@ Command add_simulate(CLI::App& root);
 Command add_excite(CLI::App& root);
 Command add_response(CLI::App& root);
 Command add_demo(CLI::App& root);
+Command add_estimate(CLI::App& root);
+Command add_features(CLI::App& root);
 
 }  // namespace frfkit::cli

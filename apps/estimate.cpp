@@ -1,0 +1,302 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `frfkit estimate`: the FRF of one log, or of several records of one experiment averaged
+// (FORMATS.md §2, §5; MATH.md §6).
+#include <cmath>
+#include <complex>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include "cli.hpp"
+#include "frf/error.hpp"
+#include "frf/frf.hpp"
+#include "frf/lpm.hpp"
+#include "frf/resample.hpp"
+#include "frf/time_log.hpp"
+#include "frf/welch.hpp"
+
+namespace frfkit::cli {
+namespace {
+
+struct Flags {
+  std::vector<std::string> logs;
+  std::string estimator = "h1";
+  std::size_t segment_samples = 0;
+  double overlap = 0.5;
+  std::string window = "hann";
+  std::string detrend = "mean";
+  std::string input = "tau_m";
+  std::string output;  // default acc_m, else vel_m, else pos_m
+  double input_scale = 1.0;
+  double output_scale = 1.0;
+  double sample_rate_hz = 0.0;
+  bool resample = false;
+  std::string out_file;
+};
+
+// One record: input and output in SI, the output as logged (pos_m, vel_m or acc_m).
+struct Record {
+  std::vector<double> u, y, r;
+  double fs = 0.0;
+  std::string hold = "zoh";
+  std::optional<std::pair<double, double>> sweep_hz;  // from the excitation metadata
+};
+
+std::optional<double> metadata_number(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find(key + "=");
+  if (at == std::string::npos) return std::nullopt;
+  try {
+    return std::stod(text.substr(at + key.size() + 1));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+Record load(const std::string& path, const Flags& f, std::string& output_name,
+            std::string& summary_note) {
+  frf::ReadLogOptions opts;
+  opts.require_even_time = !f.resample;
+  frf::TimeLog log = frf::read_log(path, opts);
+  if (f.resample && log.has("t")) {
+    frf::ResampleReport rep;
+    log = frf::resample_to_mean_step(log, &rep);
+    std::ostringstream s;
+    s << "  " << path << ": resampled onto the mean step " << frf::format_double(rep.step_s)
+      << " s (worst jitter " << frf::format_double(rep.worst_jitter) << " of a step at row "
+      << rep.worst_row << ")\n";
+    summary_note += s.str();
+  }
+  Record rec;
+  if (log.has("t")) {
+    const auto& t = log.column("t");
+    rec.fs = static_cast<double>(t.size() - 1) / (t.back() - t.front());
+    if (const auto rate = log.meta("sample_rate_hz")) {
+      const double stated = std::stod(*rate);
+      if (std::abs(stated - rec.fs) <= 1e-6 * stated) rec.fs = stated;
+    }
+  } else if (const auto rate = log.meta("sample_rate_hz")) {
+    rec.fs = std::stod(*rate);
+  }
+  if (f.sample_rate_hz > 0.0) {
+    if (log.has("t") && std::abs(f.sample_rate_hz - rec.fs) > 1e-6 * rec.fs) {
+      throw frf::InputError("", 0, "--fs",
+                            frf::format_double(f.sample_rate_hz) +
+                                " Hz disagrees with the t "
+                                "column of " +
+                                path + " (" + frf::format_double(rec.fs) + " Hz)");
+    }
+    rec.fs = f.sample_rate_hz;
+  }
+  auto column = [&](const std::string& name, const char* flag) -> const std::vector<double>& {
+    if (!log.has(name)) {
+      std::string names;
+      for (const auto& n : log.names) names += (names.empty() ? "" : ", ") + n;
+      throw frf::InputError(path, 0, flag,
+                            "column '" + name + "' is not in the log (it has " + names + ")");
+    }
+    return log.column(name);
+  };
+  if (output_name.empty()) {
+    output_name = f.output;
+    if (output_name.empty()) {
+      for (const char* c : {"acc_m", "vel_m", "pos_m"}) {
+        if (log.has(c)) {
+          output_name = c;
+          break;
+        }
+      }
+      if (output_name.empty()) output_name = "acc_m";
+    }
+  }
+  rec.u = column(f.input, "--input");
+  rec.y = column(output_name, "--output");
+  for (double& v : rec.u) v *= f.input_scale;
+  for (double& v : rec.y) v *= f.output_scale;
+  if (log.has("ref")) rec.r = log.column("ref");
+  if (const auto hold = log.meta("hold")) rec.hold = *hold;
+  if (const auto exc = log.meta("excitation")) {
+    const auto f0 = metadata_number(*exc, "f0_hz");
+    const auto f1 = metadata_number(*exc, "f1_hz");
+    if (f0 && f1) rec.sweep_hz = std::make_pair(*f0, *f1);
+  }
+  return rec;
+}
+
+// Averages FRFs of several records on the same lines: inverse-variance weights where the
+// estimates carry a standard deviation, equal weights otherwise.
+frf::Frf average(const std::vector<frf::Frf>& parts) {
+  frf::Frf out = parts.front();
+  if (parts.size() == 1) return out;
+  const bool weighted = !out.std_re.empty();
+  for (std::size_t i = 0; i < out.freq_hz.size(); ++i) {
+    std::complex<double> sum = 0.0;
+    double wsum = 0.0;
+    for (const frf::Frf& p : parts) {
+      if (p.freq_hz.size() != out.freq_hz.size()) {
+        throw frf::InputError("", 0, "LOG", "the logs of one experiment must have equal length");
+      }
+      const double var = weighted ? p.std_re[i] * p.std_re[i] + p.std_im[i] * p.std_im[i] : 1.0;
+      const double w = var > 0.0 ? 1.0 / var : 1.0;
+      sum += w * p.G[i];
+      wsum += w;
+    }
+    out.G[i] = sum / wsum;
+    if (weighted) {
+      out.std_re[i] = out.std_im[i] = std::sqrt(0.5 / wsum);
+    }
+  }
+  out.set_meta("records", std::to_string(parts.size()));
+  return out;
+}
+
+}  // namespace
+
+Command add_estimate(CLI::App& root) {
+  auto flags = std::make_shared<Flags>();
+  CLI::App* app =
+      root.add_subcommand("estimate", "Estimate the FRF from a chirp log (or several records)");
+  app->add_option("LOG", flags->logs, "Time logs (FORMATS.md §1) of one experiment")->required();
+  app->add_option("--estimator", flags->estimator, "Estimator")
+      ->check(CLI::IsMember({"h1", "h2", "hv", "dft", "lpm", "closed_loop"}))
+      ->capture_default_str();
+  app->add_option("--segment-samples", flags->segment_samples,
+                  "Welch segment length (default: longest power of two within a quarter)");
+  app->add_option("--overlap", flags->overlap, "Welch segment overlap")->capture_default_str();
+  app->add_option("--window", flags->window, "Welch window")
+      ->check(CLI::IsMember({"hann", "hamming", "flattop", "rectangular"}))
+      ->capture_default_str();
+  app->add_option("--detrend", flags->detrend, "Per-segment detrending")
+      ->check(CLI::IsMember({"none", "mean", "linear"}))
+      ->capture_default_str();
+  app->add_option("--input", flags->input, "Input column")->capture_default_str();
+  app->add_option("--output", flags->output,
+                  "Output column (default acc_m, else vel_m, else pos_m; vel_m and pos_m "
+                  "are converted to the acceleration FRF by jω and (jω)²)");
+  app->add_option("--input-scale", flags->input_scale, "Factor to SI (N·m per logged unit)")
+      ->capture_default_str();
+  app->add_option("--output-scale", flags->output_scale, "Factor to SI (rad… per logged unit)")
+      ->capture_default_str();
+  app->add_option("--fs", flags->sample_rate_hz, "Sample rate [Hz] for a log without t");
+  app->add_flag("--resample", flags->resample,
+                "Interpolate a jittery t onto its mean step instead of refusing the log");
+  app->add_option("-o,--output-file", flags->out_file, "Output FRF (FORMATS.md §2), - for stdout");
+  auto json = add_json_flag(*app);
+  return {app,
+          [flags, json] {
+            const Flags& f = *flags;
+            if (f.out_file.empty())
+              throw frf::InputError("", 0, "-o", "an output file is required");
+            if (*json && f.out_file == "-") {
+              throw frf::InputError("", 0, "--json", "cannot be used with -o -");
+            }
+            if (!(f.input_scale != 0.0 && std::isfinite(f.input_scale))) {
+              throw frf::InputError("", 0, "--input-scale", "must be a non-zero number");
+            }
+            if (!(f.output_scale != 0.0 && std::isfinite(f.output_scale))) {
+              throw frf::InputError("", 0, "--output-scale", "must be a non-zero number");
+            }
+            std::string output_name;
+            std::string notes;
+            std::vector<Record> records;
+            for (const std::string& path : f.logs)
+              records.push_back(load(path, f, output_name, notes));
+            const double fs = records.front().fs;
+            for (std::size_t i = 1; i < records.size(); ++i) {
+              if (std::abs(records[i].fs - fs) > 1e-9 * fs || records[i].hold != records[0].hold) {
+                throw frf::InputError(f.logs[i], 0, "sample_rate_hz",
+                                      "the records of one experiment need the same rate and hold");
+              }
+            }
+
+            frf::Frf result;
+            if (f.estimator == "dft" || f.estimator == "lpm") {
+              std::vector<frf::Frf> parts;
+              for (std::size_t i = 0; i < records.size(); ++i) {
+                const Record& rec = records[i];
+                const auto band = rec.sweep_hz.value_or(std::make_pair(0.0, fs / 2));
+                if (f.estimator == "dft") {
+                  if (!rec.sweep_hz) {
+                    throw frf::InputError(f.logs[i], 0, "excitation",
+                                          "--estimator dft needs the swept band: the log has no "
+                                          "excitation metadata with f0_hz and f1_hz");
+                  }
+                  parts.push_back(frf::dft_frf(rec.u, rec.y, fs, band.first, band.second));
+                } else {
+                  frf::LpmOptions o;
+                  o.f0_hz = band.first;
+                  o.f1_hz = std::min(band.second, fs / 2);
+                  parts.push_back(frf::lpm(rec.u, rec.y, fs, o));
+                }
+              }
+              result = average(parts);
+            } else {
+              frf::WelchOptions o;
+              o.segment_samples = f.segment_samples;
+              o.overlap = f.overlap;
+              o.window = *frf::window_from_string(f.window);
+              o.detrend = *frf::detrend_from_string(f.detrend);
+              std::size_t shortest = records.front().u.size();
+              for (const Record& rec : records) shortest = std::min(shortest, rec.u.size());
+              o.validate(shortest);
+              frf::WelchSpectra spectra(fs, o, shortest);
+              const auto estimator = *frf::estimator_from_string(f.estimator);
+              for (std::size_t i = 0; i < records.size(); ++i) {
+                const Record& rec = records[i];
+                if (estimator == frf::Estimator::closed_loop && rec.r.empty()) {
+                  throw frf::InputError(f.logs[i], 0, "ref",
+                                        "--estimator closed_loop needs a ref column");
+                }
+                spectra.add_record(rec.u, rec.y,
+                                   estimator == frf::Estimator::closed_loop
+                                       ? std::span<const double>(rec.r)
+                                       : std::span<const double>());
+              }
+              result = frf::estimate_frf(spectra, estimator);
+              if (records.size() > 1) result.set_meta("records", std::to_string(records.size()));
+            }
+
+            // vel_m and pos_m are converted to the acceleration FRF exactly: ×jω, ×(jω)² (MATH.md
+            // §6).
+            const int order = output_name == "pos_m" ? 2 : output_name == "vel_m" ? 1 : 0;
+            if (order > 0) {
+              for (std::size_t i = 0; i < result.G.size(); ++i) {
+                const std::complex<double> jw(0.0, 2.0 * std::numbers::pi * result.freq_hz[i]);
+                const std::complex<double> factor = order == 2 ? jw * jw : jw;
+                result.G[i] *= factor;
+                if (!result.std_re.empty()) {
+                  result.std_re[i] *= std::abs(factor);
+                  result.std_im[i] *= std::abs(factor);
+                }
+              }
+              result.set_meta("measured_output", output_name);
+            }
+            result.set_meta("input", f.input);
+            result.set_meta("output", order > 0 ? "acc_m" : output_name);
+            result.set_meta("sample_rate_hz", frf::format_double(fs));
+            result.set_meta("hold", records.front().hold);
+            frf::write_frf(f.out_file, result);
+
+            Outcome out;
+            out.summary = {{"command", "estimate"},    {"estimator", f.estimator},
+                           {"records", f.logs.size()}, {"lines", result.freq_hz.size()},
+                           {"sample_rate_hz", fs},     {"hold", records.front().hold},
+                           {"output", f.out_file},     {"status", "ok"}};
+            if (const auto avg = frf::find_meta(result.metadata, "averages")) {
+              out.summary["averages"] = std::stoul(*avg);
+            }
+            std::ostringstream human;
+            human << "frfkit estimate: " << f.estimator << " on " << f.logs.size() << " log"
+                  << (f.logs.size() > 1 ? "s" : "") << ", " << f.input << " -> " << output_name
+                  << (order > 0 ? " (converted to acc_m)" : "") << ", " << result.freq_hz.size()
+                  << " lines " << (result.freq_hz.empty() ? 0.0 : result.freq_hz.front()) << "-"
+                  << (result.freq_hz.empty() ? 0.0 : result.freq_hz.back()) << " Hz, hold "
+                  << records.front().hold << " -> " << (f.out_file == "-" ? "stdout" : f.out_file)
+                  << "\n"
+                  << notes;
+            out.human = human.str();
+            return out;
+          },
+          json};
+}
+
+}  // namespace frfkit::cli

@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `frfkit features`: resonance / anti-resonance pairs of an FRF (FORMATS.md §3, MATH.md §7).
+#include <memory>
+#include <sstream>
+
+#include "cli.hpp"
+#include "frf/error.hpp"
+#include "frf/features.hpp"
+#include "frf/frf.hpp"
+
+namespace frfkit::cli {
+namespace {
+
+// "LO:HI" in Hz.
+std::pair<double, double> parse_band(const std::string& text) {
+  const std::size_t colon = text.find(':');
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    std::size_t used_lo = 0, used_hi = 0;
+    const double lo = std::stod(text.substr(0, colon), &used_lo);
+    const double hi = std::stod(text.substr(colon + 1), &used_hi);
+    if (used_lo != colon || used_hi != text.size() - colon - 1) {
+      throw std::invalid_argument("trailing text");
+    }
+    if (!(lo > 0.0 && hi > lo)) {
+      throw frf::InputError("", 0, "--band", "needs 0 < LO < HI, got " + text);
+    }
+    return {lo, hi};
+  } catch (const std::logic_error&) {
+    throw frf::InputError("", 0, "--band", "expected LO:HI in Hz, got '" + text + "'");
+  }
+}
+
+}  // namespace
+
+Command add_features(CLI::App& root) {
+  struct Flags {
+    std::string frf;
+    std::string band;
+    double min_coherence = 0.5;
+    std::string out_file;
+  };
+  auto flags = std::make_shared<Flags>();
+  CLI::App* app = root.add_subcommand("features", "Find resonance / anti-resonance pairs");
+  app->add_option("FRF", flags->frf, "FRF file (FORMATS.md §2)")->required();
+  app->add_option("--band", flags->band, "Band LO:HI [Hz] (default: the whole FRF)");
+  app->add_option("--min-coherence", flags->min_coherence, "Lines below it are not used")
+      ->capture_default_str();
+  app->add_option("-o,--output", flags->out_file, "Output features (FORMATS.md §3), - for stdout");
+  auto json = add_json_flag(*app);
+  return {app,
+          [flags, json] {
+            const Flags& f = *flags;
+            if (f.out_file.empty()) {
+              throw frf::InputError("", 0, "-o", "an output file is required");
+            }
+            if (*json && f.out_file == "-") {
+              throw frf::InputError("", 0, "--json", "cannot be used with -o -");
+            }
+            const frf::Frf frf = frf::read_frf(f.frf);
+            frf::FeatureOptions o;
+            if (!f.band.empty()) std::tie(o.band_lo_hz, o.band_hi_hz) = parse_band(f.band);
+            o.min_coherence = f.min_coherence;
+            if (const auto rate = frf::find_meta(frf.metadata, "sample_rate_hz");
+                rate && o.band_hi_hz >= std::stod(*rate) / 2) {
+              throw frf::InputError("", 0, "--band",
+                                    f.band + " Hz reaches the Nyquist frequency " +
+                                        frf::format_double(std::stod(*rate) / 2) + " Hz");
+            }
+            const frf::Features feat = frf::extract_features(frf, o);
+            Outcome out;
+            out.summary = {{"command", "features"},
+                           {"status", std::string(frf::to_string(feat.status))},
+                           {"message", feat.message},
+                           {"band_hz", {feat.band_lo_hz, feat.band_hi_hz}},
+                           {"warnings", feat.warnings}};
+            std::ostringstream human;
+            if (feat.status != frf::Features::Status::ok) {
+              out.exit_code = kExitNumerical;
+              human << "frfkit features: " << frf::to_string(feat.status) << ": " << feat.message
+                    << "; nothing written\n";
+              out.human = human.str();
+              return out;
+            }
+            frf::write_features(f.out_file, feat, frf);
+            human << "frfkit features: " << feat.message << "\n  dc_gain "
+                  << frf::format_double(feat.dc_gain) << ", hf_gain "
+                  << frf::format_double(feat.hf_gain) << " (rad/s²)/(N·m)\n";
+            for (const auto& p : feat.resonances) {
+              human << "  resonance " << frf::format_double(p.freq_hz) << " Hz, zeta "
+                    << frf::format_double(p.zeta) << "\n";
+            }
+            for (const auto& z : feat.anti_resonances) {
+              human << "  anti-resonance " << frf::format_double(z.freq_hz) << " Hz, zeta "
+                    << frf::format_double(z.zeta) << "\n";
+            }
+            for (const auto& w : feat.warnings) human << "  warning: " << w << "\n";
+            out.summary["dc_gain"] = feat.dc_gain;
+            out.summary["hf_gain"] = feat.hf_gain;
+            out.summary["pairs"] = feat.resonances.size();
+            out.summary["output"] = f.out_file;
+            out.human = human.str();
+            return out;
+          },
+          json};
+}
+
+}  // namespace frfkit::cli

@@ -1,0 +1,265 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "frf/lpm.hpp"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+
+#include "frf/error.hpp"
+#include "frf/sensor.hpp"
+
+namespace frf {
+namespace {
+
+using cd = std::complex<double>;
+
+constexpr int kMaxOrder = 4;
+constexpr int kMaxHalfWidth = 40;
+/// Residual degrees of freedom the transient fit must keep (LpmOptions::half_width).
+constexpr int kMinDof = 4;
+/// A first sample at most this fraction of the record's rms counts as "at rest".
+constexpr double kRestFraction = 0.05;
+/// Zeros put in front of a record at rest, as a fraction of its length.
+constexpr std::size_t kPadDivisor = 4;
+
+constexpr int kMaxRows = 2 * kMaxHalfWidth + 1;
+constexpr int kMaxCols = 2 * (kMaxOrder + 1);
+
+// Fixed maximum sizes: the per-line fits live on the stack and never allocate.
+using Regressor =
+    Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows, kMaxCols>;
+using Column = Eigen::Matrix<cd, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxRows, 1>;
+using Params = Eigen::Matrix<cd, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxCols, 1>;
+
+[[noreturn]] void fail(const std::string& field, const std::string& reason) {
+  throw InputError("", 0, field, reason);
+}
+
+void check_record(const char* field, std::span<const double> x) {
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i])) {
+      fail(field, "sample " + std::to_string(i) + " is not finite (" + format_double(x[i]) + ")");
+    }
+  }
+}
+
+/// One local fit's outcome: Ĝ = g_0, its variance and the noise variance σ²_V.
+struct LocalFit {
+  cd g;
+  double var_g = 0.0;
+  double noise_var = 0.0;
+};
+
+/// Least squares of one window: scaled regressor K (rows × cols) and data y.
+class LocalSolver {
+ public:
+  explicit LocalSolver(int rows) : qr_(rows, kMaxCols), c_(rows), z_(kMaxCols) {}
+
+  /// Fits the first `cols` columns of K to y; Ĝ = θ_0 / u_scale.
+  LocalFit fit(const Regressor& K, int cols, const Column& y, double u_scale) {
+    const Eigen::Index rows = K.rows();
+    qr_.compute(K.leftCols(cols));
+    c_ = y;
+    c_.applyOnTheLeft(qr_.householderQ().adjoint());
+    const auto R = qr_.matrixQR().topLeftCorner(cols, cols).triangularView<Eigen::Upper>();
+    Params theta = c_.head(cols);
+    R.solveInPlace(theta);
+    const auto dof = static_cast<double>(rows - cols);
+    const double noise_var = c_.tail(rows - cols).squaredNorm() / dof;
+    // (Kᴴ K)⁻¹₀₀ = ‖R⁻ᴴ e_0‖².
+    z_.setZero(cols);
+    z_(0) = 1.0;
+    qr_.matrixQR()
+        .topLeftCorner(cols, cols)
+        .adjoint()
+        .triangularView<Eigen::Lower>()
+        .solveInPlace(z_);
+    LocalFit out;
+    out.g = theta(0) / u_scale;
+    out.noise_var = noise_var;
+    out.var_g = noise_var * z_.squaredNorm() / (u_scale * u_scale);
+    return out;
+  }
+
+ private:
+  Eigen::HouseholderQR<Regressor> qr_;
+  Column c_;
+  Params z_;
+};
+
+/// DFT lines 0 … M/2 of x (M = x.size()) by one FFTW r2c plan.
+std::vector<cd> real_dft(const std::vector<double>& x) {
+  const int m = static_cast<int>(x.size());
+  const std::size_t lines = x.size() / 2 + 1;
+  std::unique_ptr<double, decltype(&fftw_free)> in(fftw_alloc_real(x.size()), &fftw_free);
+  std::unique_ptr<fftw_complex, decltype(&fftw_free)> out(fftw_alloc_complex(lines), &fftw_free);
+  if (!in || !out) throw std::bad_alloc();
+  const fftw_plan plan = fftw_plan_dft_r2c_1d(m, in.get(), out.get(), FFTW_ESTIMATE);
+  std::copy(x.begin(), x.end(), in.get());
+  fftw_execute(plan);
+  fftw_destroy_plan(plan);
+  std::vector<cd> X(lines);
+  for (std::size_t k = 0; k < lines; ++k) X[k] = {out.get()[k][0], out.get()[k][1]};
+  return X;
+}
+
+}  // namespace
+
+int LpmOptions::effective_half_width() const { return half_width == 0 ? order + 3 : half_width; }
+
+void LpmOptions::validate() const {
+  if (order < 0 || order > kMaxOrder) {
+    fail("--lpm-order",
+         "must be between 0 and " + std::to_string(kMaxOrder) + ", got " + std::to_string(order));
+  }
+  // dof = 2n + 1 − 2(R + 1) ≥ kMinDof.
+  const int min_half_width = (2 * (order + 1) + kMinDof) / 2;
+  if (half_width != 0 && (half_width < min_half_width || half_width > kMaxHalfWidth)) {
+    fail("--lpm-half-width", "must be 0 (automatic) or between " + std::to_string(min_half_width) +
+                                 " (4 residual degrees of freedom at --lpm-order " +
+                                 std::to_string(order) + ") and " + std::to_string(kMaxHalfWidth) +
+                                 ", got " + std::to_string(half_width));
+  }
+  if (!std::isfinite(f0_hz) || f0_hz < 0.0) {
+    fail("--f0", "must be finite and non-negative, got " + format_double(f0_hz));
+  }
+  if (!std::isfinite(f1_hz)) fail("--f1", "must be finite, got " + format_double(f1_hz));
+  const bool whole = f0_hz == 0.0 && f1_hz == 0.0;
+  if (!whole && !(f1_hz > f0_hz)) {
+    fail("--f1", "must be above --f0 (" + format_double(f0_hz) +
+                     " Hz), or both 0 for all lines, "
+                     "got " +
+                     format_double(f1_hz));
+  }
+}
+
+Frf lpm(std::span<const double> u, std::span<const double> y, double sample_rate_hz,
+        const LpmOptions& options) {
+  options.validate();
+  if (!std::isfinite(sample_rate_hz) || !(sample_rate_hz > 0.0)) {
+    fail("--fs", "must be finite and positive, got " + format_double(sample_rate_hz));
+  }
+  const bool whole = options.f0_hz == 0.0 && options.f1_hz == 0.0;
+  if (!whole && !(options.f1_hz < sample_rate_hz / 2.0)) {
+    fail("--f1", "must be below the Nyquist frequency " + format_double(sample_rate_hz / 2.0) +
+                     " Hz, got " + format_double(options.f1_hz));
+  }
+  if (y.size() != u.size()) {
+    fail("y", "has " + std::to_string(y.size()) + " samples but u has " + std::to_string(u.size()) +
+                  "; the record needs one output sample per input");
+  }
+  check_record("u", u);
+  check_record("y", y);
+  const int n = options.effective_half_width();
+  const int window = 2 * n + 1;
+  const std::size_t N = u.size();
+  const std::size_t min_lines = 4 * static_cast<std::size_t>(window);
+  const std::size_t record_lines = N == 0 ? 0 : (N - 1) / 2;
+  if (record_lines < min_lines) {
+    fail("u", "the record has " + std::to_string(record_lines) +
+                  " DFT lines in (0, fs/2), fewer than 4 (2n + 1) = " + std::to_string(min_lines) +
+                  " at --lpm-half-width " + std::to_string(n) + "; use a longer record");
+  }
+  if (std::all_of(u.begin(), u.end(), [&](double v) { return v == u[0]; })) {
+    fail("u", "is constant (" + format_double(u[0]) + "); the input must excite the system");
+  }
+
+  const bool at_rest =
+      std::abs(u[0]) <= kRestFraction * rms(u) && std::abs(y[0]) <= kRestFraction * rms(y);
+  const bool pad = options.pad_front && at_rest;
+  const std::size_t P = pad ? N / kPadDivisor : 0;
+  const std::size_t M = N + P;
+
+  std::vector<double> record(M, 0.0);
+  std::copy(u.begin(), u.end(), record.begin() + static_cast<std::ptrdiff_t>(P));
+  const std::vector<cd> U = real_dft(record);
+  std::fill(record.begin(), record.end(), 0.0);
+  std::copy(y.begin(), y.end(), record.begin() + static_cast<std::ptrdiff_t>(P));
+  const std::vector<cd> Y = real_dft(record);
+
+  // Lines strictly inside (0, fs/2): 1 … k_max.
+  const auto k_max = static_cast<int>((M - 1) / 2);
+  const double df = sample_rate_hz / static_cast<double>(M);
+  int k_lo = 1;
+  int k_hi = k_max;
+  if (!whole) {
+    k_lo = std::max(1, static_cast<int>(std::ceil(options.f0_hz / df - 1e-9)));
+    k_hi = std::min(k_max, static_cast<int>(std::floor(options.f1_hz / df + 1e-9)));
+  }
+  if (k_lo > k_hi) {
+    fail("--f1", "no DFT line lies in [--f0, --f1] = [" + format_double(options.f0_hz) + ", " +
+                     format_double(options.f1_hz) + "] Hz (line spacing " + format_double(df) +
+                     " Hz); widen the band");
+  }
+
+  const int R = options.order;
+  const int p = R + 1;
+  Frf out;
+  const auto lines = static_cast<std::size_t>(k_hi) - static_cast<std::size_t>(k_lo) + 1;
+  out.freq_hz.resize(lines);
+  out.G.resize(lines);
+  out.coherence.resize(lines);
+  out.std_re.resize(lines);
+  out.std_im.resize(lines);
+
+  Regressor K(window, 2 * p);
+  Column Yw(window);
+  LocalSolver with_transient(window);
+  LocalSolver without_transient(window);
+  for (int k = k_lo; k <= k_hi; ++k) {
+    const int start = std::clamp(k - n, 1, k_max - 2 * n);
+    double u_power = 0.0;
+    const auto first = static_cast<std::size_t>(start);
+    for (int i = 0; i < window; ++i) u_power += std::norm(U[first + static_cast<std::size_t>(i)]);
+    const double u_scale = std::sqrt(u_power / window);
+    const std::size_t j = static_cast<std::size_t>(k) - static_cast<std::size_t>(k_lo);
+    out.freq_hz[j] = k * df;
+    if (!(u_scale > 0.0)) {
+      out.G[j] = 0.0;
+      out.std_re[j] = out.std_im[j] = std::numeric_limits<double>::infinity();
+      out.coherence[j] = 0.0;
+      continue;
+    }
+    for (int i = 0; i < window; ++i) {
+      const std::size_t line = first + static_cast<std::size_t>(i);
+      const double x = static_cast<double>(start + i - k) / n;
+      const cd u_i = U[line] / u_scale;
+      double power = 1.0;
+      for (int s = 0; s < p; ++s) {
+        K(i, s) = u_i * power;
+        K(i, p + s) = power;
+        power *= x;
+      }
+      Yw(i) = Y[line];
+    }
+    const LocalFit a = with_transient.fit(K, 2 * p, Yw, u_scale);
+    LocalFit best = a;
+    if (options.choose_transient) {
+      const LocalFit b = without_transient.fit(K, p, Yw, u_scale);
+      if (b.var_g < a.var_g) best = b;
+    }
+    out.G[j] = best.g;
+    out.std_re[j] = out.std_im[j] = std::sqrt(best.var_g / 2.0);
+    const double signal = std::norm(best.g) * std::norm(U[static_cast<std::size_t>(k)]);
+    out.coherence[j] = signal + best.noise_var > 0.0 ? signal / (signal + best.noise_var) : 1.0;
+  }
+
+  out.set_meta("estimator", "lpm");
+  out.set_meta("lpm_order", std::to_string(R));
+  out.set_meta("lpm_half_width", std::to_string(n));
+  out.set_meta("sample_rate_hz", format_double(sample_rate_hz));
+  out.set_meta("lpm_pad_front", pad ? "true" : "false");
+  return out;
+}
+
+}  // namespace frf

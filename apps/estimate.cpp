@@ -149,6 +149,17 @@ frf::Frf average(const std::vector<frf::Frf>& parts) {
   return out;
 }
 
+// Runs `estimate` on the data of `path`; a data error that names no file gets that one.
+template <typename F>
+auto naming_the_log(const std::string& path, F&& estimate) {
+  try {
+    return estimate();
+  } catch (const frf::InputError& e) {
+    if (!e.file().empty() || e.field().rfind("--", 0) == 0) throw;
+    throw frf::InputError(path, 0, e.field(), e.reason());
+  }
+}
+
 }  // namespace
 
 Command add_estimate(CLI::App& root) {
@@ -220,12 +231,15 @@ Command add_estimate(CLI::App& root) {
                                           "--estimator dft needs the swept band: the log has no "
                                           "excitation metadata with f0_hz and f1_hz");
                   }
-                  parts.push_back(frf::dft_frf(rec.u, rec.y, fs, band.first, band.second));
+                  parts.push_back(naming_the_log(f.logs[i], [&] {
+                    return frf::dft_frf(rec.u, rec.y, fs, band.first, band.second);
+                  }));
                 } else {
                   frf::LpmOptions o;
                   o.f0_hz = band.first;
                   o.f1_hz = std::min(band.second, fs / 2);
-                  parts.push_back(frf::lpm(rec.u, rec.y, fs, o));
+                  parts.push_back(
+                      naming_the_log(f.logs[i], [&] { return frf::lpm(rec.u, rec.y, fs, o); }));
                 }
               }
               result = average(parts);
@@ -246,10 +260,12 @@ Command add_estimate(CLI::App& root) {
                   throw frf::InputError(f.logs[i], 0, "ref",
                                         "--estimator closed_loop needs a ref column");
                 }
-                spectra.add_record(rec.u, rec.y,
-                                   estimator == frf::Estimator::closed_loop
-                                       ? std::span<const double>(rec.r)
-                                       : std::span<const double>());
+                naming_the_log(f.logs[i], [&] {
+                  spectra.add_record(rec.u, rec.y,
+                                     estimator == frf::Estimator::closed_loop
+                                         ? std::span<const double>(rec.r)
+                                         : std::span<const double>());
+                });
               }
               result = frf::estimate_frf(spectra, estimator);
               if (records.size() > 1) result.set_meta("records", std::to_string(records.size()));

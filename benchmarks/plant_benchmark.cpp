@@ -19,14 +19,8 @@ constexpr std::size_t kBlock = 4096;
 frf::Chain two_mass() { return frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3); }
 
 frf::Chain lumped_15() {
-  frf::LumpedLink link;
-  link.J_m = 6e-3;
-  link.J_g = 30e-3;
-  link.d_g = 30e-3;
-  link.k_g = 65.0;
-  link.J_l = 60e-3;
-  link.d_l = 30e-3;
-  link.k_l = 20.0;
+  // Thesis Appendix D (MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
+  frf::LumpedLink link{6e-3, 30e-3, 65.0, 30e-3, 60e-3, 20.0, 30e-3};
   link.elements = 15;
   return frf::lumped_link_chain(link);
 }

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_fixture.hpp"
 #include "frf/chain.hpp"
 #include "frf/excitation.hpp"
 #include "frf/lti_plant.hpp"
@@ -21,56 +22,13 @@
 namespace {
 
 namespace fs = std::filesystem;
+using frfkit::test::CliRun;
+using frfkit::test::slurp;
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class Cli : public ::testing::Test {
+class Cli : public frfkit::test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("frfkit_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path path(const std::string& name) const { return dir_ / name; }
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name), std::ios::binary) << text;
-    return path(name);
-  }
-
-  CliRun run(const std::string& args) const {
-    const std::string cmd = std::string(FRFKIT_CLI) + " " + args + " >" +
-                            path("stdout.txt").string() + " 2>" + path("stderr.txt").string();
-    const int rc = std::system(cmd.c_str());
-    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(path("stdout.txt")),
-            slurp(path("stderr.txt"))};
-  }
-
-  // Bad input: exit 2, exactly this one line on stderr, and no output file.
   void expect_bad_input(const std::string& args, const std::string& message) const {
-    const CliRun r = run(args + " -o " + path("out.csv").string());
-    EXPECT_EQ(r.status, 2) << args;
-    EXPECT_EQ(r.err, message + "\n") << args;
-    EXPECT_FALSE(fs::exists(path("out.csv"))) << args;
-    for (const auto& entry : fs::directory_iterator(dir_)) {
-      EXPECT_EQ(entry.path().filename().string().find("out.csv"), std::string::npos)
-          << "left behind: " << entry.path();
-    }
+    expect_failure(args, 2, message);
   }
 
   std::string plant_file(const std::string& parameters, const std::string& model = "two_mass") {
@@ -78,8 +36,6 @@ class Cli : public ::testing::Test {
                                    "\",\n  \"parameters\": {\n" + parameters + "\n  }\n}\n")
         .string();
   }
-
-  fs::path dir_;
 };
 
 const std::string kTwoMass =

@@ -213,14 +213,8 @@ TEST(StateSpace, DiscretisedPolesAreTheExponentialsOfTheContinuousOnes) {
 // so the exact Φ has the block [1 T; 0 1] there and Γ0 = [T²/2; T] / J_tot, however stiff
 // the elastic part. On the 15-element thesis chain ‖A T‖ ≈ 1.4e4.
 TEST(StateSpace, DiscretiseKeepsTheRigidBodyBlockOfAStiffChainExact) {
-  frf::LumpedLink link;
-  link.J_m = 6e-3;
-  link.J_g = 30e-3;
-  link.d_g = 30e-3;
-  link.k_g = 65.0;
-  link.J_l = 60e-3;
-  link.d_l = 30e-3;
-  link.k_l = 20.0;
+  // Thesis Appendix D (MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
+  frf::LumpedLink link{6e-3, 30e-3, 65.0, 30e-3, 60e-3, 20.0, 30e-3};
   link.elements = 15;
   const frf::Chain chain = frf::lumped_link_chain(link);
   const frf::StateSpace s = frf::decoupled_state_space(chain);

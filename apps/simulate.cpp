@@ -71,24 +71,24 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
         flags.plant_command, frf::ExternalPlant::Options{fs, flags.plant_timeout_s});
   }
   if (flags.closed_loop) {
+    // A weak PD servo around the rigid body J_tot: k_p = ω_c² J_tot, k_d = 2 ζ √(k_p J_tot).
+    if (J_tot == 0.0 && (!(flags.servo_kp > 0.0) || flags.servo_kd < 0.0)) {
+      throw InputError("", 0, "--servo-kp",
+                       "an external plant in closed loop needs --servo-kp and --servo-kd");
+    }
     if (flags.servo_kp > 0.0) {
       run.servo_kp = flags.servo_kp;
-      run.servo_kd = flags.servo_kd;
     } else {
-      if (J_tot == 0.0) {
-        throw InputError("", 0, "--servo-kp",
-                         "an external plant in closed loop needs --servo-kp and --servo-kd");
-      }
       if (!(flags.servo_bandwidth_hz > 0.0) || !(flags.servo_bandwidth_hz < fs / 2)) {
         throw InputError("", 0, "--servo-bandwidth",
                          "must be positive and below fs/2, got " + fmt(flags.servo_bandwidth_hz));
       }
-      // A weak PD servo around the rigid body J_tot: ω_c² J_tot and 2 ζ ω_c J_tot.
       const double wc = 2.0 * std::numbers::pi * flags.servo_bandwidth_hz;
       run.servo_kp = J_tot * wc * wc;
-      run.servo_kd = 2.0 * kServoDampingRatio * J_tot * wc;
     }
-    if (flags.servo_kd >= 0.0) run.servo_kd = flags.servo_kd;
+    run.servo_kd = flags.servo_kd >= 0.0
+                       ? flags.servo_kd
+                       : 2.0 * kServoDampingRatio * std::sqrt(run.servo_kp * J_tot);
   }
 
   frf::RunResult result = frf::run_experiment(*plant, exc.samples, run);

@@ -228,3 +228,30 @@ TEST_F(Cli, DemoSimulatesTheBundledThesisPlant) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, ExternalPlantInClosedLoopNeedsServoGains) {
+  expect_bad_input(
+      std::string("simulate --plant-command '") + FRFKIT_TEST_PLANT + "' --closed-loop",
+      "frfkit simulate: --servo-kp: an external plant in closed loop needs "
+      "--servo-kp and --servo-kd");
+}
+
+TEST_F(Cli, ExternalPlantGivesTheLogOfTheSamePlantInProcess) {
+  // The test plant program simulates the Fig 2.7 plant (zoh) behind the FORMATS.md §9 protocol.
+  const std::string plant = std::string(FRFKIT_DATASETS) + "/plants/thesis_fig_2_7.json";
+  ASSERT_EQ(run(std::string("simulate --plant-command '") + FRFKIT_TEST_PLANT +
+                "' --duration 3 -o " + path("ext.csv").string())
+                .status,
+            0);
+  ASSERT_EQ(
+      run("simulate --plant " + plant + " --duration 3 -o " + path("own.csv").string()).status, 0);
+  const frf::TimeLog ext = frf::read_log(path("ext.csv").string());
+  const frf::TimeLog own = frf::read_log(path("own.csv").string());
+  for (const std::string c : {"tau_m", "acc_m", "pos_m", "vel_m", "pos_l"}) {
+    EXPECT_EQ(ext.column(c), own.column(c)) << c;
+  }
+}
+
+}  // namespace

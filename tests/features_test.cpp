@@ -19,6 +19,7 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "chain_truth.hpp"
 #include "frf/chain.hpp"
 #include "frf/error.hpp"
 #include "frf/features.hpp"
@@ -31,9 +32,8 @@ using Complex = std::complex<double>;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr Eigen::Index kAccM = 2;  // chain.hpp, kChainOutputs
 
-struct Truth {
-  double omega, zeta;
-};
+using frfkit::test::chain_pairs;
+using frfkit::test::Truth;
 
 // 2000 log-spaced lines 0.1–20 Hz.
 std::vector<double> log_grid(double f0 = 0.1, double f1 = 20.0, int count = 2000) {
@@ -101,48 +101,6 @@ std::vector<Truth> complex_roots(const std::vector<double>& c) {
     std::sort(out.begin(), out.end(), [](Truth a, Truth b) { return a.omega < b.omega; });
     return out;
   }();
-}
-
-// Eigenvalues with Im > 0 of [0 I; −M⁻¹K −M⁻¹D], as |s| and ζ, sorted.
-std::vector<Truth> modes(const Eigen::MatrixXd& M, const Eigen::MatrixXd& K,
-                         const Eigen::MatrixXd& D) {
-  const Eigen::Index n = M.rows();
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-  A.topRightCorner(n, n).setIdentity();
-  A.bottomLeftCorner(n, n) = -M.inverse() * K;
-  A.bottomRightCorner(n, n) = -M.inverse() * D;
-  std::vector<Truth> out;
-  const Eigen::VectorXcd ev = A.eigenvalues();
-  for (const Complex s : ev) {
-    if (s.imag() > 1e-6) out.push_back({std::abs(s), -s.real() / std::abs(s)});
-  }
-  std::sort(out.begin(), out.end(), [](Truth a, Truth b) { return a.omega < b.omega; });
-  return out;
-}
-
-// Poles (the free chain's modes) and zeros (the modes with the motor held, since the FRF is
-// collocated) of a chain.
-void chain_pairs(const frf::Chain& c, std::vector<Truth>& zeros, std::vector<Truth>& poles) {
-  const auto N = static_cast<Eigen::Index>(c.inertias.size());
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(N, N);
-  Eigen::MatrixXd K = M;
-  Eigen::MatrixXd D = M;
-  for (Eigen::Index i = 0; i < N; ++i) M(i, i) = c.inertias[static_cast<std::size_t>(i)];
-  for (Eigen::Index i = 1; i < N; ++i) {
-    const double k = c.stiffnesses[static_cast<std::size_t>(i - 1)];
-    const double d = c.dampings[static_cast<std::size_t>(i - 1)];
-    K(i - 1, i - 1) += k;
-    K(i, i) += k;
-    K(i - 1, i) -= k;
-    K(i, i - 1) -= k;
-    D(i - 1, i - 1) += d;
-    D(i, i) += d;
-    D(i - 1, i) -= d;
-    D(i, i - 1) -= d;
-  }
-  poles = modes(M, K, D);
-  zeros = modes(M.bottomRightCorner(N - 1, N - 1), K.bottomRightCorner(N - 1, N - 1),
-                D.bottomRightCorner(N - 1, N - 1));
 }
 
 void expect_sections(const std::vector<frf::Section>& got, const std::vector<Truth>& want,

@@ -25,6 +25,7 @@
 #include "frf/lti_plant.hpp"
 #include "frf/sensor.hpp"
 #include "frf/state_space.hpp"
+#include "frf/welch.hpp"
 
 namespace {
 
@@ -179,6 +180,39 @@ TEST(LpmTest, BeatsDftRatioAndStaysWithinOnePercentAtFortyDb) {
                   std::string(frf::to_string(hold)).c_str(), lpm_err, dft_err);
       EXPECT_LE(lpm_err, 0.01);
       EXPECT_LT(lpm_err, dft_err);
+    }
+  }
+}
+
+// A single short chirp (10 s, 0.5–20 Hz): Welch H1 with the usual choice (Hann, the longest
+// power-of-two segment within a quarter of the record, 50 % overlap; as scipy.signal.csd /
+// welch with nperseg = 2048) suffers the sweep's non-stationarity and leakage at its 0.49 Hz
+// resolution; LPM on the same record is far closer to the exact FRF on its own lines, noise-free
+// and at 40 dB.
+TEST(LpmTest, BeatsWelchH1OnASingleShortChirp) {
+  frf::ChirpOptions chirp;
+  chirp.f0_hz = 0.5;
+  chirp.f1_hz = 20.0;
+  chirp.duration_s = 10.0;
+  const std::vector<double> tau = frf::chirp(chirp, kFs);
+  for (const Plant p : {Plant::two_mass, Plant::three_mass}) {
+    std::vector<double> acc(tau.size());
+    frf::LtiPlant plant(frf::decoupled_state_space(chain_of(p)), frf::kChainOutputs,
+                        {.sample_rate_hz = kFs, .hold = frf::Hold::foh});
+    plant.step(tau, {.acc_m = acc});
+    for (const double snr_db : {0.0, 40.0}) {
+      const std::vector<double> y = snr_db > 0.0 ? noisy(acc, snr_db, 21) : acc;
+      frf::WelchSpectra w(kFs, {}, tau.size());
+      w.add_record(tau, y);
+      ASSERT_EQ(w.segment_samples(), 2048U);
+      const double h1_err =
+          median_error(frf::estimate_frf(w, frf::Estimator::h1), p, frf::Hold::foh, 1.0, 20.0);
+      const double lpm_err =
+          median_error(frf::lpm(tau, y, kFs, band(0.5, 20.0)), p, frf::Hold::foh, 1.0, 20.0);
+      std::printf("10 s chirp, %s, %s: LPM %.3g, Welch H1 %.3g\n",
+                  p == Plant::two_mass ? "two-mass" : "three-mass",
+                  snr_db > 0.0 ? "40 dB" : "noise-free", lpm_err, h1_err);
+      EXPECT_LT(5.0 * lpm_err, h1_err);
     }
   }
 }

@@ -11,9 +11,11 @@
 #include <numbers>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "frf/error.hpp"
+#include "frf/lpm.hpp"
 #include "frf/metadata.hpp"
 
 namespace {
@@ -663,4 +665,40 @@ TEST(WelchErrorsTest, DftRatioRejectsABandWithoutLines) {
   EXPECT_EQ(
       message_of([&] { (void)frf::dft_frf(std::vector<double>(1000, 1.0), u, 1000.0, 1, 2); }),
       "input: is constant at 1 (no excitation)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Threads
+
+// Estimators on two threads at once (each planning transforms of its own sizes, as parallel
+// identify runs do) give bit for bit what they give alone: planning is serialised inside the
+// library, execution is thread safe.
+TEST(WelchThreadsTest, ConcurrentWelchAndLpmEqualTheirSerialResults) {
+  const std::vector<double> u = white(30000, 41);
+  std::vector<double> y(u.size());
+  for (std::size_t k = 1; k < u.size(); ++k) y[k] = 0.9 * y[k - 1] + 0.5 * u[k - 1];
+  auto run = [&](std::size_t variant) {
+    std::vector<std::complex<double>> out;
+    for (std::size_t i = 0; i < 6; ++i) {
+      const std::size_t nperseg = 256U << ((i + variant) % 4);
+      frf::WelchSpectra w(1000.0, {.segment_samples = nperseg}, u.size());
+      w.add_record(u, y);
+      const frf::Frf h = frf::estimate_frf(w, frf::Estimator::h1);
+      out.insert(out.end(), h.G.begin(), h.G.end());
+      const std::size_t n = u.size() - 1000 * (i + variant);
+      const frf::Frf g = frf::lpm(std::span(u).first(n), std::span(y).first(n), 1000.0, {});
+      out.insert(out.end(), g.G.begin(), g.G.end());
+    }
+    return out;
+  };
+  const std::vector<std::complex<double>> a_alone = run(0);
+  const std::vector<std::complex<double>> b_alone = run(1);
+  std::vector<std::complex<double>> a;
+  std::vector<std::complex<double>> b;
+  std::thread ta([&] { a = run(0); });
+  std::thread tb([&] { b = run(1); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, a_alone);
+  EXPECT_EQ(b, b_alone);
 }

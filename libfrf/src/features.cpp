@@ -336,8 +336,9 @@ struct Candidate {
   double rss = 0.0;
   double bic = 0.0;
   int iterations = 0;
-  std::string rejected;   // why it was rejected, or empty
-  bool extended = false;  // started from the previous fit and its residual, not from picks
+  std::string rejected;       // why it was rejected, or empty
+  bool extended = false;      // started from the previous fit and its residual, not from picks
+  bool beyond_picks = false;  // more pairs than |G| has extremum pairs
 };
 
 /// The model plus one pair started where it misses most: a pole at the largest excess of
@@ -366,6 +367,50 @@ Model extend(const Model& m, const std::vector<Line>& lines) {
   out.theta.tail(4) << std::log(lines[under].omega), kZetaDefault, std::log(lines[over].omega),
       kZetaDefault;
   return out;
+}
+
+/// The integrated autocorrelation length L = 1 + 2 Σ_{d≥1} ρ(d) of the fit's residuals along
+/// the lines (real and imaginary parts together), the sum stopped at the first ρ(d) ≤ 0
+/// (Geyer's initial positive sequence) and L kept within [1, K/10] for K lines.
+double correlation_length(const Model& m, const std::vector<Line>& lines) {
+  Eigen::VectorXd r;
+  residuals(m, lines, r, nullptr);
+  const auto k = static_cast<Eigen::Index>(lines.size());
+  const double r0 = r.squaredNorm();
+  if (!(r0 > 0.0)) return 1.0;
+  const double cap = std::max(1.0, static_cast<double>(k) / 10.0);
+  double length = 1.0;
+  for (Eigen::Index d = 1; d < k && length < cap; ++d) {
+    const double rho =
+        (r.head(k - d).dot(r.segment(d, k - d)) + r.segment(k, k - d).dot(r.tail(k - d))) / r0;
+    if (rho <= 0.0) break;
+    length += 2.0 * rho;
+  }
+  return std::min(length, cap);
+}
+
+/// Sorted sections (ω, ζ) of the model's zeros and poles.
+std::pair<std::vector<std::pair<double, double>>, std::vector<std::pair<double, double>>>
+sorted_sections(const Model& m) {
+  std::vector<std::pair<double, double>> zeros;
+  std::vector<std::pair<double, double>> poles;
+  for (int p = 0; p < m.pairs(); ++p) {
+    zeros.emplace_back(m.omega_z(p), m.zeta_z(p));
+    poles.emplace_back(m.omega_p(p), m.zeta_p(p));
+  }
+  std::sort(zeros.begin(), zeros.end());
+  std::sort(poles.begin(), poles.end());
+  return {zeros, poles};
+}
+
+/// z1 < p1 < z2 < p2 < …, as a collocated chain's FRF has (MATH.md §7).
+bool interlaced(const std::vector<std::pair<double, double>>& zeros,
+                const std::vector<std::pair<double, double>>& poles) {
+  for (std::size_t i = 0; i < zeros.size(); ++i) {
+    if (!(zeros[i].first < poles[i].first)) return false;
+    if (i + 1 < zeros.size() && !(poles[i].first < zeros[i + 1].first)) return false;
+  }
+  return true;
 }
 
 Section make_section(double omega, double zeta) {
@@ -515,14 +560,24 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
   std::vector<Candidate> candidates;
   const int available = static_cast<int>(by_count.size()) - 1;
   const double n_res = 2.0 * static_cast<double>(lines.size());
+  // A quasi-likelihood BIC (set below, once the pick-started fits are known):
+  // RSS / (ĉ L) + p ln(n / L) with L the residuals' correlation length (neighbouring lines
+  // share data, so n / L residuals are independent) and ĉ the dispersion, the residual
+  // variance of the most flexible fit. With coherence the weights are inverse variances and
+  // ĉ is at least 1 (no estimate is believed better than its coherence says); without, the
+  // weights are 1 and ĉ is the variance itself.
+  double corr_length = 1.0;
+  double dispersion = 1.0;
+  auto bic = [&](const Candidate& c) {
+    return c.rss / (dispersion * corr_length) +
+           (1.0 + 4.0 * c.pairs) * std::log(n_res / corr_length);
+  };
   auto finish = [&](Candidate& c) {
     const auto [rss, iterations] = levenberg_marquardt(c.model, lines);
     c.rss = rss;
     c.iterations = iterations;
     c.rejected = why_rejected(c.model, omega_lo, omega_hi);
-    const double floor = n_res * kRmsFloor * kRmsFloor;
-    c.bic =
-        n_res * std::log(std::max(rss, floor) / n_res) + (1.0 + 4.0 * c.pairs) * std::log(n_res);
+    c.bic = bic(c);
   };
   for (int m = 1; m <= std::min(options.max_pairs, available); ++m) {
     Candidate c;
@@ -530,8 +585,31 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
     c.picks = make_pairs(by_count[static_cast<std::size_t>(m)], lines);
     c.model = start_model(c.picks, lines, y);
     finish(c);
+    // A pick can be a noise wiggle while a true extremum was gated out: also start from the
+    // previous fit plus one pair where it misses most, and keep the better fit.
+    if (!candidates.empty() && candidates.back().rejected.empty()) {
+      Candidate e;
+      e.pairs = m;
+      e.picks = c.picks;
+      e.extended = true;
+      e.model = extend(candidates.back().model, lines);
+      finish(e);
+      if (e.rejected.empty() && (!c.rejected.empty() || e.rss < c.rss)) c = std::move(e);
+    }
     candidates.push_back(std::move(c));
   }
+  // Estimates on neighbouring lines share data (LPM windows, Welch leakage, smoothing), so
+  // their errors are correlated; counting each line as independent lets a spurious pair fit
+  // a correlated wiggle. L from the residual of the most flexible fit that is not rejected.
+  for (auto c = candidates.rbegin(); c != candidates.rend(); ++c) {
+    if (c->rejected.empty()) {
+      corr_length = correlation_length(c->model, lines);
+      const double floor = frf.coherence.empty() ? kRmsFloor * kRmsFloor : 1.0;
+      dispersion = std::max(floor, c->rss / (n_res - 1.0 - 4.0 * c->pairs));
+      break;
+    }
+  }
+  for (Candidate& c : candidates) c.bic = bic(c);
   // Pairs that leave no extremum in |G| (a zero and pole close together, well damped): one
   // more pair at a time, started where the last fit misses most, while the BIC improves.
   while (!candidates.empty() && candidates.back().pairs < options.max_pairs) {
@@ -545,6 +623,7 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
     c.pairs = last.pairs + 1;
     c.picks = last.picks;
     c.extended = true;
+    c.beyond_picks = true;
     c.model = extend(last.model, lines);
     finish(c);
     candidates.push_back(std::move(c));
@@ -558,9 +637,11 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
 
   // (c) The count by BIC among the fits that are not rejected.
   std::ostringstream sel;
-  sel << "BIC = n ln(RSS/n) + p ln n over n = " << lines.size() << " complex lines (2n real "
-      << "log residuals), p = 1 + 4m, RSS floored at rms " << kRmsFloor << ":";
+  sel << "BIC = RSS/(c L) + p ln(n/L) over n = " << 2 * lines.size() << " real log residuals of "
+      << lines.size() << " lines, correlation length L = " << num(corr_length)
+      << ", dispersion c = " << num(dispersion) << ", p = 1 + 4m; interlacing fits first:";
   const Candidate* best = nullptr;
+  const Candidate* best_interlaced = nullptr;
   for (const Candidate& c : candidates) {
     sel << " m=" << c.pairs << (c.extended ? " (one pair more, started from the residual)" : "")
         << ": ";
@@ -568,10 +649,17 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
       sel << "rejected (" << c.rejected << ");";
       continue;
     }
+    const auto [z, p] = sorted_sections(c.model);
+    const bool ordered = interlaced(z, p);
     sel << "BIC " << num(c.bic) << ", rms log error " << num(std::sqrt(c.rss / n_res)) << ", "
-        << c.iterations << " iterations;";
+        << c.iterations << " iterations" << (ordered ? "" : ", not interlacing") << ";";
     if (best == nullptr || c.bic < best->bic) best = &c;
+    if (ordered && (best_interlaced == nullptr || c.bic < best_interlaced->bic)) {
+      best_interlaced = &c;
+    }
   }
+  // A collocated chain interlaces: an interlacing fit is preferred to any that does not.
+  if (best_interlaced != nullptr) best = best_interlaced;
   if (best == nullptr) {
     out.model_selection = sel.str();
     out.message = "no anti-resonance/resonance pair in " + band +
@@ -583,16 +671,11 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
 
   // (d) The result.
   const Model& m = best->model;
-  std::vector<std::pair<double, double>> zeros;
-  std::vector<std::pair<double, double>> poles;
+  const auto [zeros, poles] = sorted_sections(m);
   double ratio = 1.0;
   for (int p = 0; p < m.pairs(); ++p) {
-    zeros.emplace_back(m.omega_z(p), m.zeta_z(p));
-    poles.emplace_back(m.omega_p(p), m.zeta_p(p));
     ratio *= (m.omega_p(p) * m.omega_p(p)) / (m.omega_z(p) * m.omega_z(p));
   }
-  std::sort(zeros.begin(), zeros.end());
-  std::sort(poles.begin(), poles.end());
   for (const auto& [w, z] : zeros) out.anti_resonances.push_back(make_section(w, z));
   for (const auto& [w, z] : poles) out.resonances.push_back(make_section(w, z));
   const double j_tot = std::exp(m.theta(0));
@@ -607,12 +690,7 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
         "the lowest extremum in the band is a maximum: the band starts above an "
         "anti-resonance, or the plant is not collocated");
   }
-  bool interlaced = true;
-  for (std::size_t i = 0; i < zeros.size(); ++i) {
-    if (!(zeros[i].first < poles[i].first)) interlaced = false;
-    if (i + 1 < zeros.size() && !(poles[i].first < zeros[i + 1].first)) interlaced = false;
-  }
-  if (!interlaced) {
+  if (!interlaced(zeros, poles)) {
     std::ostringstream w;
     w << "not interlacing (a collocated chain has z1 < p1 < z2 < …): anti-resonances";
     for (const auto& z : zeros) w << ' ' << num(hz(z.first));
@@ -639,14 +717,14 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
   }
   int picked = 0;
   for (const Candidate& c : candidates) {
-    if (!c.extended) picked = c.pairs;
+    if (!c.beyond_picks) picked = c.pairs;
   }
   if (best->pairs < picked) {
     out.warnings.push_back("pair count chosen by BIC: " + std::to_string(best->pairs) + " of " +
                            std::to_string(picked) + " candidate pairs kept (see model_selection)");
   }
   for (const Candidate& c : candidates) {
-    if (!c.rejected.empty() && !c.extended) {
+    if (!c.rejected.empty() && !c.beyond_picks) {
       out.warnings.push_back("the fit with " + std::to_string(c.pairs) +
                              " pairs was rejected: " + c.rejected);
     }

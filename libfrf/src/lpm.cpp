@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "frf/lpm.hpp"
 
-#include <fftw3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -15,6 +13,7 @@
 #include <Eigen/Core>
 #include <Eigen/QR>
 
+#include "fftw_r2c.hpp"
 #include "frf/error.hpp"
 #include "frf/sensor.hpp"
 
@@ -99,18 +98,13 @@ class LocalSolver {
 
 /// DFT lines 0 … M/2 of x (M = x.size()) by one FFTW r2c plan.
 std::vector<cd> real_dft(const std::vector<double>& x) {
-  const int m = static_cast<int>(x.size());
   const std::size_t lines = x.size() / 2 + 1;
-  std::unique_ptr<double, decltype(&fftw_free)> in(fftw_alloc_real(x.size()), &fftw_free);
-  std::unique_ptr<fftw_complex, decltype(&fftw_free)> out(fftw_alloc_complex(lines), &fftw_free);
-  if (!in || !out) throw std::bad_alloc();
-  const fftw_plan plan = fftw_plan_dft_r2c_1d(m, in.get(), out.get(), FFTW_ESTIMATE);
+  const detail::RealBuffer in = detail::real_buffer(x.size());
+  const detail::ComplexBuffer out = detail::complex_buffer(lines);
+  const detail::R2cPlan plan(x.size(), in.get(), out.get(), FFTW_ESTIMATE);
   std::copy(x.begin(), x.end(), in.get());
-  fftw_execute(plan);
-  fftw_destroy_plan(plan);
-  std::vector<cd> X(lines);
-  for (std::size_t k = 0; k < lines; ++k) X[k] = {out.get()[k][0], out.get()[k][1]};
-  return X;
+  plan.execute(in.get(), out.get());
+  return {out.get(), out.get() + lines};
 }
 
 }  // namespace

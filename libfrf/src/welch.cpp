@@ -6,68 +6,18 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "fftw_r2c.hpp"
 #include "frf/error.hpp"
 
 namespace frf {
 
 namespace detail {
 namespace {
-
-// FFTW's planner is not thread-safe; every plan of this file is made and destroyed under it.
-std::mutex& planner_mutex() {
-  static std::mutex m;
-  return m;
-}
-
-struct FftwFree {
-  void operator()(void* p) const { fftw_free(p); }
-};
-using RealBuffer = std::unique_ptr<double[], FftwFree>;
-using ComplexBuffer = std::unique_ptr<std::complex<double>[], FftwFree>;
-
-RealBuffer real_buffer(std::size_t n) {
-  return RealBuffer(fftw_alloc_real(std::max<std::size_t>(n, 1)));
-}
-ComplexBuffer complex_buffer(std::size_t n) {
-  // std::complex<double> and fftw_complex share their layout (FFTW manual §4.1.1).
-  return ComplexBuffer(
-      reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(std::max<std::size_t>(n, 1))));
-}
-fftw_complex* as_fftw(std::complex<double>* p) { return reinterpret_cast<fftw_complex*>(p); }
-
-/// A real-to-complex plan of length n from `in` to `out`, destroyed with the object.
-class R2cPlan {
- public:
-  R2cPlan(std::size_t n, double* in, std::complex<double>* out, unsigned flags) {
-    const std::lock_guard<std::mutex> lock(planner_mutex());
-    plan_ = fftw_plan_dft_r2c_1d(static_cast<int>(n), in, as_fftw(out), flags);
-    if (plan_ == nullptr) throw std::runtime_error("FFTW could not plan a transform");
-  }
-  ~R2cPlan() {
-    if (plan_ != nullptr) {
-      const std::lock_guard<std::mutex> lock(planner_mutex());
-      fftw_destroy_plan(plan_);
-    }
-  }
-  R2cPlan(const R2cPlan&) = delete;
-  R2cPlan& operator=(const R2cPlan&) = delete;
-  R2cPlan(R2cPlan&&) = delete;
-  R2cPlan& operator=(R2cPlan&&) = delete;
-
-  /// Transforms `in` into `out` (both allocated as the plan's arrays were).
-  void execute(double* in, std::complex<double>* out) const {
-    fftw_execute_dft_r2c(plan_, in, as_fftw(out));
-  }
-
- private:
-  fftw_plan plan_ = nullptr;
-};
 
 std::string count_text(std::size_t n) { return std::to_string(n); }
 

@@ -71,10 +71,16 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 /// 2. For m = 1 … max_pairs (the m most persistent pairs), Levenberg–Marquardt on
 ///    Σ w_k |log G_θ(jω_k) − log Ĝ_k|², θ = (log J_tot, log ω_zi, ζ_zi, log ω_pi, ζ_pi),
 ///    w_k = γ_k²/(1 − min(γ_k², 0.999)) (1 without coherence), started from the picks with ζ
-///    from the half-power width (0.05 when there is none).
-/// 3. m by BIC = n ln(RSS/n) + p ln n over the n = 2K real residuals and p = 1 + 4m
-///    parameters; a fit with a pair whose zero and pole cancel (|ω_z − ω_p|/ω_p < 1e-3, ζ
-///    within half of each other) or that leaves the band is rejected as spurious.
+///    from the half-power width (0.05 when there is none); for m ≥ 2 also from the fit with
+///    m − 1 pairs plus one pair where it misses most (a pick can be a noise wiggle while a
+///    true extremum was gated out), keeping the better fit.
+/// 3. m by a quasi-likelihood BIC = RSS/(c L) + p ln(n/L) over the n = 2K real residuals,
+///    p = 1 + 4m parameters, L the correlation length of the most flexible fit's residuals
+///    along the lines (estimates on neighbouring lines share data: LPM windows, leakage) and
+///    c its residual variance (at least 1 with coherence weights, which are inverse
+///    variances). A fit with a pair whose zero and pole cancel (|ω_z − ω_p|/ω_p < 1e-3, ζ
+///    within half of each other) or that leaves the band is rejected as spurious, and an
+///    interlacing fit is preferred to any fit that does not interlace.
 ///
 /// Returns status no_pair_in_band (with a message) when the band holds no min/max pair or no
 /// fit survives; never an empty success. Throws InputError ("--band", "frf") when the band is

@@ -67,8 +67,8 @@ struct LpmOptions {
 /// positive, "--f1" at or above fs/2 or a band holding no line, "y" of another length than
 /// "u", "u" or "y" not finite, "u" constant (zero included), or a record with fewer than
 /// 4 (2n + 1) lines in (0, fs/2). Cost: one real FFT of the padded record, plus two small QR
-/// factorisations per output line with no allocation per line. Uses FFTW's planner, which
-/// is not thread safe: do not call concurrently with other FFTW planning.
+/// factorisations per output line with no allocation per line. Thread safe: the library
+/// serialises its FFTW planning (with WelchSpectra's) internally.
 ///
 ///     const frf::Frf g = frf::lpm(tau, acc, 1000.0, {.f0_hz = 0.2, .f1_hz = 20.0});
 Frf lpm(std::span<const double> u, std::span<const double> y, double sample_rate_hz,

@@ -20,6 +20,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(Ceres 2.1 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
 
 # Warnings as errors for the project's own code only (never exported).
 add_library(frfkit_warnings INTERFACE)
@@ -37,6 +39,7 @@ set(FRFKIT_SOURCE_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/datasets")
 set(FRFKIT_INSTALL_DATASETS "${CMAKE_INSTALL_FULL_DATADIR}/frfkit/datasets")
 
 add_subdirectory(libfrf)
+add_subdirectory(libmatch)
 add_subdirectory(apps)
 
 if(FRFKIT_BUILD_TESTS)
@@ -50,7 +53,7 @@ if(FRFKIT_BUILD_BENCHMARKS)
   endif()
 endif()
 
-# Packaging: find_package(frfkit) gives frfkit::frf.
+# Packaging: find_package(frfkit) gives frfkit::frf and frfkit::match.
 include(CMakePackageConfigHelpers)
 install(EXPORT frfkitTargets NAMESPACE frfkit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/frfkit)
 configure_package_config_file(cmake/frfkitConfig.cmake.in

@@ -2,5 +2,5 @@ file(GLOB FRFKIT_BENCHMARKS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_ben
 foreach(src ${FRFKIT_BENCHMARKS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE frfkit::frf benchmark::benchmark frfkit_warnings)
+  target_link_libraries(${name} PRIVATE frfkit::frf frfkit::match benchmark::benchmark frfkit_warnings)
 endforeach()

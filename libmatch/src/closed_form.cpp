@@ -1,0 +1,231 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "match/closed_form.hpp"
+
+#include <array>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <utility>
+
+namespace match {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+
+/// Six significant digits, for messages.
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(6) << v;
+  return s.str();
+}
+
+std::string hz(double omega) { return num(omega / kTwoPi) + " Hz"; }
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+constexpr std::array<std::pair<MatchStatus, std::string_view>, 6> kStatusNames{{
+    {MatchStatus::ok, "ok"},
+    {MatchStatus::no_pair_in_band, "no_pair_in_band"},
+    {MatchStatus::not_interlacing, "not_interlacing"},
+    {MatchStatus::no_positive_solution, "no_positive_solution"},
+    {MatchStatus::diverged, "diverged"},
+    {MatchStatus::not_converged, "not_converged"},
+}};
+
+constexpr std::array<std::pair<Strategy, std::string_view>, 3> kStrategyNames{{
+    {Strategy::lowest_pair, "lowest_pair"},
+    {Strategy::terminal_pair, "terminal_pair"},
+    {Strategy::highest_pair, "highest_pair"},
+}};
+
+}  // namespace
+
+std::string_view to_string(MatchStatus s) {
+  for (const auto& [v, name] : kStatusNames) {
+    if (v == s) return name;
+  }
+  return "unknown";
+}
+
+std::optional<MatchStatus> match_status_from_string(std::string_view name) {
+  for (const auto& [v, n] : kStatusNames) {
+    if (n == name) return v;
+  }
+  return std::nullopt;
+}
+
+std::string_view to_string(Strategy s) {
+  for (const auto& [v, name] : kStrategyNames) {
+    if (v == s) return name;
+  }
+  return "unknown";
+}
+
+std::optional<Strategy> strategy_from_string(std::string_view name) {
+  for (const auto& [v, n] : kStrategyNames) {
+    if (n == name) return v;
+  }
+  return std::nullopt;
+}
+
+TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p,
+                                  double zeta_z) {
+  TwoMassMatch m;
+  m.dc_gain = dc_gain;
+  m.omega_z = omega_z;
+  m.omega_p = omega_p;
+  if (!finite_positive(dc_gain)) {
+    m.status = MatchStatus::no_positive_solution;
+    m.message = "the DC gain " + num(dc_gain) + " is not positive: no total inertia";
+    return m;
+  }
+  if (!(finite_positive(omega_z) && omega_z < omega_p && std::isfinite(omega_p))) {
+    m.status = MatchStatus::not_interlacing;
+    m.message = "the anti-resonance " + hz(omega_z) + " must lie below the resonance " +
+                hz(omega_p) + " (a collocated two-mass FRF has 0 < ω_z < ω_p)";
+    return m;
+  }
+  // MATH.md §8.
+  const double J_tot = 1.0 / dc_gain;
+  TwoMassParams& p = m.params;
+  p.J_m = J_tot * (omega_z * omega_z) / (omega_p * omega_p);
+  p.J_g = J_tot - p.J_m;
+  p.k_g = p.J_g * omega_z * omega_z;
+  // ζ_z = d_g / (2 √(J_g k_g)) (MATH.md §2).
+  p.d_g = 2.0 * std::max(zeta_z, 0.0) * std::sqrt(p.J_g * p.k_g);
+  m.status = MatchStatus::ok;
+  m.message = "two_mass from the pair " + hz(omega_z) + " / " + hz(omega_p);
+  return m;
+}
+
+ThreeMassMatch closed_form_three_mass(double dc_gain, double omega_z1, double omega_z2,
+                                      double omega_p1, double omega_p2) {
+  ThreeMassMatch m;
+  m.dc_gain = dc_gain;
+  m.omega_z1 = omega_z1;
+  m.omega_z2 = omega_z2;
+  m.omega_p1 = omega_p1;
+  m.omega_p2 = omega_p2;
+  if (!finite_positive(dc_gain)) {
+    m.status = MatchStatus::no_positive_solution;
+    m.message = "the DC gain " + num(dc_gain) + " is not positive: no total inertia";
+    return m;
+  }
+  if (!(finite_positive(omega_z1) && omega_z1 < omega_p1 && omega_p1 < omega_z2 &&
+        omega_z2 < omega_p2 && std::isfinite(omega_p2))) {
+    m.status = MatchStatus::not_interlacing;
+    m.message = "the pairs " + hz(omega_z1) + " / " + hz(omega_p1) + " and " + hz(omega_z2) +
+                " / " + hz(omega_p2) + " do not interlace (ω_z1 < ω_p1 < ω_z2 < ω_p2)";
+    return m;
+  }
+  // MATH.md §8 (with §3's a₁, a₀, b₁, b₀).
+  const double J_tot = 1.0 / dc_gain;
+  const double z1 = omega_z1 * omega_z1;
+  const double z2 = omega_z2 * omega_z2;
+  const double p1 = omega_p1 * omega_p1;
+  const double p2 = omega_p2 * omega_p2;
+  const double a1 = z1 + z2;
+  const double a0 = z1 * z2;
+  const double b1 = p1 + p2;
+  const double b0 = p1 * p2;
+  ThreeMassParams& p = m.params;
+  p.J_m = J_tot * a0 / b0;
+  p.k_g = p.J_m * (b1 - a1);
+  p.J_g = p.k_g / (a1 - a0 * (J_tot - p.J_m) / p.k_g);
+  p.J_l = J_tot - p.J_m - p.J_g;
+  p.k_l = a0 * p.J_g * p.J_l / p.k_g;
+  const std::array<std::pair<double, const char*>, 5> values{
+      {{p.J_m, "J_m"}, {p.k_g, "k_g"}, {p.J_g, "J_g"}, {p.J_l, "J_l"}, {p.k_l, "k_l"}}};
+  for (const auto& [v, name] : values) {
+    if (!finite_positive(v)) {
+      m.status = MatchStatus::no_positive_solution;
+      m.message = std::string("no positive three-mass solution: ") + name + " = " + num(v) +
+                  " from the pairs " + hz(omega_z1) + " / " + hz(omega_p1) + " and " +
+                  hz(omega_z2) + " / " + hz(omega_p2);
+      return m;
+    }
+  }
+  m.status = MatchStatus::ok;
+  m.message = "three_mass from the pairs " + hz(omega_z1) + " / " + hz(omega_p1) + " and " +
+              hz(omega_z2) + " / " + hz(omega_p2);
+  return m;
+}
+
+TwoMassMatch appendix_e1(double dc_gain, double omega_z, double omega_p,
+                         const AppendixE1Options& options) {
+  TwoMassMatch m = closed_form_two_mass(dc_gain, omega_z, omega_p);
+  if (m.status != MatchStatus::ok) return m;
+  const double J_tot = 1.0 / dc_gain;
+  const double wz2 = omega_z * omega_z;
+  const double wp2 = omega_p * omega_p;
+  const double r = wz2 / (wp2 - wz2);
+  double J_m = options.start_J_m > 0.0 ? options.start_J_m : J_tot / 2.0;
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    // The thesis's steps, literally.
+    const double J_g = J_tot - J_m;
+    const double k_g = J_g * wz2;
+    const double next = k_g / (wp2 - k_g / J_g);
+    m.iterations = it;
+    if (!(next > 0.0 && next < J_tot) || !std::isfinite(next)) {
+      m.status = MatchStatus::diverged;
+      m.message = "Appendix E.1 diverged at iteration " + std::to_string(it) + " (J_m = " +
+                  num(next) + " left (0, J_tot)): it converges only when ω_p² > 2ω_z² " +
+                  "(J_g > J_m); here r = ω_z²/(ω_p² − ω_z²) = " + num(r);
+      return m;
+    }
+    const bool done = std::abs(next - J_m) <= options.tolerance * next;
+    J_m = next;
+    if (done) {
+      m.params.J_m = J_m;
+      m.params.J_g = J_tot - J_m;
+      m.params.k_g = m.params.J_g * wz2;
+      m.params.d_g = 0.0;
+      m.message = "two_mass by Appendix E.1 in " + std::to_string(it) + " iterations from the pair " +
+                  hz(omega_z) + " / " + hz(omega_p);
+      return m;
+    }
+  }
+  m.status = r >= 1.0 ? MatchStatus::diverged : MatchStatus::not_converged;
+  m.message = std::string("Appendix E.1 ") + (r >= 1.0 ? "does not converge" : "did not converge") +
+              " in " + std::to_string(options.max_iterations) +
+              " iterations: its contraction factor r = ω_z²/(ω_p² − ω_z²) = " + num(r) +
+              (r >= 1.0 ? " is not below 1 (J_g ≤ J_m, MATH.md §8)" : "");
+  return m;
+}
+
+TwoMassMatch match_two_mass(const frf::Features& features, Strategy strategy) {
+  const auto n = features.anti_resonances.size();
+  if (features.status != frf::Features::Status::ok || n == 0 ||
+      features.resonances.size() != n) {
+    TwoMassMatch m;
+    m.status = MatchStatus::no_pair_in_band;
+    m.message = "no anti-resonance/resonance pair to match" +
+                (features.message.empty() ? std::string() : ": " + features.message);
+    return m;
+  }
+  const frf::Section& z =
+      strategy == Strategy::highest_pair ? features.anti_resonances[n - 1] : features.anti_resonances[0];
+  const frf::Section& p =
+      strategy == Strategy::lowest_pair ? features.resonances[0] : features.resonances[n - 1];
+  TwoMassMatch m = closed_form_two_mass(features.dc_gain, z.omega_rad_s, p.omega_rad_s, z.zeta);
+  if (m.status == MatchStatus::ok) m.message += " (" + std::string(to_string(strategy)) + ")";
+  return m;
+}
+
+ThreeMassMatch match_three_mass(const frf::Features& features) {
+  if (features.status != frf::Features::Status::ok || features.anti_resonances.size() < 2 ||
+      features.resonances.size() < 2) {
+    ThreeMassMatch m;
+    m.status = MatchStatus::no_pair_in_band;
+    m.message = "a three_mass match needs two anti-resonance/resonance pairs; the features hold " +
+                std::to_string(std::min(features.anti_resonances.size(),
+                                        features.resonances.size()));
+    return m;
+  }
+  return closed_form_three_mass(features.dc_gain, features.anti_resonances[0].omega_rad_s,
+                                features.anti_resonances[1].omega_rad_s,
+                                features.resonances[0].omega_rad_s,
+                                features.resonances[1].omega_rad_s);
+}
+
+}  // namespace match

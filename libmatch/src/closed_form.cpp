@@ -68,8 +68,7 @@ std::optional<Strategy> strategy_from_string(std::string_view name) {
   return std::nullopt;
 }
 
-TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p,
-                                  double zeta_z) {
+TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p, double zeta_z) {
   TwoMassMatch m;
   m.dc_gain = dc_gain;
   m.omega_z = omega_z;
@@ -168,8 +167,9 @@ TwoMassMatch appendix_e1(double dc_gain, double omega_z, double omega_p,
     m.iterations = it;
     if (!(next > 0.0 && next < J_tot) || !std::isfinite(next)) {
       m.status = MatchStatus::diverged;
-      m.message = "Appendix E.1 diverged at iteration " + std::to_string(it) + " (J_m = " +
-                  num(next) + " left (0, J_tot)): it converges only when ω_p² > 2ω_z² " +
+      m.message = "Appendix E.1 diverged at iteration " + std::to_string(it) +
+                  " (J_m = " + num(next) +
+                  " left (0, J_tot)): it converges only when ω_p² > 2ω_z² " +
                   "(J_g > J_m); here r = ω_z²/(ω_p² − ω_z²) = " + num(r);
       return m;
     }
@@ -180,8 +180,8 @@ TwoMassMatch appendix_e1(double dc_gain, double omega_z, double omega_p,
       m.params.J_g = J_tot - J_m;
       m.params.k_g = m.params.J_g * wz2;
       m.params.d_g = 0.0;
-      m.message = "two_mass by Appendix E.1 in " + std::to_string(it) + " iterations from the pair " +
-                  hz(omega_z) + " / " + hz(omega_p);
+      m.message = "two_mass by Appendix E.1 in " + std::to_string(it) +
+                  " iterations from the pair " + hz(omega_z) + " / " + hz(omega_p);
       return m;
     }
   }
@@ -195,16 +195,15 @@ TwoMassMatch appendix_e1(double dc_gain, double omega_z, double omega_p,
 
 TwoMassMatch match_two_mass(const frf::Features& features, Strategy strategy) {
   const auto n = features.anti_resonances.size();
-  if (features.status != frf::Features::Status::ok || n == 0 ||
-      features.resonances.size() != n) {
+  if (features.status != frf::Features::Status::ok || n == 0 || features.resonances.size() != n) {
     TwoMassMatch m;
     m.status = MatchStatus::no_pair_in_band;
     m.message = "no anti-resonance/resonance pair to match" +
                 (features.message.empty() ? std::string() : ": " + features.message);
     return m;
   }
-  const frf::Section& z =
-      strategy == Strategy::highest_pair ? features.anti_resonances[n - 1] : features.anti_resonances[0];
+  const frf::Section& z = strategy == Strategy::highest_pair ? features.anti_resonances[n - 1]
+                                                             : features.anti_resonances[0];
   const frf::Section& p =
       strategy == Strategy::lowest_pair ? features.resonances[0] : features.resonances[n - 1];
   TwoMassMatch m = closed_form_two_mass(features.dc_gain, z.omega_rad_s, p.omega_rad_s, z.zeta);
@@ -217,9 +216,9 @@ ThreeMassMatch match_three_mass(const frf::Features& features) {
       features.resonances.size() < 2) {
     ThreeMassMatch m;
     m.status = MatchStatus::no_pair_in_band;
-    m.message = "a three_mass match needs two anti-resonance/resonance pairs; the features hold " +
-                std::to_string(std::min(features.anti_resonances.size(),
-                                        features.resonances.size()));
+    m.message =
+        "a three_mass match needs two anti-resonance/resonance pairs; the features hold " +
+        std::to_string(std::min(features.anti_resonances.size(), features.resonances.size()));
     return m;
   }
   return closed_form_three_mass(features.dc_gain, features.anti_resonances[0].omega_rad_s,

@@ -28,8 +28,8 @@ void check_non_negative(double v, const char* name) {
 Complex three_mass_denominator(const ThreeMassParams& p, Complex s) {
   const double Jt = p.total_inertia();
   const double d4 = p.J_m * p.J_g * p.J_l;
-  const double d3 = p.J_g * p.J_l * p.d_g + p.J_m * p.J_g * p.d_l + p.J_m * p.J_l * p.d_g +
-                    p.J_m * p.J_l * p.d_l;
+  const double d3 =
+      p.J_g * p.J_l * p.d_g + p.J_m * p.J_g * p.d_l + p.J_m * p.J_l * p.d_g + p.J_m * p.J_l * p.d_l;
   const double d2 = p.J_g * p.J_l * p.k_g + p.J_m * p.J_g * p.k_l + p.J_m * p.J_l * p.k_g +
                     p.J_m * p.J_l * p.k_l + Jt * p.d_g * p.d_l;
   const double d1 = Jt * (p.d_g * p.k_l + p.d_l * p.k_g);

@@ -601,13 +601,12 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
   // Estimates on neighbouring lines share data (LPM windows, Welch leakage, smoothing), so
   // their errors are correlated; counting each line as independent lets a spurious pair fit
   // a correlated wiggle. L from the residual of the most flexible fit that is not rejected.
-  for (auto c = candidates.rbegin(); c != candidates.rend(); ++c) {
-    if (c->rejected.empty()) {
-      corr_length = correlation_length(c->model, lines);
-      const double floor = frf.coherence.empty() ? kRmsFloor * kRmsFloor : 1.0;
-      dispersion = std::max(floor, c->rss / (n_res - 1.0 - 4.0 * c->pairs));
-      break;
-    }
+  const auto flexible = std::find_if(candidates.rbegin(), candidates.rend(),
+                                     [](const Candidate& c) { return c.rejected.empty(); });
+  if (flexible != candidates.rend()) {
+    corr_length = correlation_length(flexible->model, lines);
+    const double floor = frf.coherence.empty() ? kRmsFloor * kRmsFloor : 1.0;
+    dispersion = std::max(floor, flexible->rss / (n_res - 1.0 - 4.0 * flexible->pairs));
   }
   for (Candidate& c : candidates) c.bic = bic(c);
   // Pairs that leave no extremum in |G| (a zero and pole close together, well damped): one

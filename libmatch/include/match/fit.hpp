@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <complex>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "frf/frf.hpp"
+#include "frf/hold.hpp"
+#include "match/closed_form.hpp"
+#include "match/params.hpp"
+
+namespace match {
+
+/// How the full-FRF fit is solved (`--method ceres|nlopt`).
+enum class FitMethod {
+  ceres,  ///< local least squares (Levenberg–Marquardt, autodiff) from the start
+  nlopt,  ///< bounded global search (NLopt), then polished locally
+};
+
+std::string_view to_string(FitMethod m);
+std::optional<FitMethod> fit_method_from_string(std::string_view name);
+
+/// The full-FRF fit of MATH.md §8: minimise Σ_k w_k |log G_θ(jω_k) − log Ĝ_k|² over
+/// log θ, w_k = γ_k²/(1 − min(γ_k², 0.999)) (1 without a coherence column).
+struct FitOptions {
+  FitMethod method = FitMethod::ceres;
+  /// Band [Hz]; 0, 0 takes every line of the FRF. Otherwise within the FRF's lines.
+  double band_lo_hz = 0.0, band_hi_hz = 0.0;
+  /// The model is evaluated as the sampled-data FRF of the plant discretised with this hold
+  /// at `sample_rate_hz` when it is zoh (MATH.md §6: a zoh log inflates apparent damping);
+  /// continuous otherwise. Taken from the FRF's `hold` and `sample_rate_hz` metadata by
+  /// options_for().
+  frf::Hold hold = frf::Hold::foh;
+  double sample_rate_hz = 0.0;
+  /// false: only the dampings (d_g, d_l) are fitted, the frequencies and inertias held at
+  /// the start (the thesis's damping step, done from data).
+  bool fit_all = true;
+  /// Extras a real drive needs (`--extras delay,friction`), off by default, both fitted ≥ 0:
+  /// a dead time, G·e^{−jωT_d}; and viscous motor friction to ground d_m, which adds
+  /// −d_m φ̇_m to the motor's equation (MATH.md §2, §3) and feeds the receptance back:
+  /// G_f = G/(1 + d_m G/s) = sN/(sD + d_m N). With it the acceleration FRF no longer tends to
+  /// 1/J_tot at low frequency but to s/d_m (0 at DC): velocity settles at τ/d_m, and J_tot is
+  /// then seen only above the corner d_m/J_tot. With a zoh hold the delay multiplies the
+  /// sampled-data FRF (exact for whole samples).
+  bool delay = false;
+  bool friction = false;
+  /// Ceres: the most Levenberg–Marquardt iterations (NLopt has its own evaluation budgets).
+  int max_iterations = 200;
+
+  /// Throws frf::InputError("", 0, FLAG, REASON) for an empty or inverted band, a zoh hold
+  /// without a positive sample rate, or max_iterations < 1.
+  void validate() const;
+};
+
+/// The options a fit of `frf` should use: its hold and sample rate from the metadata.
+FitOptions options_for(const frf::Frf& frf, FitOptions base = {});
+
+/// The fit's outcome (FORMATS.md §4's `fit` and `std` objects).
+struct FitResult {
+  MatchStatus status = MatchStatus::not_converged;
+  std::string message;
+  ModelType model = ModelType::two_mass;
+  TwoMassParams two_mass;      ///< the result when model is two_mass
+  ThreeMassParams three_mass;  ///< the result when model is three_mass
+  /// Standard deviation of each fitted parameter, in FORMATS.md §4's names and order (only the
+  /// dampings with fit_all = false), then "delay_s" and "d_m" when those extras are fitted:
+  /// Ceres' covariance (JᵀJ)⁻¹ of the weighted residuals at the solution in log θ, scaled by
+  /// the residual variance s² = Σ r²/(2K − p) = 2·final_cost/(2K − p) (2K real residuals of
+  /// K lines, p fitted variables; MATH.md §8), σ_θ = θ σ_{log θ}. Empty (with a note in the
+  /// message) when the Jacobian is rank deficient at the solution.
+  std::vector<std::pair<std::string, double>> std;
+  double delay_s = 0.0;                         ///< T_d when delay was fitted
+  double friction = 0.0;                        ///< d_m [N·m·s/rad] when friction was fitted
+  double initial_cost = 0.0, final_cost = 0.0;  ///< ½ Σ w |r|² at the start and the end
+  /// Ceres: Levenberg–Marquardt iterations (accepted and rejected steps); NLopt: cost
+  /// evaluations of the global and the local stage together.
+  int iterations = 0;
+  bool converged = false;      ///< the solver's convergence test passed (status ok needs it)
+  double rms_log_error = 0.0;  ///< rms |log G_θ − log Ĝ| (unweighted) over the band
+  double rms_db = 0.0;         ///< rms magnitude error [dB]
+  double rms_deg = 0.0;        ///< rms phase error [degrees]
+  double band_lo_hz = 0.0, band_hi_hz = 0.0;  ///< the band used [Hz]
+  std::string start = "closed_form";          ///< what the fit started from
+};
+
+/// The motor-acceleration FRF of `p` sampled with a zero-order hold at `period_s` (MATH.md §6),
+/// at z = e^{jωT} for each ω [rad/s]: the model the fits use for hold zoh. By partial fractions,
+/// G(s)/s = 1/(J_tot s) + Σ_i r_i/(s − p_i) over the roots p_i of D (G is biproper, so G/s is
+/// strictly proper), G_zoh(z) = (1 − z⁻¹) Σ_i r_i/(1 − e^{p_i T} z⁻¹); the same as the acc_m row
+/// of frf::frequency_response(frf::discretise(physical_state_space(p.chain()), T, zoh), ω).
+/// NaN where the poles repeat (a critically damped mode).
+std::vector<std::complex<double>> zoh_motor_frf(const TwoMassParams& p,
+                                                std::span<const double> omega_rad_s,
+                                                double period_s);
+/// The same for a three-mass model.
+std::vector<std::complex<double>> zoh_motor_frf(const ThreeMassParams& p,
+                                                std::span<const double> omega_rad_s,
+                                                double period_s);
+
+/// Fits a two-mass model to `frf` (motor acceleration over torque) from `start`.
+///
+/// The residuals are r_k = √w_k (log G_θ − log Ĝ_k), real and imaginary (wrapped into
+/// (−π, π]) parts, over the lines of the band with w_k > 0, in the variables log θ: Ceres
+/// Levenberg–Marquardt with automatic derivatives for the continuous model and central
+/// differences for the zoh model; or, with FitMethod::nlopt, GN_DIRECT_L over a box of a
+/// factor 10 around the start in every θ (T_d ≤ half a period of the band's top line,
+/// d_m/J_tot ≤ 10 × its lowest ω) and LN_BOBYQA from the better of its best point and the
+/// start. A damping that starts at 0 starts at ζ = 0.02 instead (d = 2ζ√(J k), MATH.md §2).
+/// Status ok when the solver converged to a finite point; not_converged (message saying why)
+/// otherwise. Cost O(K) per evaluation, a few milliseconds for 2000 lines.
+///
+/// Throws frf::InputError for a malformed FRF ("frf": sizes that disagree, a non-positive
+/// frequency, a response that is not finite and non-zero, a coherence outside 0…1, fewer lines
+/// with non-zero weight in the band than parameters fitted), a band outside the FRF's lines
+/// ("--band"), an invalid start (as start.validate()) and as options.validate().
+FitResult fit_two_mass(const frf::Frf& frf, const TwoMassParams& start, const FitOptions& options);
+
+/// Fits a three-mass model likewise.
+FitResult fit_three_mass(const frf::Frf& frf, const ThreeMassParams& start,
+                         const FitOptions& options);
+
+}  // namespace match

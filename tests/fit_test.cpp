@@ -1,0 +1,407 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "match/fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "frf/chain.hpp"
+#include "frf/error.hpp"
+#include "frf/plant_model.hpp"
+#include "frf/state_space.hpp"
+
+namespace {
+
+using Complex = std::complex<double>;
+using match::FitOptions;
+using match::FitResult;
+using match::MatchStatus;
+using match::ThreeMassParams;
+using match::TwoMassParams;
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+const TwoMassParams kFig27{0.006, 0.030, 5.0, 0.030};
+const ThreeMassParams kFig210{0.006, 0.030, 0.060, 5.0, 5.0, 0.030, 0.030};
+
+/// 2000 log-spaced lines 0.1–20 Hz.
+std::vector<double> test_freqs(int n = 2000) {
+  std::vector<double> f(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) f[static_cast<std::size_t>(i)] = 0.1 * std::pow(200.0, i / (n - 1.0));
+  return f;
+}
+
+std::vector<double> omegas(const std::vector<double>& f) {
+  std::vector<double> w(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) w[i] = kTwoPi * f[i];
+  return w;
+}
+
+template <class Params>
+frf::Frf exact_frf(const Params& p) {
+  frf::Frf out;
+  out.freq_hz = test_freqs();
+  for (const double f : out.freq_hz) out.G.push_back(p.motor_frf({0.0, kTwoPi * f}));
+  return out;
+}
+
+/// The sampled-data FRF of the plant with a zero-order hold (MATH.md §6), acc_m row.
+template <class Params>
+frf::Frf zoh_frf(const Params& p, double fs) {
+  frf::Frf out;
+  out.freq_hz = test_freqs();
+  const auto d = frf::discretise(frf::physical_state_space(p.chain()), 1.0 / fs, frf::Hold::zoh);
+  const Eigen::MatrixXcd h = frf::frequency_response(d, omegas(out.freq_hz));
+  for (Eigen::Index i = 0; i < h.cols(); ++i) out.G.push_back(h(2, i));
+  return out;
+}
+
+ThreeMassParams three_mass_of(const frf::Chain& c) {
+  return {c.inertias[0],    c.inertias[1], c.inertias[2], c.stiffnesses[0],
+          c.stiffnesses[1], c.dampings[0], c.dampings[1]};
+}
+
+ThreeMassParams appendix_c(int k_g) {
+  return three_mass_of(frf::read_plant_model(FRFKIT_DATASETS "/plants/thesis_appendix_c_kg" +
+                                             std::to_string(k_g) + ".json")
+                           .chain);
+}
+
+/// |s| of the roots of Σ c_j s^j (coefficients of s⁰ first), sorted, one per complex pair.
+std::vector<double> natural_frequencies(const std::vector<double>& c) {
+  const auto m = static_cast<Eigen::Index>(c.size()) - 1;
+  Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(m, m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    companion(0, j) = -c[static_cast<std::size_t>(m - 1 - j)] / c.back();
+    if (j + 1 < m) companion(j + 1, j) = 1.0;
+  }
+  const Eigen::VectorXcd r = Eigen::EigenSolver<Eigen::MatrixXd>(companion).eigenvalues();
+  std::vector<double> w;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    if (r(i).imag() > 0.0) w.push_back(std::abs(r(i)));
+  }
+  std::sort(w.begin(), w.end());
+  return w;
+}
+
+/// The closed form (MATH.md §8) from the damped zeros and poles (roots of N and D, MATH.md §2).
+TwoMassParams damped_start(const TwoMassParams& p) {
+  const double J_tot = p.total_inertia();
+  const auto z = natural_frequencies({p.k_g, p.d_g, p.J_g});
+  const auto q = natural_frequencies({J_tot * p.k_g, J_tot * p.d_g, p.J_m * p.J_g});
+  const auto m = match::closed_form_two_mass(1.0 / J_tot, z.at(0), q.at(0));
+  EXPECT_EQ(m.status, MatchStatus::ok) << m.message;
+  return m.params;
+}
+
+/// The same for three masses (MATH.md §3's N and D).
+ThreeMassParams damped_start(const ThreeMassParams& p) {
+  const double Jt = p.total_inertia();
+  const std::vector<double> n{p.k_g * p.k_l, p.d_g * p.k_l + p.d_l * p.k_g,
+                              p.J_g * p.k_l + p.J_l * p.k_g + p.J_l * p.k_l + p.d_g * p.d_l,
+                              p.J_g * p.d_l + p.J_l * p.d_g + p.J_l * p.d_l, p.J_g * p.J_l};
+  const std::vector<double> d{
+      Jt * p.k_g * p.k_l, Jt * (p.d_g * p.k_l + p.d_l * p.k_g),
+      p.J_g * p.J_l * p.k_g + p.J_m * p.J_g * p.k_l + p.J_m * p.J_l * p.k_g +
+          p.J_m * p.J_l * p.k_l + Jt * p.d_g * p.d_l,
+      p.J_g * p.J_l * p.d_g + p.J_m * p.J_g * p.d_l + p.J_m * p.J_l * p.d_g + p.J_m * p.J_l * p.d_l,
+      p.J_m * p.J_g * p.J_l};
+  const auto z = natural_frequencies(n);
+  const auto q = natural_frequencies(d);
+  const auto m = match::closed_form_three_mass(1.0 / Jt, z.at(0), z.at(1), q.at(0), q.at(1));
+  EXPECT_EQ(m.status, MatchStatus::ok) << m.message;
+  return m.params;
+}
+
+std::vector<double> values(const TwoMassParams& p) { return {p.J_m, p.J_g, p.k_g, p.d_g}; }
+std::vector<double> values(const ThreeMassParams& p) {
+  return {p.J_m, p.J_g, p.J_l, p.k_g, p.k_l, p.d_g, p.d_l};
+}
+std::vector<double> values(const FitResult& r) {
+  return r.model == match::ModelType::two_mass ? values(r.two_mass) : values(r.three_mass);
+}
+
+FitResult fit(const frf::Frf& data, const TwoMassParams& start, const FitOptions& o) {
+  return match::fit_two_mass(data, start, o);
+}
+FitResult fit(const frf::Frf& data, const ThreeMassParams& start, const FitOptions& o) {
+  return match::fit_three_mass(data, start, o);
+}
+
+void expect_relative(const std::vector<double>& got, const std::vector<double>& want, double tol) {
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_NEAR(got[i] / want[i], 1.0, tol)
+        << "parameter " << i << ": " << got[i] << " vs " << want[i];
+  }
+}
+
+/// Ĝ = G (1 + ε), ε complex with independent N(0, σ_k²) parts; coherence γ² = w/(1 + w) with
+/// w_k ∝ 1/σ_k² (MATH.md §8's weight, below its cap), σ_k from `sigma` to 2·sigma along the band.
+frf::Frf noisy(const frf::Frf& exact, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  frf::Frf out = exact;
+  const auto n = static_cast<double>(exact.G.size());
+  for (std::size_t i = 0; i < exact.G.size(); ++i) {
+    const double s = sigma * (1.0 + static_cast<double>(i) / n);
+    const double re = normal(rng);
+    const double im = normal(rng);
+    out.G[i] *= Complex(1.0 + s * re, s * im);
+    const double w = 100.0 * (sigma / s) * (sigma / s);
+    out.coherence.push_back(w / (1.0 + w));
+  }
+  return out;
+}
+
+template <class Params>
+void expect_exact_recovery(const Params& truth) {
+  const FitResult r = fit(exact_frf(truth), damped_start(truth), {});
+  ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
+  EXPECT_TRUE(r.converged);
+  expect_relative(values(r), values(truth), 1e-6);
+  EXPECT_LT(r.rms_log_error, 1e-8);
+  EXPECT_LT(r.final_cost, r.initial_cost);
+}
+
+TEST(FitCeres, RecoversTheFig27TwoMassFromItsExactFrf) { expect_exact_recovery(kFig27); }
+
+TEST(FitCeres, RecoversTheFig210ThreeMassFromItsExactFrf) { expect_exact_recovery(kFig210); }
+
+TEST(FitCeres, RecoversTheAppendixCThreeMassSetsFromTheirExactFrfs) {
+  for (const int k_g : {32, 45, 65}) {
+    SCOPED_TRACE("k_g = " + std::to_string(k_g));
+    expect_exact_recovery(appendix_c(k_g));
+  }
+}
+
+TEST(FitZoh, PartialFractionModelEqualsTheDiscretisedStateSpace) {
+  const std::vector<double> w = omegas(test_freqs());
+  auto check = [&](const auto& p) {
+    const auto model = match::zoh_motor_frf(p, w, 1e-3);
+    const frf::Frf ref = zoh_frf(p, 1000.0);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      worst = std::max(worst, std::abs(model[i] - ref.G[i]) / std::abs(ref.G[i]));
+    }
+    EXPECT_LT(worst, 1e-9);
+  };
+  check(kFig27);
+  check(kFig210);
+  check(appendix_c(65));
+}
+
+template <class Params>
+void expect_zoh_recovery(const Params& truth) {
+  FitOptions o;
+  o.hold = frf::Hold::zoh;
+  o.sample_rate_hz = 1000.0;
+  const FitResult r = fit(zoh_frf(truth, 1000.0), damped_start(truth), o);
+  ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
+  expect_relative(values(r), values(truth), 1e-6);
+}
+
+TEST(FitZoh, HoldAwareFitRecoversTheParametersFromZohData) {
+  expect_zoh_recovery(kFig27);
+  expect_zoh_recovery(kFig210);
+}
+
+TEST(FitZoh, ContinuousFitOfZohDataGetsTheDampingWrongByMoreThanTenPercent) {
+  const FitResult r = fit(zoh_frf(kFig27, 1000.0), damped_start(kFig27), {});
+  ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
+  EXPECT_GT(std::abs(r.two_mass.d_g / kFig27.d_g - 1.0), 0.1) << r.two_mass.d_g;
+}
+
+TEST(FitZoh, OptionsForTakesTheHoldAndSampleRateFromTheMetadata) {
+  frf::Frf f = exact_frf(kFig27);
+  f.set_meta("hold", "zoh");
+  f.set_meta("sample_rate_hz", "1000");
+  const FitOptions o = match::options_for(f);
+  EXPECT_EQ(o.hold, frf::Hold::zoh);
+  EXPECT_EQ(o.sample_rate_hz, 1000.0);
+}
+
+template <class Params>
+void expect_nlopt_agrees(const frf::Frf& data, const Params& start) {
+  const FitResult c = fit(data, start, {});
+  FitOptions o;
+  o.method = match::FitMethod::nlopt;
+  const FitResult n = fit(data, start, o);
+  ASSERT_EQ(c.status, MatchStatus::ok) << c.message;
+  ASSERT_EQ(n.status, MatchStatus::ok) << n.message;
+  expect_relative(values(n), values(c), 0.01);
+  EXPECT_LE(n.final_cost, c.final_cost * 1.01 + 1e-20);
+}
+
+TEST(FitNlopt, AgreesWithCeresOnCleanData) {
+  expect_nlopt_agrees(exact_frf(kFig27), damped_start(kFig27));
+  expect_nlopt_agrees(exact_frf(kFig210), damped_start(kFig210));
+}
+
+TEST(FitNlopt, AgreesWithCeresOnNoisyData) {
+  expect_nlopt_agrees(noisy(exact_frf(kFig27), 0.01, 7), damped_start(kFig27));
+  expect_nlopt_agrees(noisy(exact_frf(kFig210), 0.01, 8), damped_start(kFig210));
+}
+
+/// Median reported std over seeded repeats against the observed scatter of the estimates.
+template <class Params>
+void expect_std_matches_scatter(const Params& truth) {
+  constexpr int kRepeats = 40;
+  const frf::Frf exact = exact_frf(truth);
+  const Params start = damped_start(truth);
+  const std::size_t p = values(truth).size();
+  std::vector<std::vector<double>> est(p);
+  std::vector<std::vector<double>> reported(p);
+  for (int seed = 1; seed <= kRepeats; ++seed) {
+    const FitResult r = fit(noisy(exact, 0.01, static_cast<unsigned>(seed)), start, {});
+    ASSERT_EQ(r.status, MatchStatus::ok) << "seed " << seed << ": " << r.message;
+    ASSERT_EQ(r.std.size(), p);
+    const std::vector<double> v = values(r);
+    for (std::size_t i = 0; i < p; ++i) {
+      est[i].push_back(v[i]);
+      reported[i].push_back(r.std[i].second);
+    }
+  }
+  for (std::size_t i = 0; i < p; ++i) {
+    double mean = 0.0;
+    for (const double v : est[i]) mean += v / kRepeats;
+    double ss = 0.0;
+    for (const double v : est[i]) ss += (v - mean) * (v - mean);
+    const double observed = std::sqrt(ss / (kRepeats - 1));
+    std::nth_element(reported[i].begin(), reported[i].begin() + kRepeats / 2, reported[i].end());
+    const double ratio = reported[i][kRepeats / 2] / observed;
+    EXPECT_GE(ratio, 0.67) << "parameter " << i;
+    EXPECT_LE(ratio, 1.5) << "parameter " << i;
+  }
+}
+
+TEST(FitStd, ReportedStdAgreesWithTheScatterOfNoisyRepeats) {
+  expect_std_matches_scatter(kFig27);
+  expect_std_matches_scatter(kFig210);
+}
+
+TEST(FitStd, NamesFollowTheModelFileOrder) {
+  const FitResult r = fit(exact_frf(kFig210), damped_start(kFig210), {});
+  std::vector<std::string> names;
+  for (const auto& [name, sd] : r.std) names.push_back(name);
+  EXPECT_EQ(names, (std::vector<std::string>{"J_m", "J_g", "J_l", "k_g", "k_l", "d_g", "d_l"}));
+}
+
+TEST(FitDampingOnly, RecoversTheDampingsWithTheRestHeld) {
+  FitOptions o;
+  o.fit_all = false;
+  TwoMassParams start = kFig27;
+  start.d_g = 0.0;
+  const FitResult r = fit(exact_frf(kFig27), start, o);
+  ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
+  EXPECT_NEAR(r.two_mass.d_g / kFig27.d_g, 1.0, 1e-6);
+  EXPECT_EQ(r.two_mass.J_m, kFig27.J_m);
+  EXPECT_EQ(r.two_mass.k_g, kFig27.k_g);
+  ASSERT_EQ(r.std.size(), 1U);
+  EXPECT_EQ(r.std[0].first, "d_g");
+
+  ThreeMassParams start3 = kFig210;
+  start3.d_g = 0.01;
+  start3.d_l = 0.0;
+  const FitResult r3 = fit(exact_frf(kFig210), start3, o);
+  ASSERT_EQ(r3.status, MatchStatus::ok) << r3.message;
+  EXPECT_NEAR(r3.three_mass.d_g / kFig210.d_g, 1.0, 1e-6);
+  EXPECT_NEAR(r3.three_mass.d_l / kFig210.d_l, 1.0, 1e-6);
+  EXPECT_EQ(r3.three_mass.J_l, kFig210.J_l);
+}
+
+TEST(FitExtras, RecoverADeadTimeAndMotorFriction) {
+  // Friction to ground at the motor feeds −d_m φ̇_m back: G_f = G/(1 + d_m G/s); dead time
+  // e^{−jωT_d}.
+  constexpr double kDelay = 2e-3;
+  constexpr double kFriction = 0.004;
+  frf::Frf data = exact_frf(kFig27);
+  for (std::size_t i = 0; i < data.G.size(); ++i) {
+    const Complex s(0.0, kTwoPi * data.freq_hz[i]);
+    data.G[i] = data.G[i] / (1.0 + kFriction * data.G[i] / s) * std::exp(-s * kDelay);
+  }
+  FitOptions o;
+  o.delay = true;
+  o.friction = true;
+  const FitResult r = fit(data, damped_start(kFig27), o);
+  ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
+  expect_relative(values(r), values(kFig27), 1e-6);
+  EXPECT_NEAR(r.delay_s / kDelay, 1.0, 1e-6);
+  EXPECT_NEAR(r.friction / kFriction, 1.0, 1e-6);
+  ASSERT_EQ(r.std.size(), 6U);
+  EXPECT_EQ(r.std[4].first, "delay_s");
+  EXPECT_EQ(r.std[5].first, "d_m");
+}
+
+TEST(FitStatus, StoppingEarlyIsNotConvergedWithAMessage) {
+  FitOptions o;
+  o.max_iterations = 1;
+  const FitResult r = fit(exact_frf(kFig210), damped_start(kFig210), o);
+  EXPECT_EQ(r.status, MatchStatus::not_converged);
+  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.message.empty());
+}
+
+/// A ten-line FRF at 1…10 Hz.
+frf::Frf small_frf() {
+  frf::Frf f;
+  for (int i = 1; i <= 10; ++i) {
+    f.freq_hz.push_back(i);
+    f.G.push_back(kFig27.motor_frf({0.0, kTwoPi * i}));
+  }
+  return f;
+}
+
+std::string error_of(const frf::Frf& f, const FitOptions& o) {
+  try {
+    fit(f, kFig27, o);
+  } catch (const frf::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(FitInput, TooFewLinesInTheBandIsAnError) {
+  FitOptions o;
+  o.band_lo_hz = 2.0;
+  o.band_hi_hz = 4.0;
+  EXPECT_EQ(error_of(small_frf(), o),
+            "frf: the band 2–4 Hz holds 3 lines with non-zero coherence, fewer than the 4 "
+            "parameters fitted");
+}
+
+TEST(FitInput, NanInTheResponseIsAnError) {
+  frf::Frf f = small_frf();
+  f.G[4] = {std::nan(""), 0.0};
+  EXPECT_EQ(error_of(f, {}), "frf: line 5 (5 Hz): the response must be finite and non-zero");
+}
+
+TEST(FitInput, BandOutsideTheFrfIsAnError) {
+  FitOptions o;
+  o.band_lo_hz = 0.5;
+  o.band_hi_hz = 30.0;
+  EXPECT_EQ(error_of(small_frf(), o), "--band: 0.5–30 Hz is outside the FRF's 1–10 Hz");
+}
+
+TEST(FitInput, ZohWithoutASampleRateIsAnError) {
+  FitOptions o;
+  o.hold = frf::Hold::zoh;
+  EXPECT_EQ(error_of(small_frf(), o), "--fs: a zoh hold needs a positive sample rate, got 0");
+}
+
+TEST(FitMethodNames, RoundTrip) {
+  for (const auto m : {match::FitMethod::ceres, match::FitMethod::nlopt}) {
+    EXPECT_EQ(match::fit_method_from_string(match::to_string(m)), m);
+  }
+  EXPECT_FALSE(match::fit_method_from_string("lbfgs"));
+}
+
+}  // namespace

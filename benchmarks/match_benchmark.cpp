@@ -4,6 +4,7 @@
 // scipy.optimize.least_squares from the start reported in the counters.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -58,16 +59,17 @@ void report(benchmark::State& state, const match::FitResult& r) {
       {"start_k_l", s.k_l}, {"start_d_g", s.d_g}, {"start_d_l", s.d_l}};
   for (const auto& [name, v] : start_values) state.counters[name] = v;
   state.counters["final_cost"] = r.final_cost;
-  state.counters["iterations"] = r.iterations;
+  state.counters["fit_iterations"] = r.iterations;
   state.counters["lines"] = kLines;
 }
 
 void BM_CeresThreeMassFit(benchmark::State& state) {
   const match::FitOptions options;
+  const match::ThreeMassParams& s = start();  // setup outside the timed loop
   match::FitResult r;
   for (auto _ : state) {
-    r = match::fit_three_mass(data(), start(), options);
-    benchmark::DoNotOptimize(r.final_cost);
+    r = match::fit_three_mass(data(), s, options);
+    benchmark::DoNotOptimize(r.iterations);  // an int: GCC mis-handles "+m,r" on a double
   }
   report(state, r);
 }
@@ -77,10 +79,11 @@ void BM_CeresThreeMassFitZoh(benchmark::State& state) {
   match::FitOptions options;
   options.hold = frf::Hold::zoh;
   options.sample_rate_hz = 1000.0;
+  const match::ThreeMassParams& s = start();  // setup outside the timed loop
   match::FitResult r;
   for (auto _ : state) {
-    r = match::fit_three_mass(data(), start(), options);
-    benchmark::DoNotOptimize(r.final_cost);
+    r = match::fit_three_mass(data(), s, options);
+    benchmark::DoNotOptimize(r.iterations);  // an int: GCC mis-handles "+m,r" on a double
   }
   report(state, r);
 }
@@ -89,31 +92,32 @@ BENCHMARK(BM_CeresThreeMassFitZoh)->Unit(benchmark::kMillisecond);
 void BM_NloptThreeMassFit(benchmark::State& state) {
   match::FitOptions options;
   options.method = match::FitMethod::nlopt;
+  const match::ThreeMassParams& s = start();  // setup outside the timed loop
   match::FitResult r;
   for (auto _ : state) {
-    r = match::fit_three_mass(data(), start(), options);
-    benchmark::DoNotOptimize(r.final_cost);
+    r = match::fit_three_mass(data(), s, options);
+    benchmark::DoNotOptimize(r.iterations);  // an int: GCC mis-handles "+m,r" on a double
   }
   report(state, r);
 }
 BENCHMARK(BM_NloptThreeMassFit)->Unit(benchmark::kMillisecond);
 
 void BM_ClosedFormTwoMass(benchmark::State& state) {
-  double omega_z = 12.91;  // Fig 2.7's pair
+  const std::array<double, 3> in{27.78, 12.91, 31.62};  // Fig 2.7's DC gain and pair
   for (auto _ : state) {
-    benchmark::DoNotOptimize(omega_z);
-    const match::TwoMassMatch m = match::closed_form_two_mass(27.78, omega_z, 31.62);
+    benchmark::DoNotOptimize(in.data());
+    const match::TwoMassMatch m = match::closed_form_two_mass(in[0], in[1], in[2]);
     benchmark::DoNotOptimize(m.params.J_m);
   }
 }
 BENCHMARK(BM_ClosedFormTwoMass);
 
 void BM_ClosedFormThreeMass(benchmark::State& state) {
-  double omega_z1 = 6.0446;  // Fig 2.10's undamped pairs
+  const std::array<double, 5> in{1.0 / 0.096, 6.0446, 19.497, 14.650, 32.177};  // Fig 2.10
   for (auto _ : state) {
-    benchmark::DoNotOptimize(omega_z1);
+    benchmark::DoNotOptimize(in.data());
     const match::ThreeMassMatch m =
-        match::closed_form_three_mass(1.0 / 0.096, omega_z1, 19.497, 14.650, 32.177);
+        match::closed_form_three_mass(in[0], in[1], in[2], in[3], in[4]);
     benchmark::DoNotOptimize(m.params.J_m);
   }
 }

@@ -125,7 +125,7 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
     if (!(w > 0.0)) continue;  // coherence 0: the line carries nothing
     const double omega = detail::kTwoPi * f;
     lines.omega.push_back(omega);
-    lines.log_mag.push_back(std::log(std::abs(frf.G[i])));
+    lines.log_mag.push_back(0.5 * std::log(std::norm(frf.G[i])));
     lines.phase.push_back(std::arg(frf.G[i]));
     lines.sqrt_w.push_back(std::sqrt(w));
     if (zoh) lines.z_inv.push_back(std::polar(1.0, -omega * lines.period_s));
@@ -203,7 +203,7 @@ void solve(const FitLines& lines, const std::array<double, detail::Model<M>::kPa
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.linear_solver_type = ceres::DENSE_QR;
+    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
     so.max_num_iterations = options.max_iterations;
     so.function_tolerance = 1e-12;
     so.gradient_tolerance = 1e-14;

@@ -103,6 +103,13 @@ double scalar(const ceres::Jet<double, N>& v) {
   return v.a;
 }
 
+/// The multiple of 2π that moves a phase difference a into (−π, π]; 0 (no libm call) when
+/// it is there already, as it is near a fit.
+inline double wrap_shift(double a) {
+  if (a > -std::numbers::pi && a <= std::numbers::pi) return 0.0;
+  return std::remainder(a, kTwoPi) - a;
+}
+
 /// The weighted residuals r_k = √w_k (log G_θ(jω_k) − log Ĝ_k), real parts in r[0, K),
 /// imaginary parts (wrapped into (−π, π]) in r[K, 2K), for the continuous model, with
 /// G_θ = N/D (MATH.md §2, §3), times e^{−jωT_d} and with motor friction G = sN/(sD + d_m N)
@@ -160,8 +167,7 @@ struct ContinuousResiduals {
       // log(N/D): ½ ln(|N|²/|D|²) + j arg(N conj D).
       const T re = 0.5 * log((nr * nr + ni * ni) / (dr * dr + di * di)) - lines->log_mag[i];
       T im = atan2(ni * dr - nr * di, nr * dr + ni * di) - phase_shift - lines->phase[i];
-      const double a = scalar(im);
-      im += std::remainder(a, kTwoPi) - a;
+      im += wrap_shift(scalar(im));
       r[i] = lines->sqrt_w[i] * re;
       r[i + k] = lines->sqrt_w[i] * im;
     }
@@ -204,7 +210,7 @@ struct ZohResiduals {
       const std::complex<double> e = std::log(g[i]);
       const double im = e.imag() - lines->omega[i] * delay - lines->phase[i];
       r[i] = lines->sqrt_w[i] * (e.real() - lines->log_mag[i]);
-      r[i + k] = lines->sqrt_w[i] * std::remainder(im, kTwoPi);
+      r[i + k] = lines->sqrt_w[i] * (im + wrap_shift(im));
     }
     return true;
   }

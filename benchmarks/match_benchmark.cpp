@@ -69,7 +69,8 @@ void BM_CeresThreeMassFit(benchmark::State& state) {
   match::FitResult r;
   for (auto _ : state) {
     r = match::fit_three_mass(data(), s, options);
-    benchmark::DoNotOptimize(r.iterations);  // an int: GCC mis-handles "+m,r" on a double
+    // An int: on a double, GCC garbles DoNotOptimize's "+m,r" (google/benchmark#903).
+    benchmark::DoNotOptimize(r.iterations);
   }
   report(state, r);
 }
@@ -83,7 +84,8 @@ void BM_CeresThreeMassFitZoh(benchmark::State& state) {
   match::FitResult r;
   for (auto _ : state) {
     r = match::fit_three_mass(data(), s, options);
-    benchmark::DoNotOptimize(r.iterations);  // an int: GCC mis-handles "+m,r" on a double
+    // An int: on a double, GCC garbles DoNotOptimize's "+m,r" (google/benchmark#903).
+    benchmark::DoNotOptimize(r.iterations);
   }
   report(state, r);
 }
@@ -96,7 +98,8 @@ void BM_NloptThreeMassFit(benchmark::State& state) {
   match::FitResult r;
   for (auto _ : state) {
     r = match::fit_three_mass(data(), s, options);
-    benchmark::DoNotOptimize(r.iterations);  // an int: GCC mis-handles "+m,r" on a double
+    // An int: on a double, GCC garbles DoNotOptimize's "+m,r" (google/benchmark#903).
+    benchmark::DoNotOptimize(r.iterations);
   }
   report(state, r);
 }
@@ -104,6 +107,9 @@ BENCHMARK(BM_NloptThreeMassFit)->Unit(benchmark::kMillisecond);
 
 void BM_ClosedFormTwoMass(benchmark::State& state) {
   const std::array<double, 3> in{27.78, 12.91, 31.62};  // Fig 2.7's DC gain and pair
+  if (match::closed_form_two_mass(in[0], in[1], in[2]).status != match::MatchStatus::ok) {
+    state.SkipWithError("no two-mass solution");
+  }
   for (auto _ : state) {
     benchmark::DoNotOptimize(in.data());
     const match::TwoMassMatch m = match::closed_form_two_mass(in[0], in[1], in[2]);
@@ -114,6 +120,10 @@ BENCHMARK(BM_ClosedFormTwoMass);
 
 void BM_ClosedFormThreeMass(benchmark::State& state) {
   const std::array<double, 5> in{1.0 / 0.096, 6.0446, 19.497, 14.650, 32.177};  // Fig 2.10
+  if (match::closed_form_three_mass(in[0], in[1], in[2], in[3], in[4]).status !=
+      match::MatchStatus::ok) {
+    state.SkipWithError("no three-mass solution");
+  }
   for (auto _ : state) {
     benchmark::DoNotOptimize(in.data());
     const match::ThreeMassMatch m =

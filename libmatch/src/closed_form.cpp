@@ -2,9 +2,9 @@
 #include "match/closed_form.hpp"
 
 #include <array>
+#include <charconv>
 #include <cmath>
-#include <iomanip>
-#include <sstream>
+#include <string>
 #include <utility>
 
 namespace match {
@@ -12,14 +12,20 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
 
-/// Six significant digits, for messages.
+/// Six significant digits, for messages (std::to_chars: no stream, no locale, so that a
+/// match's message costs little beside its arithmetic).
 std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(6) << v;
-  return s.str();
+  std::array<char, 32> buf{};
+  const auto r =
+      std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general, 6);
+  return {buf.data(), r.ptr};
 }
 
-std::string hz(double omega) { return num(omega / kTwoPi) + " Hz"; }
+std::string hz(double omega) {
+  std::string out = num(omega / kTwoPi);
+  out += " Hz";
+  return out;
+}
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 

@@ -5,9 +5,12 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+
+#include "frf/frf.hpp"
 
 namespace frfkit::cli {
 
@@ -33,8 +36,17 @@ struct Command {
 /// Adds `--json` to a subcommand.
 std::shared_ptr<bool> add_json_flag(CLI::App& app);
 
+/// The checks of `-o FILE` every writing subcommand makes: throws InputError("-o") when no
+/// output file is given and ("--json") for `--json` with `-o -` (FORMATS.md §5).
+void check_output(const std::string& out_file, bool json);
+
 /// Runs the command: prints the summary, maps InputError to exit 2 with a one-line reason.
 int execute(const Command& command);
+
+/// `--band LO:HI` [Hz] for `frf`: {0, 0} (the whole FRF) when `text` is empty. Throws
+/// InputError("--band") for text that is not LO:HI, LO ≤ 0, HI ≤ LO, or HI at or above the
+/// Nyquist frequency of the FRF's `sample_rate_hz`.
+std::pair<double, double> band_option(const std::string& text, const frf::Frf& frf);
 
 /// Where the bundled data sets are: $FRFKIT_DATASETS, the source tree, or the installed copy.
 std::string datasets_dir();
@@ -46,5 +58,7 @@ Command add_response(CLI::App& root);
 Command add_demo(CLI::App& root);
 Command add_estimate(CLI::App& root);
 Command add_features(CLI::App& root);
+Command add_match(CLI::App& root);
+Command add_identify(CLI::App& root);
 
 }  // namespace frfkit::cli

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "estimate.hpp"
 #include "frf/error.hpp"
 #include "frf/frf.hpp"
 #include "frf/lpm.hpp"
@@ -18,21 +19,7 @@
 namespace frfkit::cli {
 namespace {
 
-struct Flags {
-  std::vector<std::string> logs;
-  std::string estimator = "h1";
-  std::size_t segment_samples = 0;
-  double overlap = 0.5;
-  std::string window = "hann";
-  std::string detrend = "mean";
-  std::string input = "tau_m";
-  std::string output;  // default acc_m, else vel_m, else pos_m
-  double input_scale = 1.0;
-  double output_scale = 1.0;
-  double sample_rate_hz = 0.0;
-  bool resample = false;
-  std::string out_file;
-};
+using Flags = EstimateFlags;
 
 // One record: input and output in SI, the output as logged (pos_m, vel_m or acc_m).
 struct Record {
@@ -162,153 +149,163 @@ auto naming_the_log(const std::string& path, F&& estimate) {
 
 }  // namespace
 
+void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
+  app.add_option("--estimator", flags.estimator, "Estimator")
+      ->check(CLI::IsMember({"h1", "h2", "hv", "dft", "lpm", "closed_loop"}))
+      ->capture_default_str();
+  app.add_option("--segment-samples", flags.segment_samples,
+                 "Welch segment length (default: longest power of two within a quarter)");
+  app.add_option("--overlap", flags.overlap, "Welch segment overlap")->capture_default_str();
+  app.add_option("--window", flags.window, "Welch window")
+      ->check(CLI::IsMember({"hann", "hamming", "flattop", "rectangular"}))
+      ->capture_default_str();
+  app.add_option("--detrend", flags.detrend, "Per-segment detrending")
+      ->check(CLI::IsMember({"none", "mean", "linear"}))
+      ->capture_default_str();
+  app.add_option("--input", flags.input, "Input column")->capture_default_str();
+  app.add_option("--output", flags.output,
+                 "Output column (default acc_m, else vel_m, else pos_m; vel_m and pos_m "
+                 "are converted to the acceleration FRF by jω and (jω)²)");
+  app.add_option("--input-scale", flags.input_scale, "Factor to SI (N·m per logged unit)")
+      ->capture_default_str();
+  app.add_option("--output-scale", flags.output_scale, "Factor to SI (rad… per logged unit)")
+      ->capture_default_str();
+  app.add_option("--fs", flags.sample_rate_hz, "Sample rate [Hz] for a log without t");
+  app.add_flag("--resample", flags.resample,
+               "Interpolate a jittery t onto its mean step instead of refusing the log");
+}
+
+EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFlags& f) {
+  if (!(f.input_scale != 0.0 && std::isfinite(f.input_scale))) {
+    throw frf::InputError("", 0, "--input-scale", "must be a non-zero number");
+  }
+  if (!(f.output_scale != 0.0 && std::isfinite(f.output_scale))) {
+    throw frf::InputError("", 0, "--output-scale", "must be a non-zero number");
+  }
+  std::string output_name;
+  std::string notes;
+  std::vector<Record> records;
+  records.reserve(logs.size());
+  for (const std::string& path : logs) records.push_back(load(path, f, output_name, notes));
+  const double fs = records.front().fs;
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    if (std::abs(records[i].fs - fs) > 1e-9 * fs || records[i].hold != records[0].hold) {
+      throw frf::InputError(logs[i], 0, "sample_rate_hz",
+                            "the records of one experiment need the same rate and hold");
+    }
+  }
+
+  frf::Frf result;
+  if (f.estimator == "dft" || f.estimator == "lpm") {
+    std::vector<frf::Frf> parts;
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      const Record& rec = records[i];
+      const auto band = rec.sweep_hz.value_or(std::make_pair(0.0, fs / 2));
+      if (f.estimator == "dft") {
+        if (!rec.sweep_hz) {
+          throw frf::InputError(logs[i], 0, "excitation",
+                                "--estimator dft needs the swept band: the log has no "
+                                "excitation metadata with f0_hz and f1_hz");
+        }
+        parts.push_back(naming_the_log(
+            logs[i], [&] { return frf::dft_frf(rec.u, rec.y, fs, band.first, band.second); }));
+      } else {
+        frf::LpmOptions o;
+        o.f0_hz = band.first;
+        o.f1_hz = std::min(band.second, fs / 2);
+        parts.push_back(naming_the_log(logs[i], [&] { return frf::lpm(rec.u, rec.y, fs, o); }));
+      }
+    }
+    result = average(parts);
+  } else {
+    frf::WelchOptions o;
+    o.segment_samples = f.segment_samples;
+    o.overlap = f.overlap;
+    o.window = *frf::window_from_string(f.window);
+    o.detrend = *frf::detrend_from_string(f.detrend);
+    std::size_t shortest = records.front().u.size();
+    for (const Record& rec : records) shortest = std::min(shortest, rec.u.size());
+    o.validate(shortest);
+    frf::WelchSpectra spectra(fs, o, shortest);
+    const auto estimator = *frf::estimator_from_string(f.estimator);
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      const Record& rec = records[i];
+      if (estimator == frf::Estimator::closed_loop && rec.r.empty()) {
+        throw frf::InputError(logs[i], 0, "ref", "--estimator closed_loop needs a ref column");
+      }
+      naming_the_log(logs[i], [&] {
+        spectra.add_record(rec.u, rec.y,
+                           estimator == frf::Estimator::closed_loop ? std::span<const double>(rec.r)
+                                                                    : std::span<const double>());
+      });
+    }
+    result = frf::estimate_frf(spectra, estimator);
+    if (records.size() > 1) result.set_meta("records", std::to_string(records.size()));
+  }
+
+  // vel_m and pos_m are converted to the acceleration FRF exactly: ×jω, ×(jω)² (MATH.md §6).
+  const int order = output_name == "pos_m" ? 2 : output_name == "vel_m" ? 1 : 0;
+  if (order > 0) {
+    for (std::size_t i = 0; i < result.G.size(); ++i) {
+      const std::complex<double> jw(0.0, 2.0 * std::numbers::pi * result.freq_hz[i]);
+      const std::complex<double> factor = order == 2 ? jw * jw : jw;
+      result.G[i] *= factor;
+      if (!result.std_re.empty()) {
+        result.std_re[i] *= std::abs(factor);
+        result.std_im[i] *= std::abs(factor);
+      }
+    }
+    result.set_meta("measured_output", output_name);
+  }
+  result.set_meta("input", f.input);
+  result.set_meta("output", order > 0 ? "acc_m" : output_name);
+  result.set_meta("sample_rate_hz", frf::format_double(fs));
+  result.set_meta("hold", records.front().hold);
+  return {std::move(result), output_name, order > 0, fs, records.front().hold, notes};
+}
+
 Command add_estimate(CLI::App& root) {
+  struct Flags {
+    std::vector<std::string> logs;
+    EstimateFlags estimate;
+    std::string out_file;
+  };
   auto flags = std::make_shared<Flags>();
   CLI::App* app =
       root.add_subcommand("estimate", "Estimate the FRF from a chirp log (or several records)");
   app->add_option("LOG", flags->logs, "Time logs (FORMATS.md §1) of one experiment")->required();
-  app->add_option("--estimator", flags->estimator, "Estimator")
-      ->check(CLI::IsMember({"h1", "h2", "hv", "dft", "lpm", "closed_loop"}))
-      ->capture_default_str();
-  app->add_option("--segment-samples", flags->segment_samples,
-                  "Welch segment length (default: longest power of two within a quarter)");
-  app->add_option("--overlap", flags->overlap, "Welch segment overlap")->capture_default_str();
-  app->add_option("--window", flags->window, "Welch window")
-      ->check(CLI::IsMember({"hann", "hamming", "flattop", "rectangular"}))
-      ->capture_default_str();
-  app->add_option("--detrend", flags->detrend, "Per-segment detrending")
-      ->check(CLI::IsMember({"none", "mean", "linear"}))
-      ->capture_default_str();
-  app->add_option("--input", flags->input, "Input column")->capture_default_str();
-  app->add_option("--output", flags->output,
-                  "Output column (default acc_m, else vel_m, else pos_m; vel_m and pos_m "
-                  "are converted to the acceleration FRF by jω and (jω)²)");
-  app->add_option("--input-scale", flags->input_scale, "Factor to SI (N·m per logged unit)")
-      ->capture_default_str();
-  app->add_option("--output-scale", flags->output_scale, "Factor to SI (rad… per logged unit)")
-      ->capture_default_str();
-  app->add_option("--fs", flags->sample_rate_hz, "Sample rate [Hz] for a log without t");
-  app->add_flag("--resample", flags->resample,
-                "Interpolate a jittery t onto its mean step instead of refusing the log");
+  add_estimate_options(*app, flags->estimate);
   app->add_option("-o,--output-file", flags->out_file, "Output FRF (FORMATS.md §2), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {
             const Flags& f = *flags;
-            if (f.out_file.empty())
-              throw frf::InputError("", 0, "-o", "an output file is required");
-            if (*json && f.out_file == "-") {
-              throw frf::InputError("", 0, "--json", "cannot be used with -o -");
-            }
-            if (!(f.input_scale != 0.0 && std::isfinite(f.input_scale))) {
-              throw frf::InputError("", 0, "--input-scale", "must be a non-zero number");
-            }
-            if (!(f.output_scale != 0.0 && std::isfinite(f.output_scale))) {
-              throw frf::InputError("", 0, "--output-scale", "must be a non-zero number");
-            }
-            std::string output_name;
-            std::string notes;
-            std::vector<Record> records;
-            for (const std::string& path : f.logs)
-              records.push_back(load(path, f, output_name, notes));
-            const double fs = records.front().fs;
-            for (std::size_t i = 1; i < records.size(); ++i) {
-              if (std::abs(records[i].fs - fs) > 1e-9 * fs || records[i].hold != records[0].hold) {
-                throw frf::InputError(f.logs[i], 0, "sample_rate_hz",
-                                      "the records of one experiment need the same rate and hold");
-              }
-            }
-
-            frf::Frf result;
-            if (f.estimator == "dft" || f.estimator == "lpm") {
-              std::vector<frf::Frf> parts;
-              for (std::size_t i = 0; i < records.size(); ++i) {
-                const Record& rec = records[i];
-                const auto band = rec.sweep_hz.value_or(std::make_pair(0.0, fs / 2));
-                if (f.estimator == "dft") {
-                  if (!rec.sweep_hz) {
-                    throw frf::InputError(f.logs[i], 0, "excitation",
-                                          "--estimator dft needs the swept band: the log has no "
-                                          "excitation metadata with f0_hz and f1_hz");
-                  }
-                  parts.push_back(naming_the_log(f.logs[i], [&] {
-                    return frf::dft_frf(rec.u, rec.y, fs, band.first, band.second);
-                  }));
-                } else {
-                  frf::LpmOptions o;
-                  o.f0_hz = band.first;
-                  o.f1_hz = std::min(band.second, fs / 2);
-                  parts.push_back(
-                      naming_the_log(f.logs[i], [&] { return frf::lpm(rec.u, rec.y, fs, o); }));
-                }
-              }
-              result = average(parts);
-            } else {
-              frf::WelchOptions o;
-              o.segment_samples = f.segment_samples;
-              o.overlap = f.overlap;
-              o.window = *frf::window_from_string(f.window);
-              o.detrend = *frf::detrend_from_string(f.detrend);
-              std::size_t shortest = records.front().u.size();
-              for (const Record& rec : records) shortest = std::min(shortest, rec.u.size());
-              o.validate(shortest);
-              frf::WelchSpectra spectra(fs, o, shortest);
-              const auto estimator = *frf::estimator_from_string(f.estimator);
-              for (std::size_t i = 0; i < records.size(); ++i) {
-                const Record& rec = records[i];
-                if (estimator == frf::Estimator::closed_loop && rec.r.empty()) {
-                  throw frf::InputError(f.logs[i], 0, "ref",
-                                        "--estimator closed_loop needs a ref column");
-                }
-                naming_the_log(f.logs[i], [&] {
-                  spectra.add_record(rec.u, rec.y,
-                                     estimator == frf::Estimator::closed_loop
-                                         ? std::span<const double>(rec.r)
-                                         : std::span<const double>());
-                });
-              }
-              result = frf::estimate_frf(spectra, estimator);
-              if (records.size() > 1) result.set_meta("records", std::to_string(records.size()));
-            }
-
-            // vel_m and pos_m are converted to the acceleration FRF exactly: ×jω, ×(jω)² (MATH.md
-            // §6).
-            const int order = output_name == "pos_m" ? 2 : output_name == "vel_m" ? 1 : 0;
-            if (order > 0) {
-              for (std::size_t i = 0; i < result.G.size(); ++i) {
-                const std::complex<double> jw(0.0, 2.0 * std::numbers::pi * result.freq_hz[i]);
-                const std::complex<double> factor = order == 2 ? jw * jw : jw;
-                result.G[i] *= factor;
-                if (!result.std_re.empty()) {
-                  result.std_re[i] *= std::abs(factor);
-                  result.std_im[i] *= std::abs(factor);
-                }
-              }
-              result.set_meta("measured_output", output_name);
-            }
-            result.set_meta("input", f.input);
-            result.set_meta("output", order > 0 ? "acc_m" : output_name);
-            result.set_meta("sample_rate_hz", frf::format_double(fs));
-            result.set_meta("hold", records.front().hold);
+            check_output(f.out_file, *json);
+            const EstimatedFrf est = estimate_frf(f.logs, f.estimate);
+            const frf::Frf& result = est.frf;
             frf::write_frf(f.out_file, result);
 
             Outcome out;
-            out.summary = {{"command", "estimate"},    {"estimator", f.estimator},
-                           {"records", f.logs.size()}, {"lines", result.freq_hz.size()},
-                           {"sample_rate_hz", fs},     {"hold", records.front().hold},
-                           {"output", f.out_file},     {"status", "ok"}};
+            out.summary = {{"command", "estimate"},
+                           {"estimator", f.estimate.estimator},
+                           {"records", f.logs.size()},
+                           {"lines", result.freq_hz.size()},
+                           {"sample_rate_hz", est.sample_rate_hz},
+                           {"hold", est.hold},
+                           {"output", f.out_file},
+                           {"status", "ok"}};
             if (const auto avg = frf::find_meta(result.metadata, "averages")) {
               out.summary["averages"] = std::stoul(*avg);
             }
             std::ostringstream human;
-            human << "frfkit estimate: " << f.estimator << " on " << f.logs.size() << " log"
-                  << (f.logs.size() > 1 ? "s" : "") << ", " << f.input << " -> " << output_name
-                  << (order > 0 ? " (converted to acc_m)" : "") << ", " << result.freq_hz.size()
-                  << " lines " << (result.freq_hz.empty() ? 0.0 : result.freq_hz.front()) << "-"
+            human << "frfkit estimate: " << f.estimate.estimator << " on " << f.logs.size()
+                  << " log" << (f.logs.size() > 1 ? "s" : "") << ", " << f.estimate.input << " -> "
+                  << est.output_name << (est.converted ? " (converted to acc_m)" : "") << ", "
+                  << result.freq_hz.size() << " lines "
+                  << (result.freq_hz.empty() ? 0.0 : result.freq_hz.front()) << "-"
                   << (result.freq_hz.empty() ? 0.0 : result.freq_hz.back()) << " Hz, hold "
-                  << records.front().hold << " -> " << (f.out_file == "-" ? "stdout" : f.out_file)
-                  << "\n"
-                  << notes;
+                  << est.hold << " -> " << (f.out_file == "-" ? "stdout" : f.out_file) << "\n"
+                  << est.notes;
             out.human = human.str();
             return out;
           },

@@ -9,29 +9,6 @@
 #include "frf/frf.hpp"
 
 namespace frfkit::cli {
-namespace {
-
-// "LO:HI" in Hz.
-std::pair<double, double> parse_band(const std::string& text) {
-  const std::size_t colon = text.find(':');
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument("no colon");
-    std::size_t used_lo = 0, used_hi = 0;
-    const double lo = std::stod(text.substr(0, colon), &used_lo);
-    const double hi = std::stod(text.substr(colon + 1), &used_hi);
-    if (used_lo != colon || used_hi != text.size() - colon - 1) {
-      throw std::invalid_argument("trailing text");
-    }
-    if (!(lo > 0.0 && hi > lo)) {
-      throw frf::InputError("", 0, "--band", "needs 0 < LO < HI, got " + text);
-    }
-    return {lo, hi};
-  } catch (const std::logic_error&) {
-    throw frf::InputError("", 0, "--band", "expected LO:HI in Hz, got '" + text + "'");
-  }
-}
-
-}  // namespace
 
 Command add_features(CLI::App& root) {
   struct Flags {
@@ -51,22 +28,11 @@ Command add_features(CLI::App& root) {
   return {app,
           [flags, json] {
             const Flags& f = *flags;
-            if (f.out_file.empty()) {
-              throw frf::InputError("", 0, "-o", "an output file is required");
-            }
-            if (*json && f.out_file == "-") {
-              throw frf::InputError("", 0, "--json", "cannot be used with -o -");
-            }
+            check_output(f.out_file, *json);
             const frf::Frf frf = frf::read_frf(f.frf);
             frf::FeatureOptions o;
-            if (!f.band.empty()) std::tie(o.band_lo_hz, o.band_hi_hz) = parse_band(f.band);
+            std::tie(o.band_lo_hz, o.band_hi_hz) = band_option(f.band, frf);
             o.min_coherence = f.min_coherence;
-            if (const auto rate = frf::find_meta(frf.metadata, "sample_rate_hz");
-                rate && o.band_hi_hz >= std::stod(*rate) / 2) {
-              throw frf::InputError("", 0, "--band",
-                                    f.band + " Hz reaches the Nyquist frequency " +
-                                        frf::format_double(std::stod(*rate) / 2) + " Hz");
-            }
             const frf::Features feat = frf::extract_features(frf, o);
             Outcome out;
             out.summary = {{"command", "features"},

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The FRF estimation `estimate` and `identify` share (FORMATS.md §1, §2, §5; MATH.md §6).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "frf/frf.hpp"
+
+namespace frfkit::cli {
+
+/// The estimation flags of `frfkit estimate` (all but LOG and -o).
+struct EstimateFlags {
+  std::string estimator = "h1";
+  std::size_t segment_samples = 0;
+  double overlap = 0.5;
+  std::string window = "hann";
+  std::string detrend = "mean";
+  std::string input = "tau_m";
+  std::string output;  // default acc_m, else vel_m, else pos_m
+  double input_scale = 1.0;
+  double output_scale = 1.0;
+  double sample_rate_hz = 0.0;
+  bool resample = false;
+};
+
+/// Registers --estimator … --resample on `app`, filling `flags` (its values are the defaults).
+void add_estimate_options(CLI::App& app, EstimateFlags& flags);
+
+/// An FRF estimated from logs, with what the summaries report.
+struct EstimatedFrf {
+  frf::Frf frf;             ///< acceleration over torque, metadata input/output/sample_rate_hz/hold
+  std::string output_name;  ///< the column used (acc_m, vel_m or pos_m)
+  bool converted = false;   ///< vel_m or pos_m converted to acc_m
+  double sample_rate_hz = 0.0;
+  std::string hold;
+  std::string notes;  ///< extra summary lines (resampling), each "  …\n"
+};
+
+/// Reads the logs (records of one experiment) and estimates their FRF as `frfkit estimate`
+/// does. Throws frf::InputError naming the log or the flag.
+EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFlags& flags);
+
+}  // namespace frfkit::cli

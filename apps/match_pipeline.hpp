@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The matching `match` and `identify` share: features → closed form → full-FRF fit → model file
+// (FORMATS.md §4, §5; MATH.md §8).
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli.hpp"
+#include "frf/frf.hpp"
+
+namespace frfkit::cli {
+
+/// The matching flags (all but the input and -o).
+struct MatchFlags {
+  std::string model;             ///< two_mass | three_mass (required)
+  std::string strategy;          ///< two_mass only; empty: lowest_pair
+  std::string method = "ceres";  ///< closed_form | appendix_e | ceres | nlopt
+  std::string band;              ///< LO:HI [Hz] for the features and the fit; empty: whole FRF
+  std::string extras;            ///< "delay,friction", a subset; fits only
+  double min_coherence = 0.5;    ///< lines below it are not used for the features
+};
+
+/// Registers --model … --min-coherence on `app`, filling `flags`.
+void add_match_options(CLI::App& app, MatchFlags& flags);
+
+/// Throws InputError naming the flag when a match flag is unknown or does not fit the others.
+/// Call before any expensive work.
+void validate(const MatchFlags& flags);
+
+/// Where the FRF came from, for the model file's `source` and the summary.
+struct MatchSource {
+  std::string command;  ///< "match" or "identify"
+  std::string file;     ///< the FRF or log file (hashed for source.sha256)
+};
+
+/// Matches `frf` (motor acceleration over torque) by `flags` and writes the model file to
+/// `out_file` when the outcome is ok. Anything else (no pair in band, not interlacing, no
+/// positive solution, a fit that diverges or does not converge) writes nothing and returns
+/// exit code 1 with the status and reason in the summary. Throws InputError for bad input.
+Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const MatchSource& source,
+                        const std::string& out_file);
+
+}  // namespace frfkit::cli

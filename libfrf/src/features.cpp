@@ -11,6 +11,7 @@
 #include <numbers>
 #include <ostream>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 #include <Eigen/Cholesky>
@@ -444,37 +445,6 @@ std::string why_rejected(const Model& m, double omega_lo, double omega_hi) {
   return {};
 }
 
-void check_frf(const Frf& frf) {
-  const std::size_t n = frf.freq_hz.size();
-  if (frf.G.size() != n) {
-    fail("frf", "has " + std::to_string(n) + " frequencies but " + std::to_string(frf.G.size()) +
-                    " values");
-  }
-  if (!frf.coherence.empty() && frf.coherence.size() != n) {
-    fail("frf", "has " + std::to_string(n) + " frequencies but " +
-                    std::to_string(frf.coherence.size()) + " coherence values");
-  }
-  if (n < 3) fail("frf", "needs at least 3 lines, got " + std::to_string(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    const double f = frf.freq_hz[i];
-    if (!(std::isfinite(f) && f > 0.0)) {
-      fail("frf", "line " + std::to_string(i + 1) + ": frequency must be positive, got " + num(f));
-    }
-    if (i > 0 && !(f > frf.freq_hz[i - 1])) {
-      fail("frf", "line " + std::to_string(i + 1) + ": frequencies must increase strictly");
-    }
-    const Complex g = frf.G[i];
-    if (!(std::isfinite(g.real()) && std::isfinite(g.imag()) && std::abs(g) > 0.0)) {
-      fail("frf", "line " + std::to_string(i + 1) + " (" + num(f) +
-                      " Hz): the response must be finite and non-zero");
-    }
-    if (!frf.coherence.empty() && !(frf.coherence[i] >= 0.0 && frf.coherence[i] <= 1.0)) {
-      fail("frf", "line " + std::to_string(i + 1) + ": coherence must be in 0…1, got " +
-                      num(frf.coherence[i]));
-    }
-  }
-}
-
 std::string band_text(double lo, double hi) { return num(lo) + "–" + num(hi) + " Hz"; }
 
 }  // namespace
@@ -509,22 +479,11 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 
 Features extract_features(const Frf& frf, const FeatureOptions& options) {
   options.validate();
-  check_frf(frf);
-  const double f_first = frf.freq_hz.front();
-  const double f_last = frf.freq_hz.back();
+  check_frf(frf, 3);
   Features out;
   out.status = Features::Status::no_pair_in_band;
-  out.band_lo_hz = f_first;
-  out.band_hi_hz = f_last;
-  if (options.band_hi_hz > 0.0) {
-    if (options.band_lo_hz < f_first * (1.0 - kBandTolerance) ||
-        options.band_hi_hz > f_last * (1.0 + kBandTolerance)) {
-      fail("--band", num(options.band_lo_hz) + ":" + num(options.band_hi_hz) +
-                         " Hz is outside the FRF's " + band_text(f_first, f_last));
-    }
-    out.band_lo_hz = options.band_lo_hz;
-    out.band_hi_hz = options.band_hi_hz;
-  }
+  std::tie(out.band_lo_hz, out.band_hi_hz) =
+      resolve_band(frf, options.band_lo_hz, options.band_hi_hz);
   const double lo = out.band_lo_hz * (1.0 - kBandTolerance);
   const double hi = out.band_hi_hz * (1.0 + kBandTolerance);
 

@@ -2,9 +2,11 @@
 #include "frf/frf.hpp"
 
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <numbers>
 #include <ostream>
+#include <string>
 
 #include "csv_table.hpp"
 #include "frf/atomic_file.hpp"
@@ -52,6 +54,52 @@ std::vector<double> take(detail::CsvTable& table, std::string_view name) {
 }
 
 }  // namespace
+
+void check_frf(const Frf& frf, std::size_t min_lines) {
+  const auto fail = [](const std::string& reason) { throw InputError("", 0, "frf", reason); };
+  const std::size_t n = frf.freq_hz.size();
+  if (frf.G.size() != n) {
+    fail("has " + std::to_string(n) + " frequencies but " + std::to_string(frf.G.size()) +
+         " values");
+  }
+  if (!frf.coherence.empty() && frf.coherence.size() != n) {
+    fail("has " + std::to_string(n) + " frequencies but " + std::to_string(frf.coherence.size()) +
+         " coherence values");
+  }
+  if (n < min_lines) {
+    fail("needs at least " + std::to_string(min_lines) + " lines, got " + std::to_string(n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double f = frf.freq_hz[i];
+    // Built only on failure: formatting it for every line would cost more than a fit.
+    const auto where = [&] {
+      return "line " + std::to_string(i + 1) + " (" + format_double(f) + " Hz)";
+    };
+    if (!(std::isfinite(f) && f > 0.0)) fail(where() + ": the frequency must be positive");
+    if (i > 0 && !(f > frf.freq_hz[i - 1])) fail(where() + ": frequencies must increase strictly");
+    const std::complex<double> g = frf.G[i];
+    if (!(std::isfinite(g.real()) && std::isfinite(g.imag()) && std::abs(g) > 0.0)) {
+      fail(where() + ": the response must be finite and non-zero");
+    }
+    if (!frf.coherence.empty() && !(frf.coherence[i] >= 0.0 && frf.coherence[i] <= 1.0)) {
+      fail(where() + ": the coherence must be in 0…1, got " + format_double(frf.coherence[i]));
+    }
+  }
+}
+
+std::pair<double, double> resolve_band(const Frf& frf, double lo_hz, double hi_hz) {
+  constexpr double kTolerance = 1e-9;  // relative slack at the first and last line
+  const double first = frf.freq_hz.front();
+  const double last = frf.freq_hz.back();
+  if (hi_hz == 0.0) return {first, last};
+  if (lo_hz < first * (1.0 - kTolerance) || hi_hz > last * (1.0 + kTolerance)) {
+    throw InputError("", 0, "--band",
+                     format_double(lo_hz) + ":" + format_double(hi_hz) +
+                         " Hz is outside the FRF's " + format_double(first) + "–" +
+                         format_double(last) + " Hz");
+  }
+  return {lo_hz, hi_hz};
+}
 
 void Frf::set_meta(std::string key, std::string value) {
   frf::set_meta(metadata, std::move(key), std::move(value));

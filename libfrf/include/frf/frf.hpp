@@ -28,6 +28,17 @@ struct Frf {
 /// round-trip digits; atomically, "-" for stdout. Throws InputError when it cannot write.
 void write_frf(const std::string& path, const Frf& frf);
 
+/// Checks that `frf` can be fitted: G, coherence (when given) and the frequencies have one
+/// value per line, at least `min_lines` lines, frequencies positive and strictly increasing,
+/// every G finite and non-zero, coherence in 0…1. Throws InputError("", 0, "frf", REASON),
+/// e.g. "frf: line 7 (2.5 Hz): the response must be finite and non-zero". O(lines).
+void check_frf(const Frf& frf, std::size_t min_lines);
+
+/// A fit band [lo, hi] in Hz: the FRF's first to last line when hi is 0, else lo:hi, which
+/// must lie within them (up to 1e-9 relative); otherwise throws InputError("", 0, "--band",
+/// "0.1:30 Hz is outside the FRF's 0.2–20 Hz"). Expects a checked, non-empty FRF.
+std::pair<double, double> resolve_band(const Frf& frf, double lo_hz, double hi_hz);
+
 /// Reads FORMATS.md §2 strictly, with the CSV rules of a time log (FORMATS.md §1: comments and
 /// "# key: value" metadata, any column order, CRLF, one finite number per column per row).
 ///

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include <ceres/ceres.h>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 
 #include "fit_model.hpp"
 #include "frf/error.hpp"
@@ -86,14 +88,15 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
   if (n == 0) fail("frf", "has no lines");
   for (std::size_t i = 0; i < n; ++i) {
     const double f = frf.freq_hz[i];
-    const std::string where = "line " + std::to_string(i + 1) + " (" + num(f) + " Hz)";
-    if (!(std::isfinite(f) && f > 0.0)) fail("frf", where + ": the frequency must be positive");
+    // Built only on failure: formatting it for every line costs more than the fit.
+    const auto where = [&] { return "line " + std::to_string(i + 1) + " (" + num(f) + " Hz)"; };
+    if (!(std::isfinite(f) && f > 0.0)) fail("frf", where() + ": the frequency must be positive");
     const Complex g = frf.G[i];
     if (!(std::isfinite(g.real()) && std::isfinite(g.imag()) && std::abs(g) > 0.0)) {
-      fail("frf", where + ": the response must be finite and non-zero");
+      fail("frf", where() + ": the response must be finite and non-zero");
     }
     if (!frf.coherence.empty() && !(frf.coherence[i] >= 0.0 && frf.coherence[i] <= 1.0)) {
-      fail("frf", where + ": the coherence must be in 0…1, got " + num(frf.coherence[i]));
+      fail("frf", where() + ": the coherence must be in 0…1, got " + num(frf.coherence[i]));
     }
   }
   const double first = frf.freq_hz.front();
@@ -125,8 +128,12 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
     if (!(w > 0.0)) continue;  // coherence 0: the line carries nothing
     const double omega = detail::kTwoPi * f;
     lines.omega.push_back(omega);
-    lines.log_mag.push_back(0.5 * std::log(std::norm(frf.G[i])));
-    lines.phase.push_back(std::arg(frf.G[i]));
+    const double norm = std::norm(frf.G[i]);
+    lines.log_mag.push_back(0.5 * std::log(norm));
+    const double inv_abs = 1.0 / std::sqrt(norm);  // e^{−j arg Ĝ} = conj(Ĝ)/|Ĝ|, no trig
+    lines.unwind_re.push_back(frf.G[i].real() * inv_abs);
+    lines.unwind_im.push_back(-frf.G[i].imag() * inv_abs);
+    if (zoh) lines.phase.push_back(std::arg(frf.G[i]));  // only ZohResiduals uses it
     lines.sqrt_w.push_back(std::sqrt(w));
     if (zoh) lines.z_inv.push_back(std::polar(1.0, -omega * lines.period_s));
   }
@@ -157,8 +164,40 @@ ceres::CostFunction* make_cost(const FitLines& lines) {
     return new ceres::NumericDiffCostFunction<F, ceres::CENTRAL, ceres::DYNAMIC, L::kSize>(
         new F{&lines}, ceres::TAKE_OWNERSHIP, residuals);
   }
-  using F = detail::ContinuousResiduals<M, kExtras>;
-  return new ceres::AutoDiffCostFunction<F, ceres::DYNAMIC, L::kSize>(new F{&lines}, residuals);
+  return new detail::ContinuousCost<M, kExtras>(&lines);
+}
+
+/// (JᵀJ)⁻¹ over the free columns of the Jacobian of `cost` at x (p × p, in free_index's
+/// order), by the eigen-decomposition of the column-equilibrated JᵀJ; false when it cannot be
+/// evaluated or is rank deficient (reciprocal condition of the equilibrated JᵀJ below 1e-14,
+/// Ceres' DENSE_SVD default).
+bool inverse_normal_matrix(const ceres::CostFunction& cost, const double* x, int size,
+                           const std::vector<int>& free_index, Eigen::MatrixXd& out) {
+  constexpr double kMinReciprocalCondition = 1e-14;
+  const auto rows = static_cast<Eigen::Index>(cost.num_residuals());
+  const auto p = static_cast<Eigen::Index>(free_index.size());
+  std::vector<double> r(static_cast<std::size_t>(rows));
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(rows, size);
+  const double* blocks[] = {x};
+  double* jacobians[] = {jac.data()};
+  if (!cost.Evaluate(blocks, r.data(), jacobians) || !jac.allFinite()) return false;
+  Eigen::MatrixXd j(rows, p);
+  Eigen::VectorXd scale(p);
+  for (Eigen::Index c = 0; c < p; ++c) {
+    j.col(c) = jac.col(free_index[static_cast<std::size_t>(c)]);
+    const double norm = j.col(c).norm();
+    if (!(norm > 0.0)) return false;
+    scale(c) = 1.0 / norm;
+    j.col(c) *= scale(c);
+  }
+  const Eigen::MatrixXd h = j.transpose() * j;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(h);
+  if (eigen.info() != Eigen::Success) return false;
+  const Eigen::VectorXd& lambda = eigen.eigenvalues();  // ascending
+  if (!(lambda(0) > kMinReciprocalCondition * lambda(p - 1))) return false;
+  out = scale.asDiagonal() * eigen.eigenvectors() * lambda.cwiseInverse().asDiagonal() *
+        eigen.eigenvectors().transpose() * scale.asDiagonal();
+  return true;
 }
 
 /// The solve on prepared lines from the start θ (dampings already positive).
@@ -209,6 +248,7 @@ void solve(const FitLines& lines, const std::array<double, detail::Model<M>::kPa
     so.gradient_tolerance = 1e-14;
     so.parameter_tolerance = 1e-12;
     so.num_threads = 1;
+    so.jacobi_scaling = false;  // log θ columns are alike; LM scales by diag(JᵀJ) anyway
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
@@ -294,25 +334,20 @@ void solve(const FitLines& lines, const std::array<double, detail::Model<M>::kPa
   result.status = MatchStatus::ok;
   result.message = how + "; rms log error " + num(result.rms_log_error);
 
-  // Standard deviations: Ceres' covariance (J^T J)^{-1} of the weighted residuals at the
+  // Standard deviations: the covariance (J^T J)^{-1} of the weighted residuals at the
   // solution, scaled by the residual variance s² = 2·cost/(2K − p) = Σ r²/(n − p) over the
   // n = 2K real residuals and p free variables (MATH.md §8), then σ_θ = θ σ_{log θ}.
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
-  std::vector<double> c(static_cast<std::size_t>(L::kSize * L::kSize));
   const double dof = 2.0 * kd - static_cast<double>(free_index.size());
-  const std::vector<const double*> blocks{x.data()};
-  if (dof <= 0.0 || !covariance.Compute(blocks, &problem) ||
-      !covariance.GetCovarianceBlock(x.data(), x.data(), c.data())) {
+  Eigen::MatrixXd c;
+  if (dof <= 0.0 || !inverse_normal_matrix(*cost, x.data(), L::kSize, free_index, c)) {
     result.message += "; no standard deviations: the Jacobian is rank deficient at the solution";
     return;
   }
   const double variance = 2.0 * result.final_cost / dof;
-  for (const int i : free_index) {
-    const double sd = std::sqrt(
-        variance * c[static_cast<std::size_t>(i) * L::kSize + static_cast<std::size_t>(i)]);
+  for (std::size_t f = 0; f < free_index.size(); ++f) {
+    const int i = free_index[f];
+    const auto e = static_cast<Eigen::Index>(f);
+    const double sd = std::sqrt(variance * c(e, e));
     if (i < L::kParams) {
       result.std.emplace_back(Model::kNames[static_cast<std::size_t>(i)],
                               p[static_cast<std::size_t>(i)] * sd);

@@ -18,7 +18,7 @@ namespace match {
 
 /// How the full-FRF fit is solved (`--method ceres|nlopt`).
 enum class FitMethod {
-  ceres,  ///< local least squares (Levenberg–Marquardt, autodiff) from the start
+  ceres,  ///< local least squares (Levenberg–Marquardt, analytic Jacobian) from the start
   nlopt,  ///< bounded global search (NLopt), then polished locally
 };
 
@@ -69,10 +69,12 @@ struct FitResult {
   ThreeMassParams three_mass;  ///< the result when model is three_mass
   /// Standard deviation of each fitted parameter, in FORMATS.md §4's names and order (only the
   /// dampings with fit_all = false), then "delay_s" and "d_m" when those extras are fitted:
-  /// Ceres' covariance (JᵀJ)⁻¹ of the weighted residuals at the solution in log θ, scaled by
+  /// the covariance (JᵀJ)⁻¹ of the weighted residuals at the solution in log θ (computed from
+  /// the Jacobian, column-equilibrated, by an eigen-decomposition of JᵀJ), scaled by
   /// the residual variance s² = Σ r²/(2K − p) = 2·final_cost/(2K − p) (2K real residuals of
   /// K lines, p fitted variables; MATH.md §8), σ_θ = θ σ_{log θ}. Empty (with a note in the
-  /// message) when the Jacobian is rank deficient at the solution.
+  /// message; status unchanged) when the Jacobian is rank deficient at the solution (reciprocal
+  /// condition of the equilibrated JᵀJ below 1e-14).
   std::vector<std::pair<std::string, double>> std;
   double delay_s = 0.0;                         ///< T_d when delay was fitted
   double friction = 0.0;                        ///< d_m [N·m·s/rad] when friction was fitted
@@ -106,13 +108,14 @@ std::vector<std::complex<double>> zoh_motor_frf(const ThreeMassParams& p,
 ///
 /// The residuals are r_k = √w_k (log G_θ − log Ĝ_k), real and imaginary (wrapped into
 /// (−π, π]) parts, over the lines of the band with w_k > 0, in the variables log θ: Ceres
-/// Levenberg–Marquardt with automatic derivatives for the continuous model and central
-/// differences for the zoh model; or, with FitMethod::nlopt, GN_DIRECT_L over a box of a
-/// factor 10 around the start in every θ (T_d ≤ half a period of the band's top line,
-/// d_m/J_tot ≤ 10 × its lowest ω) and LN_BOBYQA from the better of its best point and the
-/// start. A damping that starts at 0 starts at ζ = 0.02 instead (d = 2ζ√(J k), MATH.md §2).
-/// Status ok when the solver converged to a finite point; not_converged (message saying why)
-/// otherwise. Cost O(K) per evaluation, a few milliseconds for 2000 lines.
+/// Levenberg–Marquardt with the analytic Jacobian (one residual block for all lines) for the
+/// continuous model, with or without extras, and central differences for the zoh model; or, with
+/// FitMethod::nlopt, GN_DIRECT_L over a box of a factor 10 around the start in every θ (T_d ≤ half
+/// a period of the band's top line, d_m/J_tot ≤ 10 × its lowest ω) and LN_BOBYQA from the better of
+/// its best point and the start. A damping that starts at 0 starts at ζ = 0.02 instead (d = 2ζ√(J
+/// k), MATH.md §2). Status ok when the solver converged to a finite point; not_converged (message
+/// saying why) otherwise. Cost O(K) per evaluation, about 1.5 ms for a three-mass fit on 2000
+/// lines.
 ///
 /// Throws frf::InputError for a malformed FRF ("frf": sizes that disagree, a non-positive
 /// frequency, a response that is not finite and non-zero, a coherence outside 0…1, fewer lines

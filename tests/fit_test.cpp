@@ -388,7 +388,7 @@ TEST(FitInput, BandOutsideTheFrfIsAnError) {
   FitOptions o;
   o.band_lo_hz = 0.5;
   o.band_hi_hz = 30.0;
-  EXPECT_EQ(error_of(small_frf(), o), "--band: 0.5–30 Hz is outside the FRF's 1–10 Hz");
+  EXPECT_EQ(error_of(small_frf(), o), "--band: 0.5:30 Hz is outside the FRF's 1–10 Hz");
 }
 
 TEST(FitInput, ZohWithoutASampleRateIsAnError) {

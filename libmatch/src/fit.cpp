@@ -10,6 +10,7 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -76,42 +77,10 @@ constexpr std::array<std::pair<FitMethod, std::string_view>, 2> kMethodNames{{
 /// The weighted lines of the band (MATH.md §8), after checking the FRF and the band.
 FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parameters,
                       FitResult& result) {
+  frf::check_frf(frf, 1);
   const std::size_t n = frf.freq_hz.size();
-  if (frf.G.size() != n) {
-    fail("frf", "has " + std::to_string(n) + " frequencies but " + std::to_string(frf.G.size()) +
-                    " values");
-  }
-  if (!frf.coherence.empty() && frf.coherence.size() != n) {
-    fail("frf", "has " + std::to_string(n) + " frequencies but " +
-                    std::to_string(frf.coherence.size()) + " coherence values");
-  }
-  if (n == 0) fail("frf", "has no lines");
-  for (std::size_t i = 0; i < n; ++i) {
-    const double f = frf.freq_hz[i];
-    // Built only on failure: formatting it for every line costs more than the fit.
-    const auto where = [&] { return "line " + std::to_string(i + 1) + " (" + num(f) + " Hz)"; };
-    if (!(std::isfinite(f) && f > 0.0)) fail("frf", where() + ": the frequency must be positive");
-    const Complex g = frf.G[i];
-    if (!(std::isfinite(g.real()) && std::isfinite(g.imag()) && std::abs(g) > 0.0)) {
-      fail("frf", where() + ": the response must be finite and non-zero");
-    }
-    if (!frf.coherence.empty() && !(frf.coherence[i] >= 0.0 && frf.coherence[i] <= 1.0)) {
-      fail("frf", where() + ": the coherence must be in 0…1, got " + num(frf.coherence[i]));
-    }
-  }
-  const double first = frf.freq_hz.front();
-  const double last = frf.freq_hz.back();
-  result.band_lo_hz = first;
-  result.band_hi_hz = last;
-  if (options.band_hi_hz > 0.0) {
-    if (options.band_lo_hz < first * (1.0 - kBandTolerance) ||
-        options.band_hi_hz > last * (1.0 + kBandTolerance)) {
-      fail("--band", band_text(options.band_lo_hz, options.band_hi_hz) + " is outside the FRF's " +
-                         band_text(first, last));
-    }
-    result.band_lo_hz = options.band_lo_hz;
-    result.band_hi_hz = options.band_hi_hz;
-  }
+  std::tie(result.band_lo_hz, result.band_hi_hz) =
+      frf::resolve_band(frf, options.band_lo_hz, options.band_hi_hz);
   const double lo = result.band_lo_hz * (1.0 - kBandTolerance);
   const double hi = result.band_hi_hz * (1.0 + kBandTolerance);
   const bool zoh = options.hold == frf::Hold::zoh;

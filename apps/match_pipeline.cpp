@@ -1,82 +1,44 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "match_pipeline.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <complex>
+#include <cstddef>
 #include <iomanip>
-#include <numbers>
-#include <optional>
 #include <sstream>
-#include <string_view>
-#include <vector>
+#include <tuple>
 
 #include "frf/error.hpp"
 #include "frf/features.hpp"
-#include "frf/hold.hpp"
 #include "match/closed_form.hpp"
-#include "match/fit.hpp"
 #include "match/model_file.hpp"
+#include "match/pipeline.hpp"
 #include "match/sha256.hpp"
 
 namespace frfkit::cli {
 namespace {
 
-/// `--method`: the closed form, the thesis's Appendix E, or a full-FRF fit started from the
-/// closed form.
-enum class Method { closed_form, appendix_e, ceres, nlopt };
-
-constexpr std::array<std::pair<Method, std::string_view>, 4> kMethods{{
-    {Method::closed_form, "closed_form"},
-    {Method::appendix_e, "appendix_e"},
-    {Method::ceres, "ceres"},
-    {Method::nlopt, "nlopt"},
-}};
-
-std::optional<Method> method_from_string(std::string_view name) {
-  for (const auto& [m, n] : kMethods) {
-    if (n == name) return m;
-  }
-  return std::nullopt;
-}
-
-bool is_fit(Method m) { return m == Method::ceres || m == Method::nlopt; }
-
-struct Extras {
-  bool delay = false;
-  bool friction = false;
-};
-
-Extras parse_extras(const std::string& text) {
-  Extras e;
-  if (text.empty()) return e;
+void parse_extras(const std::string& text, match::MatchOptions& o) {
+  if (text.empty()) return;
   std::size_t from = 0;
   while (true) {
     const std::size_t comma = text.find(',', from);
     const std::string item =
         text.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
     if (item == "delay") {
-      e.delay = true;
+      o.delay = true;
     } else if (item == "friction") {
-      e.friction = true;
+      o.friction = true;
     } else {
       throw frf::InputError("", 0, "--extras",
                             "unknown extra '" + item + "' (expected delay, friction or both)");
     }
-    if (comma == std::string::npos) return e;
+    if (comma == std::string::npos) return;
     from = comma + 1;
   }
 }
 
-struct Choice {
-  match::ModelType model = match::ModelType::two_mass;
-  match::Strategy strategy = match::Strategy::lowest_pair;
-  Method method = Method::ceres;
-  Extras extras;
-};
-
-Choice choose(const MatchFlags& f) {
-  Choice c;
+/// The flags as library options (the band left to match_and_write, which needs the FRF).
+match::MatchOptions choose(const MatchFlags& f) {
+  match::MatchOptions c;
   const auto model = match::model_type_from_string(f.model);
   if (!model) {
     throw frf::InputError(
@@ -98,122 +60,17 @@ Choice choose(const MatchFlags& f) {
     }
     c.strategy = *s;
   }
-  const auto method = method_from_string(f.method);
+  const auto method = match::match_method_from_string(f.method);
   if (!method) {
     throw frf::InputError(
         "", 0, "--method",
         "unknown method '" + f.method + "' (expected closed_form, appendix_e, ceres or nlopt)");
   }
   c.method = *method;
-  c.extras = parse_extras(f.extras);
-  if ((c.extras.delay || c.extras.friction) && !is_fit(c.method)) {
-    throw frf::InputError("", 0, "--extras", "needs --method ceres or nlopt");
-  }
-  if (!(f.min_coherence >= 0.0 && f.min_coherence <= 1.0)) {
-    throw frf::InputError("", 0, "--min-coherence",
-                          "must be between 0 and 1, got " + frf::format_double(f.min_coherence));
-  }
+  parse_extras(f.extras, c);
+  c.min_coherence = f.min_coherence;
+  c.validate();
   return c;
-}
-
-/// The closed-form (or Appendix E) match and what it was given.
-struct Matched {
-  match::MatchStatus status = match::MatchStatus::no_pair_in_band;
-  std::string message;
-  match::InverseModel model;
-  std::string strategy;
-  std::vector<double> zeros, poles;  // [rad/s]
-  double dc_gain = 0.0;
-  int iterations = 0;
-};
-
-/// MATH.md §8's closed form, d_g from ζ_z1 and, for three masses, stiffness-proportional
-/// dampings d = β k with β the mean of 2ζ/ω over the four sections: every mode of such a chain,
-/// and of its motor-clamped part (the zeros), has ζ = βω/2.
-Matched closed_form(const frf::Features& feat, const Choice& c) {
-  Matched out;
-  out.model.model = c.model;
-  if (c.model == match::ModelType::two_mass) {
-    match::TwoMassMatch m = match::match_two_mass(feat, c.strategy);
-    out.strategy = std::string(match::to_string(c.strategy));
-    if (m.status == match::MatchStatus::ok && c.method == Method::appendix_e) {
-      const double d_g = m.params.d_g;  // E.1 leaves damping to be tuned: keep the closed form's
-      m = match::appendix_e1(m.dc_gain, m.omega_z, m.omega_p);
-      if (m.status == match::MatchStatus::ok) m.params.d_g = d_g;
-    }
-    out.status = m.status;
-    out.message = m.message;
-    out.model.two_mass = m.params;
-    out.zeros = {m.omega_z};
-    out.poles = {m.omega_p};
-    out.dc_gain = m.dc_gain;
-    out.iterations = m.iterations;
-    return out;
-  }
-  match::ThreeMassMatch m = match::match_three_mass(feat);
-  out.strategy = "lowest_pairs";
-  out.status = m.status;
-  out.message = m.message;
-  out.zeros = {m.omega_z1, m.omega_z2};
-  out.poles = {m.omega_p1, m.omega_p2};
-  out.dc_gain = m.dc_gain;
-  if (m.status == match::MatchStatus::ok) {
-    double beta = 0.0;
-    for (std::size_t i = 0; i < 2; ++i) {
-      beta += feat.anti_resonances[i].zeta / feat.anti_resonances[i].omega_rad_s +
-              feat.resonances[i].zeta / feat.resonances[i].omega_rad_s;
-    }
-    beta /= 2.0;  // mean of 2ζ/ω over four sections
-    if (std::isfinite(beta) && beta > 0.0) {
-      m.params.d_g = beta * m.params.k_g;
-      m.params.d_l = beta * m.params.k_l;
-    }
-  }
-  out.model.three_mass = m.params;
-  return out;
-}
-
-struct Errors {
-  double log = 0.0, db = 0.0, deg = 0.0;
-};
-
-/// Unweighted rms errors of the model's FRF against `frf` on the lines in [lo, hi] (as the fit
-/// reports them): the sampled-data FRF when the FRF's hold is zoh at a known rate (MATH.md §6),
-/// continuous otherwise.
-Errors model_errors(const frf::Frf& frf, const match::InverseModel& model, double lo, double hi) {
-  std::vector<double> omega;
-  std::vector<std::complex<double>> measured;
-  for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
-    if (frf.freq_hz[i] >= lo && frf.freq_hz[i] <= hi) {
-      omega.push_back(2.0 * std::numbers::pi * frf.freq_hz[i]);
-      measured.push_back(frf.G[i]);
-    }
-  }
-  if (omega.empty()) return {};
-  const match::FitOptions o = match::options_for(frf);
-  const bool two = model.model == match::ModelType::two_mass;
-  std::vector<std::complex<double>> G;
-  if (o.hold == frf::Hold::zoh && o.sample_rate_hz > 0.0) {
-    const double T = 1.0 / o.sample_rate_hz;
-    G = two ? match::zoh_motor_frf(model.two_mass, omega, T)
-            : match::zoh_motor_frf(model.three_mass, omega, T);
-  } else {
-    for (const double w : omega) {
-      const std::complex<double> s(0.0, w);
-      G.push_back(two ? model.two_mass.motor_frf(s) : model.three_mass.motor_frf(s));
-    }
-  }
-  double sum_log = 0.0, sum_db = 0.0, sum_deg = 0.0;
-  for (std::size_t i = 0; i < omega.size(); ++i) {
-    const std::complex<double> e = std::log(G[i] / measured[i]);
-    sum_log += std::norm(e);
-    const double db = 20.0 * e.real() / std::numbers::ln10;
-    const double deg = e.imag() * 180.0 / std::numbers::pi;
-    sum_db += db * db;
-    sum_deg += deg * deg;
-  }
-  const auto n = static_cast<double>(omega.size());
-  return {std::sqrt(sum_log / n), std::sqrt(sum_db / n), std::sqrt(sum_deg / n)};
 }
 
 std::string num(double v) {
@@ -222,7 +79,7 @@ std::string num(double v) {
   return s.str();
 }
 
-Outcome failure(const MatchSource& source, const Choice& c, const MatchFlags& f,
+Outcome failure(const MatchSource& source, const match::MatchOptions& c, const MatchFlags& f,
                 match::MatchStatus status, const std::string& message) {
   Outcome out;
   out.exit_code = kExitNumerical;
@@ -258,66 +115,34 @@ void validate(const MatchFlags& flags) { static_cast<void>(choose(flags)); }
 
 Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const MatchSource& source,
                         const std::string& out_file) {
-  const Choice c = choose(flags);
-  frf::FeatureOptions fo;
-  std::tie(fo.band_lo_hz, fo.band_hi_hz) = band_option(flags.band, frf);
-  fo.min_coherence = flags.min_coherence;
-  const frf::Features feat = frf::extract_features(frf, fo);
-  if (feat.status != frf::Features::Status::ok) {
-    return failure(source, c, flags, match::MatchStatus::no_pair_in_band, feat.message);
-  }
-  const Matched start = closed_form(feat, c);
-  if (start.status != match::MatchStatus::ok) {
-    return failure(source, c, flags, start.status, start.message);
-  }
+  match::MatchOptions c = choose(flags);
+  std::tie(c.band_lo_hz, c.band_hi_hz) = band_option(flags.band, frf);
+  const match::MatchOutcome r = match::match_frf(frf, c);
+  if (r.status != match::MatchStatus::ok) return failure(source, c, flags, r.status, r.message);
+  const frf::Features& feat = r.features;
 
   match::ModelFile file;
-  file.model = start.model;
-  file.strategy = start.strategy;
-  file.anti_resonances_rad_s = start.zeros;
-  file.resonances_rad_s = start.poles;
-  file.dc_gain = start.dc_gain;
+  file.model = r.model;
+  file.strategy = r.strategy;
+  file.anti_resonances_rad_s = r.zeros_rad_s;
+  file.resonances_rad_s = r.poles_rad_s;
+  file.dc_gain = r.dc_gain;
   file.method = flags.method;
-  file.band_lo_hz = feat.band_lo_hz;
-  file.band_hi_hz = feat.band_hi_hz;
-  std::string fit_message;
-  if (is_fit(c.method)) {
-    match::FitOptions base;
-    base.method = c.method == Method::ceres ? match::FitMethod::ceres : match::FitMethod::nlopt;
-    base.band_lo_hz = feat.band_lo_hz;
-    base.band_hi_hz = feat.band_hi_hz;
-    base.delay = c.extras.delay;
-    base.friction = c.extras.friction;
-    const match::FitOptions fo_fit = match::options_for(frf, base);
-    const match::FitResult fit = c.model == match::ModelType::two_mass
-                                     ? match::fit_two_mass(frf, start.model.two_mass, fo_fit)
-                                     : match::fit_three_mass(frf, start.model.three_mass, fo_fit);
-    if (fit.status != match::MatchStatus::ok) {
-      return failure(source, c, flags, fit.status, fit.message);
-    }
-    file.model.two_mass = fit.two_mass;
-    file.model.three_mass = fit.three_mass;
-    file.std = fit.std;
-    file.start = fit.start;
-    file.rms_log_error = fit.rms_log_error;
-    file.rms_db = fit.rms_db;
-    file.rms_deg = fit.rms_deg;
-    file.iterations = fit.iterations;
-    file.band_lo_hz = fit.band_lo_hz;
-    file.band_hi_hz = fit.band_hi_hz;
-    file.has_delay = c.extras.delay;
-    file.delay_s = fit.delay_s;
-    file.has_friction = c.extras.friction;
-    file.friction = fit.friction;
-    fit_message = fit.message;
-  } else {
-    file.start = "features";
-    const Errors e = model_errors(frf, file.model, feat.band_lo_hz, feat.band_hi_hz);
-    file.rms_log_error = e.log;
-    file.rms_db = e.db;
-    file.rms_deg = e.deg;
-    file.iterations = start.iterations;
+  file.std = r.std;
+  file.start = r.start;
+  file.rms_log_error = r.rms_log_error;
+  file.rms_db = r.rms_db;
+  file.rms_deg = r.rms_deg;
+  file.iterations = r.iterations;
+  file.band_lo_hz = r.band_lo_hz;
+  file.band_hi_hz = r.band_hi_hz;
+  if (c.is_fit()) {
+    file.has_delay = c.delay;
+    file.delay_s = r.delay_s;
+    file.has_friction = c.friction;
+    file.friction = r.friction;
   }
+  const std::string& fit_message = r.fit_message;
   file.source_file = source.file;
   file.source_sha256 = match::sha256_file(source.file);
   file.generator = "frfkit " FRFKIT_VERSION;
@@ -336,7 +161,7 @@ Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const Matc
   }
   out.summary = {{"command", source.command},
                  {"status", "ok"},
-                 {"message", start.message},
+                 {"message", r.message},
                  {"model", std::string(match::to_string(c.model))},
                  {"method", flags.method},
                  {"strategy", file.strategy},
@@ -360,7 +185,7 @@ Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const Matc
         << ", rms " << num(file.rms_db) << " dB / " << num(file.rms_deg) << " deg in "
         << num(file.band_lo_hz) << "-" << num(file.band_hi_hz) << " Hz -> "
         << (out_file == "-" ? "stdout" : out_file) << "\n"
-        << "  matched: " << start.message << "\n";
+        << "  matched: " << r.message << "\n";
   if (!fit_message.empty()) human << "  fit: " << fit_message << "\n";
   human << lines.str();
   for (const auto& w : feat.warnings) human << "  warning: " << w << "\n";

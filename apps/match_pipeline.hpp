@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The matching `match` and `identify` share: features → closed form → full-FRF fit → model file
+// The matching flags `match` and `identify` share, parsed into match::MatchOptions; the
+// algorithm is match::match_frf (match/pipeline.hpp); here: summary and model file
 // (FORMATS.md §4, §5; MATH.md §8).
 #pragma once
 

@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "match/pipeline.hpp"
+
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "frf/error.hpp"
+#include "frf/hold.hpp"
+
+namespace match {
+namespace {
+
+using Method = MatchOptions::Method;
+
+constexpr std::array<std::pair<Method, std::string_view>, 4> kMethods{{
+    {Method::closed_form, "closed_form"},
+    {Method::appendix_e, "appendix_e"},
+    {Method::ceres, "ceres"},
+    {Method::nlopt, "nlopt"},
+}};
+
+/// MATH.md §8's closed form, d_g from ζ_z1 and, for three masses, stiffness-proportional
+/// dampings d = β k with β the mean of 2ζ/ω over the four sections: every mode of such a chain,
+/// and of its motor-clamped part (the zeros), has ζ = βω/2.
+void closed_form(const frf::Features& feat, const MatchOptions& o, MatchOutcome& out) {
+  out.model.model = o.model;
+  if (o.model == ModelType::two_mass) {
+    TwoMassMatch m = match_two_mass(feat, o.strategy);
+    out.strategy = std::string(to_string(o.strategy));
+    if (m.status == MatchStatus::ok && o.method == Method::appendix_e) {
+      const double d_g = m.params.d_g;  // E.1 leaves damping to be tuned: keep the closed form's
+      m = appendix_e1(m.dc_gain, m.omega_z, m.omega_p);
+      if (m.status == MatchStatus::ok) m.params.d_g = d_g;
+    }
+    out.status = m.status;
+    out.message = m.message;
+    out.model.two_mass = m.params;
+    out.zeros_rad_s = {m.omega_z};
+    out.poles_rad_s = {m.omega_p};
+    out.dc_gain = m.dc_gain;
+    out.iterations = m.iterations;
+    out.two_mass_start = std::move(m);
+    return;
+  }
+  ThreeMassMatch m = match_three_mass(feat);
+  out.strategy = "lowest_pairs";
+  out.status = m.status;
+  out.message = m.message;
+  out.zeros_rad_s = {m.omega_z1, m.omega_z2};
+  out.poles_rad_s = {m.omega_p1, m.omega_p2};
+  out.dc_gain = m.dc_gain;
+  if (m.status == MatchStatus::ok) {
+    double beta = 0.0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      beta += feat.anti_resonances[i].zeta / feat.anti_resonances[i].omega_rad_s +
+              feat.resonances[i].zeta / feat.resonances[i].omega_rad_s;
+    }
+    beta /= 2.0;  // mean of 2ζ/ω over four sections
+    if (std::isfinite(beta) && beta > 0.0) {
+      m.params.d_g = beta * m.params.k_g;
+      m.params.d_l = beta * m.params.k_l;
+    }
+  }
+  out.model.three_mass = m.params;
+  out.three_mass_start = std::move(m);
+}
+
+struct Errors {
+  double log = 0.0, db = 0.0, deg = 0.0;
+};
+
+/// Unweighted rms errors of the model's FRF against `frf` on the lines in [lo, hi] (as the fit
+/// reports them): the sampled-data FRF when the FRF's hold is zoh at a known rate (MATH.md §6),
+/// continuous otherwise.
+Errors model_errors(const frf::Frf& frf, const InverseModel& model, double lo, double hi) {
+  std::vector<double> omega;
+  std::vector<std::complex<double>> measured;
+  for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
+    if (frf.freq_hz[i] >= lo && frf.freq_hz[i] <= hi) {
+      omega.push_back(2.0 * std::numbers::pi * frf.freq_hz[i]);
+      measured.push_back(frf.G[i]);
+    }
+  }
+  if (omega.empty()) return {};
+  const FitOptions o = options_for(frf);
+  const bool two = model.model == ModelType::two_mass;
+  std::vector<std::complex<double>> G;
+  if (o.hold == frf::Hold::zoh && o.sample_rate_hz > 0.0) {
+    const double T = 1.0 / o.sample_rate_hz;
+    G = two ? zoh_motor_frf(model.two_mass, omega, T) : zoh_motor_frf(model.three_mass, omega, T);
+  } else {
+    for (const double w : omega) {
+      const std::complex<double> s(0.0, w);
+      G.push_back(two ? model.two_mass.motor_frf(s) : model.three_mass.motor_frf(s));
+    }
+  }
+  double sum_log = 0.0, sum_db = 0.0, sum_deg = 0.0;
+  for (std::size_t i = 0; i < omega.size(); ++i) {
+    const std::complex<double> e = std::log(G[i] / measured[i]);
+    sum_log += std::norm(e);
+    const double db = 20.0 * e.real() / std::numbers::ln10;
+    const double deg = e.imag() * 180.0 / std::numbers::pi;
+    sum_db += db * db;
+    sum_deg += deg * deg;
+  }
+  const auto n = static_cast<double>(omega.size());
+  return {std::sqrt(sum_log / n), std::sqrt(sum_db / n), std::sqrt(sum_deg / n)};
+}
+
+/// The strategy-aware band [Hz] of a two-mass fit on features with ≥ 2 pairs (header note):
+/// the features' band cut at the geometric mean between the chosen pair's pole and the next
+/// pair's zero (lowest_pair), or the previous pair's pole and the chosen pair's zero
+/// (highest_pair); the whole band for terminal_pair. Snapped inward to FRF lines so that the
+/// fit's band lies within them.
+std::pair<double, double> strategy_band(const frf::Features& feat, Strategy s) {
+  constexpr double kRadToHz = 0.5 / std::numbers::pi;
+  const std::size_t n = feat.resonances.size();
+  double lo = feat.band_lo_hz, hi = feat.band_hi_hz;
+  if (s == Strategy::lowest_pair) {
+    hi = std::sqrt(feat.resonances[0].omega_rad_s * feat.anti_resonances[1].omega_rad_s) * kRadToHz;
+  } else if (s == Strategy::highest_pair) {
+    lo = std::sqrt(feat.resonances[n - 2].omega_rad_s * feat.anti_resonances[n - 1].omega_rad_s) *
+         kRadToHz;
+  }
+  return {std::max(lo, feat.band_lo_hz), std::min(hi, feat.band_hi_hz)};
+}
+
+std::string num(double v) { return frf::format_double(v); }
+
+}  // namespace
+
+void MatchOptions::validate() const {
+  if ((delay || friction) && !is_fit()) {
+    throw frf::InputError("", 0, "--extras", "needs --method ceres or nlopt");
+  }
+  if (!(min_coherence >= 0.0 && min_coherence <= 1.0)) {
+    throw frf::InputError("", 0, "--min-coherence",
+                          "must be between 0 and 1, got " + frf::format_double(min_coherence));
+  }
+  const bool whole = band_lo_hz == 0.0 && band_hi_hz == 0.0;
+  if (!whole && !(band_lo_hz >= 0.0 && band_hi_hz > band_lo_hz && std::isfinite(band_hi_hz))) {
+    throw frf::InputError("", 0, "--band",
+                          "must be 0 <= LO < HI, got " + num(band_lo_hz) + ":" + num(band_hi_hz));
+  }
+}
+
+std::string_view to_string(MatchOptions::Method m) {
+  for (const auto& [k, n] : kMethods) {
+    if (k == m) return n;
+  }
+  return "?";
+}
+
+std::optional<MatchOptions::Method> match_method_from_string(std::string_view name) {
+  for (const auto& [k, n] : kMethods) {
+    if (n == name) return k;
+  }
+  return std::nullopt;
+}
+
+MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
+  options.validate();
+  MatchOutcome out;
+  frf::FeatureOptions fo;
+  fo.band_lo_hz = options.band_lo_hz;
+  fo.band_hi_hz = options.band_hi_hz;
+  fo.min_coherence = options.min_coherence;
+  out.features = frf::extract_features(frf, fo);
+  const frf::Features& feat = out.features;
+  out.band_lo_hz = feat.band_lo_hz;
+  out.band_hi_hz = feat.band_hi_hz;
+  if (feat.status != frf::Features::Status::ok) {
+    out.status = MatchStatus::no_pair_in_band;
+    out.message = feat.message;
+    return out;
+  }
+  closed_form(feat, options, out);
+  if (out.status != MatchStatus::ok) return out;
+
+  if (!options.is_fit()) {
+    out.start = "features";
+    const Errors e = model_errors(frf, out.model, feat.band_lo_hz, feat.band_hi_hz);
+    out.rms_log_error = e.log;
+    out.rms_db = e.db;
+    out.rms_deg = e.deg;
+    return out;
+  }
+
+  FitOptions base;
+  base.method = options.method == Method::ceres ? FitMethod::ceres : FitMethod::nlopt;
+  base.band_lo_hz = feat.band_lo_hz;
+  base.band_hi_hz = feat.band_hi_hz;
+  base.delay = options.delay;
+  base.friction = options.friction;
+  const bool two = options.model == ModelType::two_mass;
+  out.strategy_fit = two && feat.resonances.size() >= 2;
+  std::string note;
+  if (out.strategy_fit) {
+    base.fit_all = false;
+    std::tie(base.band_lo_hz, base.band_hi_hz) = strategy_band(feat, options.strategy);
+    note = std::to_string(feat.resonances.size()) + " pairs in the features: " + out.strategy +
+           " fit of the damping only (frequencies and inertias held at the closed form) in " +
+           num(base.band_lo_hz) + "-" + num(base.band_hi_hz) + " Hz";
+  }
+  const FitOptions fit_options = options_for(frf, base);
+  FitResult fit = two ? fit_two_mass(frf, out.model.two_mass, fit_options)
+                      : fit_three_mass(frf, out.model.three_mass, fit_options);
+  out.fit_message = note.empty() ? fit.message : note + "; " + fit.message;
+  if (fit.status != MatchStatus::ok) {
+    out.status = fit.status;
+    out.message = out.fit_message;
+    out.fit = std::move(fit);
+    return out;
+  }
+  out.model.two_mass = fit.two_mass;
+  out.model.three_mass = fit.three_mass;
+  out.std = fit.std;
+  out.start = fit.start;
+  out.rms_log_error = fit.rms_log_error;
+  out.rms_db = fit.rms_db;
+  out.rms_deg = fit.rms_deg;
+  out.iterations = fit.iterations;
+  out.band_lo_hz = fit.band_lo_hz;
+  out.band_hi_hz = fit.band_hi_hz;
+  out.delay_s = fit.delay_s;
+  out.friction = fit.friction;
+  out.fit = std::move(fit);
+  return out;
+}
+
+}  // namespace match

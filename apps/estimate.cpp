@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `frfkit estimate`: the FRF of one log, or of several records of one experiment averaged
 // (FORMATS.md §2, §5; MATH.md §6).
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <memory>
@@ -95,11 +96,21 @@ Record load(const std::string& path, const Flags& f, std::string& output_name,
       if (output_name.empty()) output_name = "acc_m";
     }
   }
-  rec.u = column(f.input, "--input");
-  rec.y = column(output_name, "--output");
+  // The log is not used after this: its columns are moved out rather than copied (80 MB each
+  // at 1e7 samples), except a column that is taken again below.
+  auto take = [&](const std::string& name, const char* flag, bool again) -> std::vector<double> {
+    const std::vector<double>& values = column(name, flag);
+    if (again) return values;
+    const auto i = static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), name) -
+                                            log.names.begin());
+    return std::move(log.columns[i]);
+  };
+  const bool has_ref = log.has("ref");
+  rec.u = take(f.input, "--input", f.input == output_name || (has_ref && f.input == "ref"));
+  rec.y = take(output_name, "--output", has_ref && output_name == "ref");
   for (double& v : rec.u) v *= f.input_scale;
   for (double& v : rec.y) v *= f.output_scale;
-  if (log.has("ref")) rec.r = log.column("ref");
+  if (has_ref) rec.r = take("ref", "ref", false);
   if (const auto hold = log.meta("hold")) rec.hold = *hold;
   if (const auto exc = log.meta("excitation")) {
     const auto f0 = metadata_number(*exc, "f0_hz");

@@ -211,6 +211,44 @@ TEST(TimeLogRead, ReadsRowsLongerThanTheReadBuffer) {
             (std::vector<double>{0.0001220703125, 0.0001220703125, 0.0001220703125}));
 }
 
+TEST(TimeLogRead, AcceptsALeadingPlusAndBlanksAroundNumbers) {
+  EXPECT_EQ(parse("t,x\n0, +1.5 \n1,\t-2e0\n").column("x"), (std::vector<double>{1.5, -2.0}));
+}
+
+/// A stream that cannot tell its position or seek, as a pipe.
+class UnseekableBuffer : public std::stringbuf {
+ public:
+  using std::stringbuf::stringbuf;
+
+ protected:
+  pos_type seekoff(off_type, std::ios_base::seekdir, std::ios_base::openmode) override {
+    return {off_type(-1)};
+  }
+  pos_type seekpos(pos_type, std::ios_base::openmode) override { return {off_type(-1)}; }
+};
+
+TEST(TimeLogRead, ReadsManyRowsThatGrowLongerFromSeekableAndUnseekableStreams) {
+  // Long rows first, so that the reader's estimate of the rows to come from the first ones is
+  // too small and it has to reserve again; a comment in the middle shifts the line numbers.
+  std::string text = "# sample_rate_hz: 1\nt,x\n";
+  std::vector<double> x;
+  for (int k = 0; k < 30000; ++k) {
+    if (k == 20000) text += "# a comment between rows\n";
+    x.push_back(k < 5000 ? 0.1234567890123456 * k : 1.0);
+    text += std::to_string(k) + "," + frf::format_double(x.back()) + "\n";
+  }
+  const frf::TimeLog seekable = parse(text);
+  UnseekableBuffer buffer(text);
+  std::istream unseekable(&buffer);
+  ASSERT_EQ(unseekable.tellg(), std::istream::pos_type(-1));
+  const frf::TimeLog piped = frf::read_log(unseekable, "log.csv");
+  EXPECT_EQ(seekable.column("x"), x);
+  EXPECT_EQ(piped.column("x"), x);
+  EXPECT_EQ(seekable.rows(), 30000U);
+  EXPECT_EQ(piped.column("t"), seekable.column("t"));
+  EXPECT_EQ(read_error(text + "30000,abc\n"), "log.csv:30004: x: 'abc' is not a number");
+}
+
 // ---------------------------------------------------------------- reading: errors
 
 TEST(TimeLogError, MissingFileNamesTheSystemReason) {

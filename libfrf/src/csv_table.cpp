@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <istream>
 #include <iterator>
@@ -13,18 +14,61 @@
 
 #include "frf/error.hpp"
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 namespace frf::detail {
 namespace {
 
 constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+/// Rows read before the columns are reserved for the rest of a seekable stream.
+constexpr std::size_t kRowsBeforeEstimate = 4096;
 
 bool is_blank(char c) { return c == ' ' || c == '\t'; }
+
+/// Asks for transparent huge pages for the reserved storage of a large column, as numpy does for
+/// its large arrays: the first touch of each 4 KiB page is a page fault, and on a virtual machine
+/// these faults can cost more than parsing the numbers. A hint only (Linux; without effect where
+/// transparent huge pages are off).
+void advise_huge_pages(std::vector<double>& column) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  static const auto kPage = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  const std::size_t bytes = column.capacity() * sizeof(double);
+  if (bytes < (std::size_t{4} << 20)) return;
+  char* const begin = reinterpret_cast<char*>(column.data());
+  const std::size_t lead = (kPage - reinterpret_cast<std::uintptr_t>(begin) % kPage) % kPage;
+  madvise(begin + lead, (bytes - lead) / kPage * kPage, MADV_HUGEPAGE);
+#else
+  (void)column;
+#endif
+}
+
+/// Bytes from the read position to the end of a seekable stream; 0 when unknown (a pipe).
+std::size_t bytes_left(std::istream& in) {
+  if (!in.good()) return 0;
+  const std::istream::pos_type here = in.tellg();
+  if (here == std::istream::pos_type(-1)) return 0;
+  in.seekg(0, std::ios::end);
+  const std::istream::pos_type end = in.tellg();
+  in.clear();  // a failed seek sets failbit only
+  in.seekg(here);
+  if (!in || end == std::istream::pos_type(-1) || end < here) {
+    in.clear();
+    return 0;
+  }
+  return static_cast<std::size_t>(end - here);
+}
 
 /// Splits a stream into lines (without '\n') through one large buffer that grows only for a
 /// line longer than itself. The text after the last '\n' is a line only if it is not empty.
 class LineReader {
  public:
   LineReader(std::istream& in, const std::string& file) : in_(in), file_(file), buf_(kChunkBytes) {}
+
+  /// Bytes handed out so far, line ends included.
+  std::size_t consumed() const { return offset_ + begin_; }
 
   bool next(std::string_view& line) {
     for (;;) {
@@ -49,6 +93,7 @@ class LineReader {
   void refill() {
     const std::size_t kept = end_ - begin_;
     std::memmove(buf_.data(), buf_.data() + begin_, kept);
+    offset_ += begin_;
     begin_ = 0;
     end_ = kept;
     if (end_ == buf_.size()) buf_.resize(2 * buf_.size());
@@ -66,6 +111,7 @@ class LineReader {
   std::istream& in_;
   const std::string& file_;
   std::vector<char> buf_;
+  std::size_t offset_ = 0;  // bytes of the stream before buf_[0]
   std::size_t begin_ = 0;
   std::size_t end_ = 0;
   bool at_end_ = false;
@@ -77,6 +123,7 @@ class TableParser {
       : file_(file), options_(options) {}
 
   CsvTable parse(std::istream& in) {
+    bytes_total_ = bytes_left(in);
     LineReader reader(in, file_);
     std::string_view line;
     std::size_t line_no = 0;
@@ -97,8 +144,14 @@ class TableParser {
         comment(line, line_no);
       } else if (table_.header_line == 0) {
         header(line, line_no);
+        rows_start_ = reader.consumed();
       } else {
         row(line, line_no);
+        const std::size_t rows = table_.rows();
+        if (bytes_total_ != 0 && rows >= kRowsBeforeEstimate &&
+            rows == table_.columns.front().capacity()) {
+          reserve(reader.consumed());
+        }
       }
     }
     return finish();
@@ -155,6 +208,7 @@ class TableParser {
       }
     }
     table_.columns.resize(names.size());
+    fields_.resize(names.size());
     checks_.assign(names.size(), nullptr);
     for (const ColumnCheck& c : options_.checks) {
       const std::size_t i = table_.find(c.column);
@@ -162,14 +216,61 @@ class TableParser {
     }
   }
 
+  /// Reserves the columns for the rows still to come, estimated from the bytes per row so far
+  /// with 10 % to spare (at least half the rows so far, as a vector grows, so that a poor
+  /// estimate costs no more than the vector's own growth).
+  void reserve(std::size_t consumed) {
+    const std::size_t rows = table_.rows();
+    const double per_row = static_cast<double>(consumed - rows_start_) / static_cast<double>(rows);
+    const auto left = static_cast<double>(bytes_total_ > consumed ? bytes_total_ - consumed : 0);
+    const auto more = static_cast<std::size_t>(1.1 * left / per_row) + 1024;
+    for (std::vector<double>& column : table_.columns) {
+      column.reserve(rows + std::max(more, rows / 2));
+      advise_huge_pages(column);
+    }
+  }
+
+  /// Reads a well-formed row (n fields, each a finite number with optional blanks around it)
+  /// into fields_ in one pass; false, with nothing stored, for anything else, which row() then
+  /// reads field by field for the exact error.
+  bool read_fields(std::string_view line) {
+    const char* p = line.data();
+    const char* const end = p + line.size();
+    const std::size_t n = fields_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      while (p != end && is_blank(*p)) ++p;
+      const auto [next, ec] = std::from_chars(p, end, fields_[i]);
+      if (ec != std::errc() || !std::isfinite(fields_[i])) return false;
+      p = next;
+      while (p != end && is_blank(*p)) ++p;
+      if (i + 1 == n) return p == end;
+      if (p == end || *p != ',') return false;
+      ++p;
+    }
+    return false;
+  }
+
   void row(std::string_view line, std::size_t line_no) {
     const std::size_t n = table_.names.size();
+    const std::size_t row_index = table_.columns.front().size();
+    if (read_fields(line)) {
+      for (std::size_t i = 0; i < n; ++i) {
+        std::vector<double>& column = table_.columns[i];
+        if (checks_[i] != nullptr) {
+          const std::string reason =
+              checks_[i](fields_[i], row_index > 0 ? &column.back() : nullptr);
+          if (!reason.empty()) throw InputError(file_, line_no, table_.names[i], reason);
+        }
+        column.push_back(fields_[i]);
+      }
+      table_.row_lines.add(row_index, line_no);
+      return;
+    }
     const auto fields = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
     if (fields != n) {
       throw InputError(file_, line_no, "row",
                        "expected " + std::to_string(n) + " fields, got " + std::to_string(fields));
     }
-    const std::size_t row_index = table_.columns.front().size();
     std::size_t pos = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t comma = std::min(line.find(',', pos), line.size());
@@ -220,6 +321,9 @@ class TableParser {
   const CsvTableOptions& options_;
   CsvTable table_;
   std::vector<ValueCheck> checks_;  // per column, nullptr where there is none
+  std::vector<double> fields_;      // the values of the row being read
+  std::size_t bytes_total_ = 0;     // bytes of a seekable stream, 0 when unknown
+  std::size_t rows_start_ = 0;      // bytes before the first row
 };
 
 }  // namespace

@@ -73,7 +73,9 @@ struct CsvTable {
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
 };
 
-/// Reads a table strictly, streaming, in one pass through a large buffer.
+/// Reads a table strictly, streaming, in one pass through a large buffer. From a seekable stream
+/// the columns are reserved, after the first 4096 rows, for the rows the rest of the stream holds
+/// at the bytes per row so far (with a huge-page hint on Linux): no regrowth, fewer page faults.
 ///
 /// Lines count from 1 at the top of the file, comments and header included; a UTF-8 BOM and
 /// CRLF line ends are accepted. Lines starting with '#' are comments; "# key: value" ones are

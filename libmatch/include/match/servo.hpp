@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+namespace match {
+
+/// Gains of the P position loop around the PI velocity loop (MATH.md §11, thesis Fig. 3.6).
+struct ServoGains {
+  double k_p = 0.75;  ///< position gain [1/s]
+  double k_v = 1.5;   ///< velocity gain [N·m·s/rad]
+  double T_i = 0.25;  ///< integrator reset time [s]
+
+  /// The thesis's set for the 2- and 3-mass plants, Eq. 4.1: (0.75, 1.5, 0.25).
+  static ServoGains thesis_lumped() { return {0.75, 1.5, 0.25}; }
+  /// The thesis's set for the multi-mass and FEM plants, Eq. 4.2: (0.3, 0.3, 3).
+  static ServoGains thesis_multi_mass() { return {0.3, 0.3, 3.0}; }
+};
+
+struct ServoOptions {
+  ServoGains gains{};
+  double sample_rate_hz = 1000.0;  ///< the servo's rate; its torque is held between samples
+
+  /// Throws frf::InputError("", 0, FIELD, REASON) for a gain or rate that is not finite and
+  /// positive, e.g. "k_v: must be positive and finite, got 0".
+  void validate() const;
+  double period_s() const { return 1.0 / sample_rate_hz; }
+};
+
+/// The sampled servo of MATH.md §11 on the motor side:
+///
+///     e_v = k_p (φ_m,ref − φ_m) + φ̇_m,ref − φ̇_m,   τ = τ_ffw + k_v (e_v + I/T_i),
+///
+/// with I = Σ T e_v over the samples so far, this one included (the rectangle rule). step()
+/// takes the measurements at t_k and returns the torque to hold over [t_k, t_k + T).
+/// Allocation-free; one instance per loop (it holds the integrator).
+class Servo {
+ public:
+  /// Validates the options (throws frf::InputError).
+  explicit Servo(const ServoOptions& options);
+
+  double step(double pos_ref, double vel_ref, double pos_m, double vel_m, double torque_ff) {
+    const double e_v = k_p_ * (pos_ref - pos_m) + vel_ref - vel_m;
+    integral_ += period_ * e_v;
+    return torque_ff + k_v_ * (e_v + integral_ / T_i_);
+  }
+  void reset() { integral_ = 0.0; }
+
+ private:
+  double k_p_, k_v_, T_i_, period_;
+  double integral_ = 0.0;
+};
+
+}  // namespace match

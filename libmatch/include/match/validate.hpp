@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "frf/state_space.hpp"
+#include "match/feedforward.hpp"
+#include "match/servo.hpp"
+#include "match/trajectory.hpp"
+
+namespace match {
+
+/// The §3.6 compensation of a validation run (MATH.md §12; FORMATS.md §6 `compensation`).
+enum class CompensationMode {
+  none,
+  angle,  ///< Δ = φ_l,real − φ_l,ref fitted against c: Δ̂ = α c + β on the angle and α ċ
+          ///< on its derivatives
+  angle_speed,  ///< as angle, and Δ̇ fitted against ċ separately: γ ċ on the derivatives
+};
+
+std::string_view to_string(CompensationMode m);
+std::optional<CompensationMode> compensation_mode_from_string(std::string_view name);
+
+/// FORMATS.md §6 `status`.
+enum class ValidationStatus {
+  ok,
+  unstable,  ///< a state left 1e3 × its nominal bound or is not finite; see reason
+};
+
+std::string_view to_string(ValidationStatus s);
+std::optional<ValidationStatus> validation_status_from_string(std::string_view name);
+
+/// What `frfkit validate` runs (FORMATS.md §5–§7).
+struct ValidationOptions {
+  /// none is PID only (no inverse model needed); exact and thesis need one (MATH.md §9, §11).
+  FeedforwardKind feedforward = FeedforwardKind::exact;
+  double omega_c = 20.0;  ///< the thesis variant's Eq. 3.9 smoother [rad/s]
+  CompensationMode compensation = CompensationMode::none;  ///< MATH.md §12
+  ServoOptions servo{};            ///< gains and rate (default 1000 Hz, the 2-/3-mass set)
+  TrajectoryOptions trajectory{};  ///< default: the thesis's move, 6 s in all (FORMATS §7)
+  bool record = false;             ///< keep the time series in the result
+
+  /// Throws frf::InputError naming the field (the servo's, the trajectory's, "omega_c",
+  /// "compensation": "needs an inverse model (feedforward none)").
+  void validate() const;
+};
+
+/// Max or rms of |link reference − measured link| (FORMATS.md §6).
+struct TrackingErrors {
+  double angle_rad = 0.0;
+  double speed_rad_s = 0.0;
+  double acceleration_rad_s2 = 0.0;
+};
+
+/// The run sample by sample, at t_k = k T (the torque is the one held from t_k).
+struct ValidationSeries {
+  std::vector<double> t;                 ///< [s]
+  std::vector<double> pos_l_ref, pos_l;  ///< link angle [rad]
+  std::vector<double> vel_l_ref, vel_l;  ///< link speed [rad/s]
+  std::vector<double> acc_l_ref, acc_l;  ///< link acceleration [rad/s²]
+  std::vector<double> pos_m_ref, pos_m;  ///< motor angle [rad]
+  std::vector<double> tau_ff, tau_m;     ///< feed-forward and total torque [N·m]
+};
+
+/// FORMATS.md §6's fields.
+struct ValidationResult {
+  ValidationStatus status = ValidationStatus::ok;
+  std::string reason;                   ///< why the run was stopped (unstable), else empty
+  TrackingErrors max_error, rms_error;  ///< over the whole run; zero when unstable
+  double sample_rate_hz = 0.0;
+  double duration_s = 0.0;  ///< move + settle_s
+  std::size_t samples = 0;  ///< samples run (fewer than planned when stopped)
+  /// The fitted relation of the compensated run (identity without compensation).
+  CompensationRelation relation{};
+  ValidationSeries series;  ///< with options.record; up to the stop when unstable
+};
+
+/// A closed-loop tracking run (thesis Table 4.1 conditions; MATH.md §9, §11, §12).
+///
+/// `plant` is a continuous LTI plant from the motor torque with output rows pos_m, vel_m,
+/// acc_m, pos_l first (frf::kChainOutputs, e.g. frf::decoupled_state_space(chain)); the link
+/// speed and acceleration rows are derived as C_l A x + C_l B u and C_l A² x + C_l A B u. It is
+/// discretised exactly with a zoh at the servo rate. At each t_k = k T the servo measures φ_m,
+/// φ̇_m and its torque, feed-forward included, is held over [t_k, t_k + T); the feed-forward
+/// torque is the inverse model's at t_k + T/2 and the servo references φ_m,ref, φ̇_m,ref its
+/// values at t_k (MATH.md §9). Errors are taken at the samples.
+///
+/// Stability: the nominal bound of each state is its largest magnitude when the plant is
+/// driven open loop by the rigid-body torque J_m q̈(t) (J_m = 1/D of the acc_m row), floored at
+/// 1e-9 of the largest such bound; the run stops with status unstable as soon as a state
+/// exceeds 1e3 times its bound or is not finite.
+///
+/// Compensation (MATH.md §12): a calibration run without it records Δ = φ_l − φ_l,ref and
+/// c = φ_l,ref − φ_m,ref (and Δ̇, ċ) at the samples, fits Δ = α c + β (and Δ̇ = γ ċ for
+/// angle_speed; γ = α for angle) by least squares, and the reported run feeds the corrected
+/// reference into the inverse model (match::Feedforward, CompensationRelation).
+///
+///     const frf::StateSpace plant = frf::decoupled_state_space(three_mass.chain());
+///     const match::ValidationResult r = match::validate_tracking(plant, two_mass_inverse, {});
+///     if (r.status == match::ValidationStatus::ok) use(r.max_error.angle_rad);
+///
+/// Throws frf::InputError for invalid options or inverse parameters, a missing inverse with a
+/// feed-forward, or a plant without the four output rows or without a positive acc_m
+/// feed-through; std::invalid_argument for inconsistent dimensions. Thread safe (no shared
+/// state); cost O(samples · n²) for n plant states, twice with compensation.
+ValidationResult validate_tracking(const frf::StateSpace& plant,
+                                   const std::optional<InverseModel>& inverse,
+                                   const ValidationOptions& options);
+
+}  // namespace match

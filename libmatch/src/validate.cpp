@@ -1,0 +1,261 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "match/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "frf/error.hpp"
+
+namespace match {
+namespace {
+
+constexpr double kUnstableFactor = 1e3;  // FORMATS.md §6
+constexpr double kBoundFloor = 1e-9;     // of the largest nominal bound
+
+// Rows of frf::kChainOutputs.
+constexpr Eigen::Index kPosM = 0, kVelM = 1, kAccM = 2, kPosL = 3;
+// Rows of the discretised plant used here.
+constexpr Eigen::Index kOutPosM = 0, kOutVelM = 1, kOutPosL = 2, kOutVelL = 3, kOutAccL = 4;
+
+/// The plant discretised at the servo rate with the rows the run reads, and the nominal
+/// state bounds of the instability check.
+struct SampledPlant {
+  frf::DiscreteStateSpace d;
+  Eigen::VectorXd bound;
+};
+
+SampledPlant sample_plant(const frf::StateSpace& plant, const Trajectory& traj, double T,
+                          std::size_t samples) {
+  plant.check_dimensions();
+  if (plant.outputs() < 4) {
+    throw frf::InputError("", 0, "plant", "needs the output rows pos_m, vel_m, acc_m, pos_l");
+  }
+  const double d_acc = plant.D(kAccM);
+  if (!(std::isfinite(d_acc) && d_acc > 0.0)) {
+    throw frf::InputError(
+        "", 0, "plant",
+        "the acc_m row needs a positive feed-through 1/J_m, got " + frf::format_double(d_acc));
+  }
+  // Link speed and acceleration from the pos_l row (C_l B = 0 for a mechanical plant).
+  const Eigen::RowVectorXd c_l = plant.C.row(kPosL);
+  frf::StateSpace s{plant.A, plant.B, Eigen::MatrixXd(5, plant.states()), Eigen::VectorXd(5)};
+  s.C << plant.C.row(kPosM), plant.C.row(kVelM), c_l, c_l * plant.A, c_l * plant.A * plant.A;
+  s.D << plant.D(kPosM), plant.D(kVelM), plant.D(kPosL), c_l.dot(plant.B), c_l * plant.A * plant.B;
+  SampledPlant out{frf::discretise(s, T, frf::Hold::zoh), Eigen::VectorXd::Zero(plant.states())};
+
+  // Nominal: the plant open loop under the rigid-body torque J_m q̈ (held, mid-interval).
+  const Feedforward link(traj, TwoMassParams{}, {.kind = FeedforwardKind::none});
+  std::vector<MotorReference> ref(samples);
+  link.sample(0.5 * T, T, ref);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(plant.states());
+  for (const MotorReference& r : ref) {
+    x = out.d.Phi * x + out.d.Gamma0 * (r.acceleration / d_acc);
+    out.bound = out.bound.cwiseMax(x.cwiseAbs());
+  }
+  const double floor = kBoundFloor * out.bound.maxCoeff();
+  out.bound = out.bound.cwiseMax(floor > 0.0 ? floor : 1.0);
+  return out;
+}
+
+/// What a calibration run records for the fit (MATH.md §12).
+struct Calibration {
+  std::vector<double> c, delta, c_rate, delta_rate;
+};
+
+struct Run {
+  ValidationResult result;
+  Calibration calibration;
+};
+
+Run run_loop(const SampledPlant& plant, const Trajectory& traj, const Feedforward& ff,
+             const ValidationOptions& o, std::size_t samples, bool calibrate) {
+  const double T = o.servo.period_s();
+  std::vector<MotorReference> at_sample(samples), mid(samples), link(samples);
+  ff.sample(0.0, T, at_sample);
+  ff.sample(0.5 * T, T, mid);
+  const Feedforward link_ref(traj, TwoMassParams{}, {.kind = FeedforwardKind::none});
+  link_ref.sample(0.0, T, link);
+
+  Run run;
+  ValidationResult& r = run.result;
+  r.sample_rate_hz = o.servo.sample_rate_hz;
+  r.duration_s = static_cast<double>(samples) * T;
+  ValidationSeries& s = r.series;
+  if (calibrate) {
+    for (auto* v : {&run.calibration.c, &run.calibration.delta, &run.calibration.c_rate,
+                    &run.calibration.delta_rate}) {
+      v->reserve(samples);
+    }
+  }
+
+  const frf::DiscreteStateSpace& d = plant.d;
+  Servo servo(o.servo);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(d.Phi.rows());
+  Eigen::VectorXd next(x.size());
+  Eigen::Matrix<double, 5, 1> y;
+  TrackingErrors sq;
+  for (std::size_t k = 0; k < samples; ++k) {
+    y.noalias() = d.C * x;
+    const MotorReference& ref = at_sample[k];
+    const double u =
+        servo.step(ref.position, ref.velocity, y(kOutPosM), y(kOutVelM), mid[k].torque);
+    y += d.D * u;
+    const double e_pos = link[k].position - y(kOutPosL);
+    const double e_vel = link[k].velocity - y(kOutVelL);
+    const double e_acc = link[k].acceleration - y(kOutAccL);
+    r.max_error.angle_rad = std::max(r.max_error.angle_rad, std::abs(e_pos));
+    r.max_error.speed_rad_s = std::max(r.max_error.speed_rad_s, std::abs(e_vel));
+    r.max_error.acceleration_rad_s2 = std::max(r.max_error.acceleration_rad_s2, std::abs(e_acc));
+    sq.angle_rad += e_pos * e_pos;
+    sq.speed_rad_s += e_vel * e_vel;
+    sq.acceleration_rad_s2 += e_acc * e_acc;
+    if (calibrate) {
+      run.calibration.c.push_back(ref.compliance);
+      run.calibration.delta.push_back(-e_pos);
+      run.calibration.c_rate.push_back(ref.compliance_rate);
+      run.calibration.delta_rate.push_back(-e_vel);
+    }
+    if (o.record) {
+      s.t.push_back(static_cast<double>(k) * T);
+      s.pos_l_ref.push_back(link[k].position);
+      s.pos_l.push_back(y(kOutPosL));
+      s.vel_l_ref.push_back(link[k].velocity);
+      s.vel_l.push_back(y(kOutVelL));
+      s.acc_l_ref.push_back(link[k].acceleration);
+      s.acc_l.push_back(y(kOutAccL));
+      s.pos_m_ref.push_back(ref.position);
+      s.pos_m.push_back(y(kOutPosM));
+      s.tau_ff.push_back(mid[k].torque);
+      s.tau_m.push_back(u);
+    }
+    next.noalias() = d.Phi * x;
+    next += d.Gamma0 * u;
+    x.swap(next);
+    r.samples = k + 1;
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      if (!(std::abs(x(i)) <= kUnstableFactor * plant.bound(i))) {
+        r.status = ValidationStatus::unstable;
+        r.reason = "state " + std::to_string(i) + " reached " + frf::format_double(x(i)) +
+                   " (nominal bound " + frf::format_double(plant.bound(i)) +
+                   ") at t = " + frf::format_double(static_cast<double>(k + 1) * T) + " s";
+        r.max_error = r.rms_error = {};
+        return run;
+      }
+    }
+  }
+  const auto n = static_cast<double>(samples);
+  r.rms_error = {std::sqrt(sq.angle_rad / n), std::sqrt(sq.speed_rad_s / n),
+                 std::sqrt(sq.acceleration_rad_s2 / n)};
+  return run;
+}
+
+/// Least-squares y ≈ slope x + offset (offset = 0 when through_origin).
+std::pair<double, double> fit_line(const std::vector<double>& x, const std::vector<double>& y,
+                                   bool through_origin) {
+  const auto n = static_cast<double>(x.size());
+  double mx = 0.0, my = 0.0;
+  if (!through_origin) {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      mx += x[i] / n;
+      my += y[i] / n;
+    }
+  }
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+  }
+  const double slope = sxx > 0.0 ? sxy / sxx : 0.0;
+  return {slope, my - slope * mx};
+}
+
+}  // namespace
+
+std::string_view to_string(CompensationMode m) {
+  switch (m) {
+    case CompensationMode::none:
+      return "none";
+    case CompensationMode::angle:
+      return "angle";
+    case CompensationMode::angle_speed:
+      return "angle_speed";
+  }
+  return "?";
+}
+
+std::optional<CompensationMode> compensation_mode_from_string(std::string_view name) {
+  for (const CompensationMode m :
+       {CompensationMode::none, CompensationMode::angle, CompensationMode::angle_speed}) {
+    if (to_string(m) == name) return m;
+  }
+  return std::nullopt;
+}
+
+std::string_view to_string(ValidationStatus s) {
+  return s == ValidationStatus::ok ? "ok" : "unstable";
+}
+
+std::optional<ValidationStatus> validation_status_from_string(std::string_view name) {
+  if (name == "ok") return ValidationStatus::ok;
+  if (name == "unstable") return ValidationStatus::unstable;
+  return std::nullopt;
+}
+
+void ValidationOptions::validate() const {
+  servo.validate();
+  trajectory.validate();
+  FeedforwardOptions{.kind = feedforward, .omega_c = omega_c}.validate();
+  if (feedforward == FeedforwardKind::none && compensation != CompensationMode::none) {
+    throw frf::InputError("", 0, "compensation", "needs an inverse model (feedforward none)");
+  }
+}
+
+ValidationResult validate_tracking(const frf::StateSpace& plant,
+                                   const std::optional<InverseModel>& inverse,
+                                   const ValidationOptions& options) {
+  options.validate();
+  if (options.feedforward != FeedforwardKind::none && !inverse) {
+    throw frf::InputError(
+        "", 0, "inverse",
+        "feedforward " + std::string(to_string(options.feedforward)) + " needs an inverse model");
+  }
+  const Trajectory traj(options.trajectory);
+  const double T = options.servo.period_s();
+  const auto samples =
+      static_cast<std::size_t>(std::llround((traj.duration() + options.trajectory.settle_s) / T));
+  const SampledPlant sampled = sample_plant(plant, traj, T, samples);
+  const InverseModel model = inverse.value_or(TwoMassParams{});
+  FeedforwardOptions ff_options{.kind = options.feedforward, .omega_c = options.omega_c};
+
+  if (options.compensation == CompensationMode::none) {
+    return run_loop(sampled, traj, Feedforward(traj, model, ff_options), options, samples, false)
+        .result;
+  }
+  // MATH.md §12: calibrate without compensation, fit, run with it.
+  ValidationOptions quiet = options;
+  quiet.record = false;
+  const Run calibration =
+      run_loop(sampled, traj, Feedforward(traj, model, ff_options), quiet, samples, true);
+  if (calibration.result.status != ValidationStatus::ok) {
+    ValidationResult r = calibration.result;
+    r.reason = "calibration run: " + r.reason;
+    return r;
+  }
+  const Calibration& cal = calibration.calibration;
+  const auto [alpha, beta] = fit_line(cal.c, cal.delta, false);
+  CompensationRelation& rel = ff_options.compensation;
+  rel = {.angle_slope = alpha, .angle_offset = beta, .speed_slope = alpha};
+  if (options.compensation == CompensationMode::angle_speed) {
+    rel.speed_slope = fit_line(cal.c_rate, cal.delta_rate, true).first;
+  }
+  ValidationResult r =
+      run_loop(sampled, traj, Feedforward(traj, model, ff_options), options, samples, false).result;
+  r.relation = rel;
+  return r;
+}
+
+}  // namespace match

@@ -71,7 +71,7 @@ Command add_response(CLI::App& root) {
                                frf::format_double(f.f1_hz));
         }
         const frf::PlantModel pm = frf::read_plant_model(f.plant);
-        const frf::StateSpace sys = frf::physical_state_space(pm.chain);
+        const frf::StateSpace& sys = pm.system;
         const auto signal = *frf::signal_from_string(f.output_signal);
         Eigen::Index row = 0;
         while (frf::kChainOutputs[static_cast<std::size_t>(row)] != signal) ++row;

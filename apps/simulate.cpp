@@ -56,11 +56,10 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
   if (!flags.plant.empty()) {
     const frf::PlantModel pm = frf::read_plant_model(flags.plant);
     model = pm.model;
-    J_tot = pm.chain.total_inertia();
+    J_tot = pm.total_inertia;
     plant_name = std::filesystem::path(flags.plant).stem().string() + " " + model;
-    plant =
-        std::make_unique<frf::LtiPlant>(frf::decoupled_state_space(pm.chain), frf::kChainOutputs,
-                                        frf::LtiPlant::Options{fs, hold, true});
+    plant = std::make_unique<frf::LtiPlant>(pm.system, frf::kChainOutputs,
+                                            frf::LtiPlant::Options{fs, hold, true});
   } else {
     if (!(flags.plant_timeout_s > 0.0)) {
       throw InputError("", 0, "--plant-timeout", "must be positive");

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "frf/beam_fem.hpp"
 #include "frf/error.hpp"
 
 namespace frf {
@@ -22,13 +23,16 @@ std::size_t line_at(const std::string& text, std::size_t pos) {
                  std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
 }
 
-// The line of "key" (after "parent" when given), or 0 if it is not in the text.
+// The line of "key" (after "parent" when given, a dotted path such as "parameters.damping"
+// read one key after the other), or 0 if it is not in the text.
 std::size_t line_of_key(const std::string& text, const std::string& key,
                         const std::string& parent = "") {
   std::size_t from = 0;
-  if (!parent.empty()) {
-    from = text.find('"' + parent + '"');
+  for (std::size_t begin = 0; begin < parent.size();) {
+    const std::size_t end = std::min(parent.find('.', begin), parent.size());
+    from = text.find('"' + parent.substr(begin, end - begin) + '"', from);
     if (from == std::string::npos) return 0;
+    begin = end + 1;
   }
   const std::size_t at = text.find('"' + key + '"', from);
   return at == std::string::npos ? 0 : line_at(text, at);
@@ -41,7 +45,12 @@ class Reader {
   [[noreturn]] void fail(const std::string& key, const std::string& parent,
                          const std::string& reason) const {
     std::size_t line = line_of_key(text_, key, parent);
-    if (line == 0 && !parent.empty()) line = line_of_key(text_, parent);
+    if (line == 0 && !parent.empty()) {
+      const std::size_t dot = parent.rfind('.');
+      line = dot == std::string::npos
+                 ? line_of_key(text_, parent)
+                 : line_of_key(text_, parent.substr(dot + 1), parent.substr(0, dot));
+    }
     throw InputError(name_, line, parent.empty() ? key : parent + "." + key, reason);
   }
 
@@ -61,6 +70,18 @@ class Reader {
       fail(key, parent, "must not be negative, got " + format_double(v));
     }
     return v;
+  }
+
+  // A whole number from 1 to `max`; `why_max` (" (reason)") says where the limit comes from.
+  int count(const json& obj, const std::string& key, int max,
+            const std::string& why_max = "") const {
+    const double v = number(obj, key, Rule::positive);
+    if (v != std::floor(v) || v > max) {
+      fail(key, "parameters",
+           "must be a whole number from 1 to " + std::to_string(max) + why_max + ", got " +
+               format_double(v));
+    }
+    return static_cast<int>(v);
   }
 
   std::vector<double> numbers(const json& obj, const std::string& key, Rule rule) const {
@@ -128,14 +149,56 @@ Chain read_chain(const std::string& model, const json& p, const Reader& r) {
   link.J_l = r.number(p, "J_l", Rule::positive);
   link.k_l = r.number(p, "k_l", Rule::positive);
   link.d_l = r.number(p, "d_l", Rule::non_negative);
-  const double elements = r.number(p, "elements", Rule::positive);
-  if (elements != std::floor(elements) || elements > 10000) {
-    r.fail("elements", "parameters",
-           "must be a whole number from 1 to 10000, got " + format_double(elements));
-  }
-  link.elements = static_cast<int>(elements);
+  link.elements = r.count(p, "elements", 10000);
   if (p.contains("J_tip")) link.J_tip = r.number(p, "J_tip", Rule::non_negative);
   return lumped_link_chain(link);
+}
+
+// The beam_fem parameters of FORMATS.md §4 (MATH.md §5).
+BeamFem read_beam(const json& p, const Reader& r) {
+  using Rule = Reader::Rule;
+  // Beyond a few hundred elements the dense O(n³) eigenproblem takes seconds; the modes
+  // below 15 Hz converged long before.
+  constexpr int kMaxElements = 500;
+  BeamFem b;
+  b.J_m = r.number(p, "J_m", Rule::positive);
+  b.k_g = r.number(p, "k_g", Rule::positive);
+  b.d_g = r.number(p, "d_g", Rule::non_negative);
+  if (p.contains("gear_ratio")) {
+    b.gear_ratio = r.number(p, "gear_ratio", Rule::positive);
+    if (!(b.gear_ratio >= 1.0)) {
+      r.fail("gear_ratio", "parameters", "must be at least 1, got " + format_double(b.gear_ratio));
+    }
+  }
+  b.J_hub = r.number(p, "J_hub", Rule::positive);
+  b.length_m = r.number(p, "length_m", Rule::positive);
+  b.EI = r.number(p, "EI", Rule::positive);
+  b.mass_per_length = r.number(p, "mass_per_length", Rule::positive);
+  b.elements = r.count(p, "elements", kMaxElements);
+  b.tip_mass = r.number(p, "tip_mass", Rule::non_negative);
+  b.tip_inertia = r.number(p, "tip_inertia", Rule::non_negative);
+
+  const auto d = p.find("damping");
+  if (d == p.end()) r.fail("damping", "parameters", "missing");
+  if (!d->is_object()) r.fail("damping", "parameters", "must be an object");
+  const std::string parent = "parameters.damping";
+  const auto type = d->find("type");
+  if (type == d->end()) r.fail("type", parent, R"(missing ("modal" or "rayleigh"))");
+  if (*type == "modal") {
+    b.damping.type = BeamDamping::Type::modal;
+    b.damping.zeta = r.number(*d, "zeta", Rule::non_negative, parent);
+  } else if (*type == "rayleigh") {
+    b.damping.type = BeamDamping::Type::rayleigh;
+    b.damping.alpha = r.number(*d, "alpha", Rule::non_negative, parent);
+    b.damping.beta = r.number(*d, "beta", Rule::non_negative, parent);
+  } else {
+    r.fail("type", parent, R"(must be "modal" or "rayleigh", got )" + type->dump());
+  }
+  if (p.contains("modes")) {
+    b.modes = r.count(p, "modes", b.flexible_modes(),
+                      " (the flexible modes of " + std::to_string(b.elements) + " elements)");
+  }
+  return b;
 }
 
 }  // namespace
@@ -159,17 +222,21 @@ PlantModel parse_plant_model(const std::string& text, const std::string& name) {
   const auto model = doc.find("model");
   if (model == doc.end()) r.fail("model", "", "missing");
   const std::string m = model->is_string() ? model->get<std::string>() : model->dump();
-  if (m == "beam_fem") {
-    r.fail("model", "", "beam_fem plants are not available in this version of frfkit");
-  }
-  if (m != "two_mass" && m != "three_mass" && m != "multi_mass") {
+  if (m != "two_mass" && m != "three_mass" && m != "multi_mass" && m != "beam_fem") {
     r.fail("model", "",
            "unknown model '" + m + "' (expected two_mass, three_mass, multi_mass or beam_fem)");
   }
   const auto params = doc.find("parameters");
   if (params == doc.end()) r.fail("parameters", "", "missing");
   if (!params->is_object()) r.fail("parameters", "", "must be an object");
-  return {m, read_chain(m, *params, r)};
+  if (m == "beam_fem") {
+    const BeamFem beam = read_beam(*params, r);
+    return {m, {}, beam_fem_state_space(beam), beam.total_inertia()};
+  }
+  Chain chain = read_chain(m, *params, r);
+  StateSpace system = decoupled_state_space(chain);
+  const double total_inertia = chain.total_inertia();
+  return {m, std::move(chain), std::move(system), total_inertia};
 }
 
 PlantModel read_plant_model(const std::string& path) {

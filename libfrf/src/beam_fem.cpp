@@ -159,9 +159,8 @@ BeamFemModel beam_fem_model(const BeamFem& beam) {
   const double N = beam.gear_ratio;
 
   // MATH.md §5 in modal coordinates, the rigid-body mode apart as decoupled_state_space
-  // does for the chains of §4. The rigid rotation exactly (K r = D r = 0 hold entry by
-  // entry), the flexible modes
-  // from K φ = ω² M φ, made M-orthogonal to it to rounding.
+  // does for the chains of §4: the rigid rotation exactly (K r = D r = 0 hold entry by
+  // entry), the flexible modes from K φ = ω² M φ, made M-orthogonal to it to rounding.
   Eigen::VectorXd rigid = Eigen::VectorXd::Zero(q);
   rigid.head(2).setOnes();
   rigid /= std::sqrt(beam.total_inertia());

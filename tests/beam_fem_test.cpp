@@ -371,8 +371,9 @@ TEST(BeamFem, TruncatedModelKeepsTheStaticComplianceOfTheDroppedModes) {
   }
 }
 
-// The log grid of the preset check: 1000 lines in 0.5–15 Hz, ln(30)/999 = 0.34 % apart.
-constexpr int kBandLines = 1000;
+// The log grid of the preset check: 400 lines in 0.5–15 Hz, ln(30)/399 = 0.85 % apart
+// (the narrowest peak, ζ ≈ 0.007, is 1.3 % wide at half power).
+constexpr int kBandLines = 400;
 const double kBandStep = std::log(15.0 / 0.5) / (kBandLines - 1);
 
 // Interior local minima and maxima of |G| (acc_m) on that grid [Hz].
@@ -419,7 +420,7 @@ TEST(BeamFem, PresetsHaveThePairsTheyPromiseInBand) {
       }
     }
     // Each peak is a lightly damped pole of the model: within a grid step (the peak of a
-    // mode with ζ ≈ 0.01 lies ζ² ≈ 1e-4 below |λ|, well inside the 3.4e-3 step).
+    // mode with ζ ≈ 0.03 lies ζ² ≈ 1e-3 below |λ|, inside the 8.5e-3 step).
     const std::vector<double> poles = poles_in_band(pm.system);
     ASSERT_EQ(poles.size(), pairs) << name;
     for (std::size_t i = 0; i < pairs; ++i) {

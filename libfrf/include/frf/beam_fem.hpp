@@ -28,8 +28,8 @@ struct BeamDamping {
 ///
 /// Motor-side coordinates: q = [φ_m, Nθ, N w_1, N w′_1, …, N w_n, N w′_n] with θ the hub
 /// angle and (w_i, w′_i) the deflection and slope of node i (at x = iL/n, node 0 clamped),
-/// so link-side inertias and stiffnesses appear divided by N² and a link-side angle times
-/// N. The tip "fake" angle pos_l = N (θ + w(L)/L) is the link angle on the motor side,
+/// so link-side inertias, stiffnesses and dampings appear divided by N² and a link-side
+/// angle times N. The tip "fake" angle pos_l = N (θ + w(L)/L) is the link angle on the motor side,
 /// like the last inertia of a chain.
 struct BeamFem {
   double J_m = 0.0;              ///< motor inertia [kg·m²], > 0

@@ -91,6 +91,12 @@ Run run_loop(const SampledPlant& plant, const Trajectory& traj, const Feedforwar
       v->reserve(samples);
     }
   }
+  if (o.record) {
+    for (auto* v : {&s.t, &s.pos_l_ref, &s.pos_l, &s.vel_l_ref, &s.vel_l, &s.acc_l_ref, &s.acc_l,
+                    &s.pos_m_ref, &s.pos_m, &s.tau_ff, &s.tau_m}) {
+      v->reserve(samples);
+    }
+  }
 
   const frf::DiscreteStateSpace& d = plant.d;
   Servo servo(o.servo);

@@ -40,7 +40,7 @@ struct CompensationRelation {
 };
 
 struct FeedforwardOptions {
-  FeedforwardKind kind = FeedforwardKind::exact;
+  FeedforwardKind kind = FeedforwardKind::exact;  ///< which inverse (none: PID only)
   /// Eq. 3.9's ω_c [rad/s] (thesis only): H(s) = (ω_c²/(s + ω_c²))², as printed (MATH.md §11).
   double omega_c = 20.0;
   CompensationRelation compensation{};  ///< MATH.md §12; identity = none

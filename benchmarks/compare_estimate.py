@@ -110,7 +110,7 @@ try:
           f"{len(f_ref)} lines out")
     print(f"frfkit end to end (library)        {ours * 1e3:9.1f} ms (median of {REPEATS})")
     print(f"  read_log                         {read * 1e3:9.1f} ms")
-    print(f"  FFTW plan (FFTW_MEASURE)         {plan * 1e3:9.1f} ms")
+    print(f"  FFTW plan (FFTW_ESTIMATE)        {plan * 1e3:9.1f} ms")
     print(f"  estimate (in memory)             {est * 1e3:9.1f} ms")
     print(f"  write_frf                        {write * 1e3:9.1f} ms")
     print(f"frfkit estimate CLI (subprocess)   {cli * 1e3:9.1f} ms (median of {REPEATS})")

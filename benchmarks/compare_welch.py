@@ -55,7 +55,7 @@ runs = json.loads(out)["benchmarks"]
 
 def median_seconds(name):
     for r in runs:
-        if r["name"].startswith(name) and r.get("aggregate_name") == "median":
+        if r["run_name"].split("/")[0] == name and r.get("aggregate_name") == "median":
             scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[r["time_unit"]]
             return r["real_time"] * scale
     raise SystemExit(f"no median for {name} in the benchmark output")
@@ -63,9 +63,12 @@ def median_seconds(name):
 
 ours = median_seconds("BM_WelchEstimatorH1")
 bare = median_seconds("BM_BareFftwR2c")
+bare_measured = median_seconds("BM_BareFftwR2cMeasured")
 print(f"samples per channel       {N}")
 print(f"scipy csd + 2 welch       {best * 1e3:9.1f} ms (best of {REPEATS})")
 print(f"frfkit estimator (H1)     {ours * 1e3:9.1f} ms (median)")
-print(f"bare FFTW r2c, same count {bare * 1e3:9.1f} ms (median)")
+print(f"bare FFTW r2c, same count {bare * 1e3:9.1f} ms (median; FFTW_ESTIMATE, the estimator's plan)")
+print(f"  with an FFTW_MEASURE plan {bare_measured * 1e3:7.1f} ms (median)")
 print(f"scipy / frfkit            {best / ours:9.2f}")
 print(f"frfkit / bare r2c         {ours / bare:9.2f} (target <= 1.5)")
+print(f"frfkit / bare, measured   {ours / bare_measured:9.2f}")

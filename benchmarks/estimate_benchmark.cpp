@@ -3,7 +3,7 @@
 // (apps/estimate.cpp): read_log of a 1e7-row log (FORMATS.md §1: t, tau_m, acc_m at 1 kHz), H1
 // with a Hann window, mean detrend, nperseg 8192 and 50 % overlap (2440 segments), then write_frf
 // (FORMATS.md §2, atomic, synced) of the 4095 lines. As in a fresh `frfkit estimate` process,
-// every iteration plans its FFT anew (FFTW_MEASURE; FFTW's wisdom is forgotten first). Beside it
+// every iteration plans its FFT anew (FFTW_ESTIMATE; FFTW's wisdom is forgotten first). Beside it
 // the parts alone: reading, planning, estimating from the columns in memory with the plan in
 // FFTW's wisdom (welch_benchmark's case), writing. Wall time (UseRealTime): reading and writing
 // are I/O. What the CLI adds (process start and exit) is timed by compare_estimate.py.
@@ -128,7 +128,7 @@ frf::Frf estimate(const frf::TimeLog& log) {
   return result;
 }
 
-/// Makes the FFTW plan (FFTW_MEASURE) that WelchSpectra then finds in FFTW's wisdom.
+/// Makes the FFTW plan (FFTW_ESTIMATE) as WelchSpectra does.
 void plan_fftw() { const frf::WelchSpectra warm(kFs, welch_options(), kSamples); }
 
 void counters(benchmark::State& state, const frf::Frf& h) {

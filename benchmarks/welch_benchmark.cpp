@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The Welch estimator (WelchSpectra + add_record + estimate_frf H1, mean detrend, Hann) on
 // 1e7 in-memory samples of two channels, nperseg 8192, 50 % overlap, beside the bare FFTW
-// real-to-complex transforms of the same segments (the same FFTW_MEASURE plan through FFTW's
-// wisdom, the same count: two per segment). Target: the estimator within 1.5× of the bare
-// transforms. After the run the ratio is printed on stderr (stdout stays the chosen format, so
+// real-to-complex transforms of the same segments (the same count: two per segment), planned
+// as the estimator plans them (FFTW_ESTIMATE) and, for reference, with FFTW_MEASURE. Target: the
+// estimator within 1.5× of the bare transforms. After the run the ratio is printed on stderr
+// (stdout stays the chosen format, so
 // --benchmark_format=json gives clean JSON for benchmarks/compare_welch.py).
 #include <benchmark/benchmark.h>
 #include <fftw3.h>
@@ -65,7 +66,6 @@ void BM_WelchEstimatorH1(benchmark::State& state) {
   const std::span<const double> u(d.u.get(), kSamples);
   const std::span<const double> y(d.y.get(), kSamples);
   const frf::WelchOptions options{.segment_samples = kSegment, .overlap = 0.5};
-  { const frf::WelchSpectra warm(kFs, options, kSamples); }  // FFTW_MEASURE once: wisdom
   std::size_t lines = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
@@ -82,13 +82,12 @@ void BM_WelchEstimatorH1(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 2 * kSamples));
 }
 
-void BM_BareFftwR2c(benchmark::State& state) {
+/// The bare transforms with a plan made with `flags`; `name` keys the ratio printed at the end.
+void bare_fftw_r2c(benchmark::State& state, unsigned flags, const std::string& name) {
   const Data& d = data();
   const RealBuffer in(fftw_alloc_real(kSegment));
   auto* out = fftw_alloc_complex(kSegment / 2 + 1);
-  // The estimator's flags: with its wisdom in place FFTW returns the same plan.
-  { const frf::WelchSpectra warm(kFs, {.segment_samples = kSegment}, kSamples); }
-  fftw_plan plan = fftw_plan_dft_r2c_1d(static_cast<int>(kSegment), in.get(), out, FFTW_MEASURE);
+  fftw_plan plan = fftw_plan_dft_r2c_1d(static_cast<int>(kSegment), in.get(), out, flags);
   const std::size_t n = segments();
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
@@ -100,15 +99,24 @@ void BM_BareFftwR2c(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
-  seconds_per_iteration()["bare"] = dt.count() / static_cast<double>(state.iterations());
+  seconds_per_iteration()[name] = dt.count() / static_cast<double>(state.iterations());
   state.counters["segments"] = static_cast<double>(n);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 2 * kSamples));
   fftw_destroy_plan(plan);
   fftw_free(out);
 }
 
+/// The estimator's own plan (FFTW_ESTIMATE, libfrf/src/welch.cpp).
+void BM_BareFftwR2c(benchmark::State& state) { bare_fftw_r2c(state, FFTW_ESTIMATE, "bare"); }
+
+/// A measured plan (FFTW_MEASURE, 0.3 s of planning at this size), the fastest FFTW offers.
+void BM_BareFftwR2cMeasured(benchmark::State& state) {
+  bare_fftw_r2c(state, FFTW_MEASURE, "bare_measured");
+}
+
 BENCHMARK(BM_WelchEstimatorH1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareFftwR2c)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BareFftwR2cMeasured)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
@@ -121,6 +129,10 @@ int main(int argc, char** argv) {
   if (t.count("estimator") != 0 && t.count("bare") != 0) {
     std::fprintf(stderr, "estimator / bare r2c transforms: %.3f (target <= 1.5)\n",
                  t.at("estimator") / t.at("bare"));
+  }
+  if (t.count("estimator") != 0 && t.count("bare_measured") != 0) {
+    std::fprintf(stderr, "estimator / bare r2c transforms, FFTW_MEASURE plan: %.3f\n",
+                 t.at("estimator") / t.at("bare_measured"));
   }
   return 0;
 }

@@ -294,7 +294,7 @@ struct WelchSpectra::Impl {
         X_u(detail::complex_buffer(lines)),
         X_y(detail::complex_buffer(lines)),
         X_r(detail::complex_buffer(lines)),
-        plan(std::make_unique<detail::R2cPlan>(nperseg, segment.get(), X_u.get(), FFTW_MEASURE)),
+        plan(std::make_unique<detail::R2cPlan>(nperseg, segment.get(), X_u.get(), FFTW_ESTIMATE)),
         suu(lines),
         syy(lines),
         srr(lines),

@@ -69,11 +69,12 @@ struct WelchOptions {
 ///     s.add_record(u, y);
 ///     frf::Frf h = frf::estimate_frf(s, frf::Estimator::h1);
 ///
-/// The FFTW plan (real to complex, FFTW_MEASURE, one per segment length and process thanks to
-/// FFTW's wisdom) and all scratch buffers are made in the constructor: add_record allocates
-/// nothing. Cost per segment: one r2c transform of segment_samples points per channel plus
-/// O(segment_samples) work. Not thread-safe; distinct objects may be used on distinct threads
-/// (planning is serialised inside the library).
+/// The FFTW plan (real to complex, FFTW_ESTIMATE: a measured plan transforms about 5 % faster
+/// but costs 0.3 s to make at 8192 points, more than all the transforms of a 1e7-sample log)
+/// and all scratch buffers are made in the constructor: add_record allocates nothing. Cost per
+/// segment: one r2c transform of segment_samples points per channel plus O(segment_samples)
+/// work. Not thread-safe; distinct objects may be used on distinct threads (planning is
+/// serialised inside the library).
 class WelchSpectra {
  public:
   /// Throws InputError for a sample rate that is not positive and finite (field "--fs") and as

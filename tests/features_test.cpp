@@ -25,6 +25,7 @@
 #include "frf/features.hpp"
 #include "frf/frf.hpp"
 #include "frf/state_space.hpp"
+#include "match/params.hpp"
 
 namespace {
 
@@ -223,6 +224,37 @@ TEST(Features, ThreeMassWithOnePercentNoiseChoosesTwoPairs) {
       expect_sections(f.resonances, poles, 5e-3, 0.2, what);
     }
   }
+}
+
+// benchmarks/identify_benchmark.cpp's tenth FRF (a 60 s record's lines, Fig 2.10 with 1 %
+// complex noise): a five-pair fit stalls at 200 iterations with an rms log error of 0.8, and
+// when its residual (the misfit) set the correlation length and the dispersion, the criterion
+// chose one pair over the true two (rms 0.43 against 0.007). The first nine FRFs are drawn
+// to keep the noise stream the benchmark's.
+TEST(Features, AStalledFlexibleFitDoesNotHideTheSecondPair) {
+  std::vector<Truth> zeros;
+  std::vector<Truth> poles;
+  three_mass_truth(zeros, poles);
+  const match::ThreeMassParams fig_2_10{kJm, kJg, kJl, kKg, kKl, kDg, kDl};
+  frf::Frf exact;
+  for (const double hz : record_grid()) {
+    exact.freq_hz.push_back(hz);
+    exact.G.push_back(fig_2_10.motor_frf({0.0, kTwoPi * hz}));
+  }
+  std::mt19937_64 rng(20261214);
+  std::normal_distribution<double> noise(0.0, 0.01 / std::numbers::sqrt2);
+  frf::Frf frf = exact;
+  for (int item = 0; item <= 9; ++item) {
+    for (std::size_t i = 0; i < exact.G.size(); ++i) {
+      const double re = noise(rng);
+      const double im = noise(rng);
+      frf.G[i] = exact.G[i] * (1.0 + Complex(re, im));
+    }
+  }
+  const frf::Features f = frf::extract_features(frf, {});
+  ASSERT_EQ(f.status, frf::Features::Status::ok) << f.message;
+  expect_sections(f.anti_resonances, zeros, 5e-3, 0.2, f.model_selection);
+  expect_sections(f.resonances, poles, 5e-3, 0.2, f.model_selection);
 }
 
 TEST(Features, LumpedLinkGivesThePairsInBand) {

@@ -55,7 +55,15 @@ struct Line {
   double omega;
   Complex g;
   double weight;
+  Complex log_g = std::log(g);  // log Ĝ, once
+  double sqrt_weight = std::sqrt(weight);
 };
+
+/// log q for Im q ≥ 0 (a second-order section at s = jω): ln|q| + j arg q without the scaling
+/// that std::log(complex) does to avoid overflow, which sections (|q| within 1e±10) never need.
+Complex section_log(Complex q) {
+  return {0.5 * std::log(std::norm(q)), std::atan2(q.imag(), q.real())};
+}
 
 /// A local extremum of log|G| at line `index` of the gated lines.
 struct Extremum {
@@ -184,7 +192,7 @@ void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& 
   if (jac != nullptr) jac->resize(2 * k, m.theta.size());
   for (Eigen::Index i = 0; i < k; ++i) {
     const Line& l = lines[static_cast<std::size_t>(i)];
-    const double sw = std::sqrt(l.weight);
+    const double sw = l.sqrt_weight;
     Complex log_g = -m.theta(0);
     for (int p = 0; p < n; ++p) {
       const std::array<std::pair<double, double>, 2> sec = {std::pair{m.omega_z(p), m.zeta_z(p)},
@@ -193,7 +201,7 @@ void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& 
         const double sign = z == 0 ? 1.0 : -1.0;
         const auto [wn, zeta] = sec[static_cast<std::size_t>(z)];
         const Complex q = section(l.omega, wn, zeta);
-        log_g += sign * std::log(q);
+        log_g += sign * section_log(q);
         if (jac != nullptr) {
           const double x = l.omega / wn;
           const Complex d_log_omega = Complex(2.0 * x * x, -2.0 * zeta * x) / q;
@@ -206,7 +214,7 @@ void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& 
         }
       }
     }
-    const Complex e = wrap(log_g - std::log(l.g));
+    const Complex e = wrap(log_g - l.log_g);
     r(i) = sw * e.real();
     r(i + k) = sw * e.imag();
     if (jac != nullptr) {
@@ -233,7 +241,9 @@ std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& li
   double lambda = 1e-3;
   int iter = 0;
   for (; iter < kMaxIterations; ++iter) {
-    const Eigen::MatrixXd normal = jac.transpose() * jac;
+    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(jac.cols(), jac.cols());
+    normal.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
+    normal.triangularView<Eigen::StrictlyUpper>() = normal.transpose();
     const Eigen::VectorXd gradient = jac.transpose() * r;
     const Eigen::VectorXd scale = normal.diagonal().cwiseMax(1e-24);
     bool accepted = false;
@@ -319,7 +329,7 @@ Model start_model(const Picks& picks, const std::vector<Line>& lines,
   double sum = 0.0;
   double wsum = 0.0;
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    const double sw = std::sqrt(lines[i].weight);
+    const double sw = lines[i].sqrt_weight;
     if (sw > 0.0) {
       sum += sw * r(static_cast<Eigen::Index>(i));
       wsum += lines[i].weight;
@@ -353,7 +363,7 @@ Model extend(const Model& m, const std::vector<Line>& lines) {
   double best_under = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (!(lines[i].weight > 0.0)) continue;
-    const double e = r(static_cast<Eigen::Index>(i)) / std::sqrt(lines[i].weight);  // model − data
+    const double e = r(static_cast<Eigen::Index>(i)) / lines[i].sqrt_weight;  // model − data
     if (-e > best_over) {
       best_over = -e;
       over = i;
@@ -522,7 +532,7 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
   // A quasi-likelihood BIC (set below, once the pick-started fits are known):
   // RSS / (ĉ L) + p ln(n / L) with L the residuals' correlation length (neighbouring lines
   // share data, so n / L residuals are independent) and ĉ the dispersion, the residual
-  // variance of the most flexible fit. With coherence the weights are inverse variances and
+  // variance of the best fit (below). With coherence the weights are inverse variances and
   // ĉ is at least 1 (no estimate is believed better than its coherence says); without, the
   // weights are 1 and ĉ is the variance itself.
   double corr_length = 1.0;
@@ -559,10 +569,14 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
   }
   // Estimates on neighbouring lines share data (LPM windows, Welch leakage, smoothing), so
   // their errors are correlated; counting each line as independent lets a spurious pair fit
-  // a correlated wiggle. L from the residual of the most flexible fit that is not rejected.
-  const auto flexible = std::find_if(candidates.rbegin(), candidates.rend(),
-                                     [](const Candidate& c) { return c.rejected.empty(); });
-  if (flexible != candidates.rend()) {
+  // a correlated wiggle. L from the residual of the best fit that is not rejected: the most
+  // flexible one, unless a fit with more pairs failed to converge (its RSS is then larger, and
+  // its residual, the misfit, would make every line look correlated).
+  const Candidate* flexible = nullptr;
+  for (const Candidate& c : candidates) {
+    if (c.rejected.empty() && (flexible == nullptr || c.rss <= flexible->rss)) flexible = &c;
+  }
+  if (flexible != nullptr) {
     corr_length = correlation_length(flexible->model, lines);
     const double floor = frf.coherence.empty() ? kRmsFloor * kRmsFloor : 1.0;
     dispersion = std::max(floor, flexible->rss / (n_res - 1.0 - 4.0 * flexible->pairs));

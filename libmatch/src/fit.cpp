@@ -115,8 +115,10 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
   return lines;
 }
 
-/// ½ Σ r² at x, or +∞ when the model cannot be evaluated.
+/// ½ Σ r² at x over the cost's residuals (r is scratch), or +∞ when the model cannot be
+/// evaluated.
 double cost_at(const ceres::CostFunction& cost, const double* x, std::vector<double>& r) {
+  r.resize(static_cast<std::size_t>(cost.num_residuals()));
   const double* blocks[] = {x};
   if (!cost.Evaluate(blocks, r.data(), nullptr)) return std::numeric_limits<double>::infinity();
   double sum = 0.0;
@@ -124,16 +126,25 @@ double cost_at(const ceres::CostFunction& cost, const double* x, std::vector<dou
   return std::isfinite(sum) ? 0.5 * sum : std::numeric_limits<double>::infinity();
 }
 
+/// The cost function Ceres and NLopt minimise, and the 2K weighted line residuals at x (real
+/// parts, then imaginary parts) for the error figures.
+struct Cost {
+  ceres::CostFunction* function;  // owned by the ceres::Problem it is added to
+  std::function<bool(const double*, double*)> line_residuals;
+};
+
 template <ModelType M, bool kExtras>
-ceres::CostFunction* make_cost(const FitLines& lines) {
+Cost make_cost(const FitLines& lines) {
   using L = detail::Layout<M, kExtras>;
   const int residuals = 2 * static_cast<int>(lines.size());
   if (lines.period_s > 0.0) {
     using F = detail::ZohResiduals<M, kExtras>;
-    return new ceres::NumericDiffCostFunction<F, ceres::CENTRAL, ceres::DYNAMIC, L::kSize>(
-        new F{&lines}, ceres::TAKE_OWNERSHIP, residuals);
+    return {new ceres::NumericDiffCostFunction<F, ceres::CENTRAL, ceres::DYNAMIC, L::kSize>(
+                new F{&lines}, ceres::TAKE_OWNERSHIP, residuals),
+            F{&lines}};
   }
-  return new detail::ContinuousCost<M, kExtras>(&lines);
+  auto* cost = new detail::ContinuousCost<M, kExtras>(&lines);
+  return {cost, [cost](const double* x, double* r) { return cost->line_residuals(x, r); }};
 }
 
 /// (JᵀJ)⁻¹ over the free columns of the Jacobian of `cost` at x (p × p, in free_index's
@@ -191,7 +202,8 @@ void solve(const FitLines& lines, const std::array<double, detail::Model<M>::kPa
     (is_free[static_cast<std::size_t>(i)] ? free_index : held).push_back(i);
 
   ceres::Problem problem;
-  ceres::CostFunction* cost = make_cost<M, kExtras>(lines);
+  const Cost made = make_cost<M, kExtras>(lines);
+  ceres::CostFunction* cost = made.function;
   problem.AddResidualBlock(cost, nullptr, x.data());
   if constexpr (kExtras) {
     problem.SetParameterLowerBound(x.data(), L::kDelay, 0.0);
@@ -199,7 +211,7 @@ void solve(const FitLines& lines, const std::array<double, detail::Model<M>::kPa
   }
   if (!held.empty()) problem.SetManifold(x.data(), new ceres::SubsetManifold(L::kSize, held));
 
-  std::vector<double> r(2 * lines.size());
+  std::vector<double> r;
   result.initial_cost = cost_at(*cost, x.data(), r);
   if (!std::isfinite(result.initial_cost)) {
     result.status = MatchStatus::not_converged;
@@ -282,6 +294,8 @@ void solve(const FitLines& lines, const std::array<double, detail::Model<M>::kPa
   // Errors on the lines, unweighted (MATH.md §8's log error: real part ln-magnitude, imaginary
   // part phase).
   const std::size_t k = lines.size();
+  r.resize(2 * k);
+  made.line_residuals(x.data(), r.data());
   double sum_re = 0.0;
   double sum_im = 0.0;
   for (std::size_t i = 0; i < k; ++i) {

@@ -9,6 +9,7 @@
 #include <complex>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <span>
 #include <string>
@@ -17,6 +18,7 @@
 #include <ceres/cost_function.h>
 #include <ceres/jet.h>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 
 #include "match/params.hpp"
 
@@ -121,41 +123,100 @@ inline double small_angle_atan2(double y, double x) {
   return t * sum;
 }
 
-/// The weighted residuals r_k = √w_k (log G_θ(jω_k) − log Ĝ_k), real parts in r[0, K),
-/// imaginary parts (wrapped into (−π, π]) in r[K, 2K), for the continuous model, with
-/// G_θ = N/D (MATH.md §2, §3), times e^{−jωT_d} and with motor friction G = sN/(sD + d_m N)
-/// (fit.hpp) when kExtras; one residual block for all lines, with the analytic Jacobian:
-/// log G = log N − log D (log sN − log Q, Q = sD + d_m N, with the extras), so
-/// ∂ log G/∂ log θ_i = θ_i (∂N/∂θ_i / N − ∂D/∂θ_i / D) (with the extras ∂ log Q/∂ log θ_i =
-/// θ_i (s ∂D/∂θ_i + d_m ∂N/∂θ_i)/Q), ∂ log G/∂d_m = −N/Q, ∂ log G/∂T_d = −jω. The coefficient
-/// derivatives θ_i ∂c_j/∂θ_i come once per evaluation from Model::polynomials on Jets. The
-/// phase error is arg(N D̄ e^{−j arg Ĝ}), already wrapped. The residuals of the last x are
-/// cached (Ceres evaluates the cost at a trial point, then the Jacobian at the same point once
-/// the step is accepted): not thread-safe, one fit owns the object.
+/// The fit's weighted residuals r_k = √w_k (log G_θ(jω_k) − log Ĝ_k) (MATH.md §8) for the
+/// continuous model, G_θ = N/D (MATH.md §2, §3), times e^{−jωT_d} and with motor friction
+/// G = sN/(sD + d_m N) (fit.hpp) when kExtras: real parts of the K lines in r[0, K), imaginary
+/// parts (the phase error, wrapped into (−π, π]) in r[K, 2K), with their analytic Jacobian.
+///
+/// Ceres sees these 2K residuals through their square-root information form: at x, with
+/// JᵀJ = Q Λ Qᵀ, the cost function returns r̃ = [Λ^{−1/2} Qᵀ Jᵀr; ρ] and J̃ = [Λ^{1/2} Qᵀ; 0]
+/// (kSize + 1 rows), ρ² = ‖r‖² − ‖Λ^{−1/2} Qᵀ Jᵀr‖². Then ‖r̃‖ = ‖r‖, J̃ᵀJ̃ = JᵀJ, J̃ᵀr̃ = Jᵀr
+/// and ‖r̃ + J̃Δ‖ = ‖r + JΔ‖ for every step Δ: Ceres' Levenberg–Marquardt takes exactly the
+/// steps and reports exactly the costs of the full problem, without a 2K × kSize Jacobian.
+///
+/// JᵀJ and Jᵀr come from moments over the lines. log G = log N − log D (log sN − log Q,
+/// Q = sD + d_m N, with the extras), so ∂ log G/∂ log θ_c = Σ_j (θ_c ∂n_j/∂θ_c) s^j U −
+/// (θ_c ∂d_j/∂θ_c) s^j V with U = 1/N, V = 1/D (with the extras U = 1/N − d_m/Q, V = s/Q),
+/// ∂ log G/∂T_d = −s, ∂ log G/∂d_m = −N/Q: every column is Σ_f Σ_j K[c][f, j] s^j X_f over
+/// a few complex line factors X_f (times √w) and a constant K. A residual pair (Re, Im) of a
+/// line contributes Re(a conj(b)) to (JᵀJ)'s entry of columns a, b, and s^j conj(s^l) =
+/// ω^{j+l} i^{j−l}, so JᵀJ = K G Kᵀ with G[(f, j), (g, l)] = Re(i^{j−l} Σ_k ω_k^{j+l} X_f X̄_g)
+/// and Jᵀr = K t with t[(f, j)] = Re(i^j Σ_k ω_k^j X_f r̄_k), r_k = Re + j Im of line k. The
+/// coefficient derivatives θ_c ∂n_j/∂θ_c come from Model::polynomials on Jets. The phase error
+/// is arg(N D̄ e^{−j arg Ĝ}), already wrapped.
+///
+/// Every evaluation computes the residuals and the reduced Jacobian and keeps them for its x
+/// (Ceres evaluates the cost at a trial point, then the Jacobian at the same point once the
+/// step is accepted): not thread-safe, one fit owns the object.
 template <ModelType M, bool kExtras>
 class ContinuousCost final : public ceres::CostFunction {
  public:
   using L = Layout<M, kExtras>;
-  static constexpr int kBasis = 2 * (Model<M>::kDegree + 1);
+  static constexpr int kRows = L::kSize + 1;
 
-  explicit ContinuousCost(const FitLines* lines)
-      : lines_(lines), cached_r_(2 * lines->size()), basis_(2 * lines->size() * kBasis) {
-    set_num_residuals(2 * static_cast<int>(lines->size()));
+  explicit ContinuousCost(const FitLines* lines) : lines_(lines) {
+    set_num_residuals(kRows);
     mutable_parameter_block_sizes()->push_back(L::kSize);
   }
 
+  /// The 2K weighted line residuals at x into r (2K values); false when not finite.
+  bool line_residuals(const double* x, double* r) const {
+    Moments unused;
+    return sweep(x, r, unused, false);
+  }
+
   bool Evaluate(double const* const* parameters, double* r, double** jacobians) const override {
-    using Jet = ceres::Jet<double, L::kParams>;
-    constexpr int m = Model<M>::kDegree;
-    constexpr int np = L::kParams;
     const double* x = parameters[0];
-    const std::size_t k = lines_->size();
-    const bool hit = cached_ && std::equal(x, x + L::kSize, cached_x_.begin());
-    double* jac = jacobians != nullptr ? jacobians[0] : nullptr;
-    if (hit) {
-      std::copy(cached_r_.begin(), cached_r_.end(), r);
-      if (jac == nullptr) return true;
+    if (!(cached_ && std::equal(x, x + L::kSize, cached_x_.begin()))) {
+      cached_ = false;
+      Moments sums;
+      if (!sweep(x, nullptr, sums, true) || !reduce(sums)) return false;
+      std::copy(x, x + L::kSize, cached_x_.begin());
+      cached_ = true;
     }
+    std::copy(r_.begin(), r_.end(), r);
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      std::copy(jac_.begin(), jac_.end(), jacobians[0]);
+    }
+    return true;
+  }
+
+ private:
+  static constexpr int m = Model<M>::kDegree;
+  static constexpr int np = L::kParams;
+  static constexpr int kFamilies = kExtras ? 4 : 2;  // U, −V, then −1 (delay), −N/Q (friction)
+  static constexpr int kBasis = kFamilies * (m + 1);
+  static constexpr int kPairs = kFamilies * (kFamilies + 1) / 2;
+
+  /// The line sums: Σ ω^k X_f X̄_g (pairs f ≤ g), Σ ω^k X_f r̄, Σ r², and K.
+  struct Moments {
+    std::array<std::array<std::complex<double>, 2 * m + 1>, kPairs> xx{};
+    std::array<std::array<std::complex<double>, m + 1>, kFamilies> xr{};
+    double rr = 0.0;
+    Eigen::Matrix<double, L::kSize, kBasis> K = Eigen::Matrix<double, L::kSize, kBasis>::Zero();
+  };
+
+  static int pair_index(int f, int g) { return f * kFamilies - f * (f - 1) / 2 + (g - f); }
+
+  /// Re(i^d z).
+  static double re_i_pow(int d, std::complex<double> z) {
+    switch (((d % 4) + 4) % 4) {
+      case 0:
+        return z.real();
+      case 1:
+        return -z.imag();
+      case 2:
+        return -z.real();
+      default:
+        return z.imag();
+    }
+  }
+
+  /// One pass over the lines: the residuals into r (when not null) and, with `moments`, the
+  /// sums of Moments. False when a residual is not finite.
+  bool sweep(const double* x, double* r, Moments& mo, bool moments) const {
+    using Jet = ceres::Jet<double, np>;
+    const std::size_t k = lines_->size();
     // The coefficients and their derivatives in log θ: θ_i on the i-th dual part.
     std::array<Jet, np> p;
     for (int i = 0; i < np; ++i) {
@@ -168,16 +229,24 @@ class ContinuousCost final : public ceres::CostFunction {
     Model<M>::polynomials(p.data(), nj.data(), dj.data());
     std::array<double, m + 1> n{};
     std::array<double, m + 1> d{};
-    Eigen::Matrix<double, np, kBasis> coefficients;  // θ_c ∂n_j/∂θ_c, then θ_c ∂d_j/∂θ_c
     for (std::size_t j = 0; j <= m; ++j) {
       n[j] = nj[j].a;
       d[j] = dj[j].a;
-      const auto e = static_cast<Eigen::Index>(j);
-      coefficients.col(e) = nj[j].v;
-      coefficients.col(e + m + 1) = dj[j].v;
+      if (moments) {
+        const auto e = static_cast<Eigen::Index>(j);
+        mo.K.template block<np, 1>(0, e) = nj[j].v;
+        mo.K.template block<np, 1>(0, e + m + 1) = dj[j].v;
+      }
+    }
+    if constexpr (kExtras) {
+      if (moments) {
+        mo.K(L::kDelay, 2 * (m + 1) + 1) = 1.0;  // −s: family −1 at power 1
+        mo.K(L::kFriction, 3 * (m + 1)) = 1.0;   // −N/Q at power 0
+      }
     }
     const double d_m = kExtras ? x[L::kFriction] : 0.0;
     const double delay = kExtras ? x[L::kDelay] : 0.0;
+    double rr = 0.0;
     for (std::size_t i = 0; i < k; ++i) {
       const double w = lines_->omega[i];
       // s^j = (jω)^j = σ_j for even j, j σ_j for odd j, σ_j = (−1)^⌊j/2⌋ ω^j.
@@ -210,80 +279,101 @@ class ContinuousCost final : public ceres::CostFunction {
       const double na = ar * ar + ai * ai;
       const double nb = br * br + bi * bi;
       const double sw = lines_->sqrt_w[i];
-      if (!hit) {
-        const double re = 0.5 * std::log(na / nb) - lines_->log_mag[i];
-        // arg(num conj(den) e^{−j arg Ĝ}): the phase error wrapped into (−π, π].
-        const double qr0 = ar * br + ai * bi;
-        const double qi0 = ai * br - ar * bi;
-        const double ur = lines_->unwind_re[i];
-        const double ui = lines_->unwind_im[i];
-        double im = small_angle_atan2(qi0 * ur + qr0 * ui, qr0 * ur - qi0 * ui);
-        if constexpr (kExtras) {
-          im -= w * delay;
-          im += wrap_shift(im);
+      const double re = 0.5 * std::log(na / nb) - lines_->log_mag[i];
+      // arg(num conj(den) e^{−j arg Ĝ}): the phase error wrapped into (−π, π].
+      const double qr0 = ar * br + ai * bi;
+      const double qi0 = ai * br - ar * bi;
+      const double ur0 = lines_->unwind_re[i];
+      const double ui0 = lines_->unwind_im[i];
+      double im = small_angle_atan2(qi0 * ur0 + qr0 * ui0, qr0 * ur0 - qi0 * ui0);
+      if constexpr (kExtras) {
+        im -= w * delay;
+        im += wrap_shift(im);
+      }
+      const std::complex<double> rc(sw * re, sw * im);
+      rr += std::norm(rc);
+      if (r != nullptr) {
+        r[i] = rc.real();
+        r[i + k] = rc.imag();
+      }
+      if (!moments) continue;
+      // The line factors X_f, times √w.
+      std::array<std::complex<double>, kFamilies> X;
+      const std::complex<double> inv_den = std::complex<double>(sw * br, -sw * bi) / nb;
+      X[0] = std::complex<double>(sw * nr, -sw * ni) / (nr * nr + ni * ni);  // √w/N
+      X[1] = -inv_den;                                                       // −√w/D
+      if constexpr (kExtras) {
+        X[0] -= d_m * inv_den;                           // √w (1/N − d_m/Q)
+        X[1] = -std::complex<double>(0.0, w) * inv_den;  // −√w s/Q
+        X[2] = -sw;                                      // −√w (times s)
+        X[3] = -std::complex<double>(nr, ni) * inv_den;  // −√w N/Q
+      }
+      std::array<double, 2 * m + 1> pw{};
+      pw[0] = 1.0;
+      for (std::size_t j = 1; j <= 2 * m; ++j) pw[j] = pw[j - 1] * w;
+      for (int f = 0; f < kFamilies; ++f) {
+        const std::complex<double> xf = X[static_cast<std::size_t>(f)];
+        const std::complex<double> xr = xf * std::conj(rc);
+        for (std::size_t j = 0; j <= m; ++j) mo.xr[static_cast<std::size_t>(f)][j] += pw[j] * xr;
+        for (int g = f; g < kFamilies; ++g) {
+          const std::complex<double> xx = xf * std::conj(X[static_cast<std::size_t>(g)]);
+          auto& sums = mo.xx[static_cast<std::size_t>(pair_index(f, g))];
+          for (std::size_t j = 0; j <= 2 * m; ++j) sums[j] += pw[j] * xx;
         }
-        r[i] = sw * re;
-        r[i + k] = sw * im;
-      }
-      if (jac == nullptr) continue;
-      // ∂ log G/∂ log θ_c = Σ_j (θ_c ∂n_j/∂θ_c) u_j − (θ_c ∂d_j/∂θ_c) v_j with u_j = s^j/N,
-      // v_j = s^j/D (with the extras u_j = s^j (1/N − d_m/Q), v_j = s^{j+1}/Q): the columns
-      // of u, v (real parts for line i, imaginary parts for line i + K), times √w.
-      double ur = sw * nr / (nr * nr + ni * ni);  // √w/N
-      double ui = -sw * ni / (nr * nr + ni * ni);
-      const double ibr = sw * br / nb;  // √w/den
-      const double ibi = -sw * bi / nb;
-      double vr = ibr;
-      double vi = ibi;
-      if constexpr (kExtras) {
-        ur -= d_m * ibr;
-        ui -= d_m * ibi;
-        vr = -w * ibi;  // s/Q
-        vi = w * ibr;
-      }
-      double* col_re = basis_.data() + i * kBasis;
-      double* col_im = basis_.data() + (i + k) * kBasis;
-      for (std::size_t j = 0; j <= m; ++j) {
-        // s^j z = σ_j z (even j) or j σ_j z (odd j).
-        const bool odd = j % 2 == 1;
-        col_re[j] = sp[j] * (odd ? -ui : ur);
-        col_im[j] = sp[j] * (odd ? ur : ui);
-        col_re[j + m + 1] = -sp[j] * (odd ? -vi : vr);
-        col_im[j + m + 1] = -sp[j] * (odd ? vr : vi);
-      }
-      if constexpr (kExtras) {
-        const double gr = -(nr * ibr - ni * ibi);  // −√w N/Q
-        const double gi = -(nr * ibi + ni * ibr);
-        double* row_re = jac + i * L::kSize;
-        double* row_im = jac + (i + k) * L::kSize;
-        row_re[L::kDelay] = 0.0;
-        row_im[L::kDelay] = -sw * w;
-        row_re[L::kFriction] = gr;
-        row_im[L::kFriction] = gi;
       }
     }
-    if (jac != nullptr) {
-      // The row-major 2K × kSize Jacobian is a column-major kSize × 2K matrix.
-      Eigen::Map<Eigen::Matrix<double, L::kSize, Eigen::Dynamic>> jt(
-          jac, L::kSize, static_cast<Eigen::Index>(2 * k));
-      const Eigen::Map<const Eigen::Matrix<double, kBasis, Eigen::Dynamic>> basis(
-          basis_.data(), kBasis, static_cast<Eigen::Index>(2 * k));
-      jt.template topRows<np>().noalias() = coefficients * basis;
+    mo.rr = rr;
+    return std::isfinite(rr);
+  }
+
+  /// r_ and jac_ (the square-root information form) from the moments; false when JᵀJ is not
+  /// finite.
+  bool reduce(const Moments& mo) const {
+    Eigen::Matrix<double, kBasis, kBasis> G;
+    Eigen::Matrix<double, kBasis, 1> t;
+    for (int a = 0; a < kBasis; ++a) {
+      const int f = a / (m + 1);
+      const int j = a % (m + 1);
+      t(a) = re_i_pow(j, mo.xr[static_cast<std::size_t>(f)][static_cast<std::size_t>(j)]);
+      for (int b = a; b < kBasis; ++b) {
+        const int g = b / (m + 1);
+        const int l = b % (m + 1);
+        // G[a, b] = Re(i^{j−l} S_fg[j + l]) with S_fg = Σ ω^k X_f X̄_g (f ≤ g).
+        const auto& sums = mo.xx[static_cast<std::size_t>(pair_index(f, g))];
+        G(a, b) = re_i_pow(j - l, sums[static_cast<std::size_t>(j + l)]);
+        G(b, a) = G(a, b);
+      }
     }
-    if (!hit) {
-      std::copy(x, x + L::kSize, cached_x_.begin());
-      std::copy(r, r + 2 * k, cached_r_.begin());
-      cached_ = true;
+    using Square = Eigen::Matrix<double, L::kSize, L::kSize>;
+    const Square h = mo.K * G * mo.K.transpose();
+    const Eigen::Matrix<double, L::kSize, 1> g = mo.K * t;
+    if (!h.allFinite() || !g.allFinite()) return false;
+    const Eigen::SelfAdjointEigenSolver<Square> eigen(h);
+    if (eigen.info() != Eigen::Success) return false;
+    const auto& lambda = eigen.eigenvalues();  // ascending
+    const double floor = std::numeric_limits<double>::epsilon() * lambda(L::kSize - 1);
+    Eigen::Matrix<double, kRows, L::kSize, Eigen::RowMajor> jt =
+        Eigen::Matrix<double, kRows, L::kSize, Eigen::RowMajor>::Zero();
+    double qq = 0.0;
+    for (int e = 0; e < L::kSize; ++e) {
+      const auto u = static_cast<std::size_t>(e);
+      r_[u] = 0.0;
+      if (!(lambda(e) > floor)) continue;  // a direction J does not see
+      const double root = std::sqrt(lambda(e));
+      jt.row(e) = root * eigen.eigenvectors().col(e).transpose();
+      r_[u] = eigen.eigenvectors().col(e).dot(g) / root;
+      qq += r_[u] * r_[u];
     }
+    r_[L::kSize] = std::sqrt(std::max(0.0, mo.rr - qq));
+    std::copy(jt.data(), jt.data() + jac_.size(), jac_.begin());
     return true;
   }
 
- private:
   const FitLines* lines_;
   mutable std::array<double, L::kSize> cached_x_{};
-  mutable std::vector<double> cached_r_;
   mutable bool cached_ = false;
-  mutable std::vector<double> basis_;  // u_j, v_j per residual (kBasis × 2K, column-major)
+  mutable std::array<double, kRows> r_{};
+  mutable std::array<double, kRows * L::kSize> jac_{};  // row-major
 };
 
 /// Roots of Σ c_j s^j (coefficients of s⁰ first, c_0 ≠ 0, top coefficient ≠ 0): eigenvalues of

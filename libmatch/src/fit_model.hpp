@@ -187,10 +187,11 @@ class ContinuousCost final : public ceres::CostFunction {
   static constexpr int kFamilies = kExtras ? 4 : 2;  // U, −V, then −1 (delay), −N/Q (friction)
   static constexpr int kBasis = kFamilies * (m + 1);
   static constexpr int kPairs = kFamilies * (kFamilies + 1) / 2;
+  static constexpr std::size_t kPowers = 2 * m + 1;  // ω⁰ … ω^{2m}
 
   /// The line sums: Σ ω^k X_f X̄_g (pairs f ≤ g), Σ ω^k X_f r̄, Σ r², and K.
   struct Moments {
-    std::array<std::array<std::complex<double>, 2 * m + 1>, kPairs> xx{};
+    std::array<std::array<std::complex<double>, kPowers>, kPairs> xx{};
     std::array<std::array<std::complex<double>, m + 1>, kFamilies> xr{};
     double rr = 0.0;
     Eigen::Matrix<double, L::kSize, kBasis> K = Eigen::Matrix<double, L::kSize, kBasis>::Zero();
@@ -308,9 +309,9 @@ class ContinuousCost final : public ceres::CostFunction {
         X[2] = -sw;                                      // −√w (times s)
         X[3] = -std::complex<double>(nr, ni) * inv_den;  // −√w N/Q
       }
-      std::array<double, 2 * m + 1> pw{};
+      std::array<double, kPowers> pw{};
       pw[0] = 1.0;
-      for (std::size_t j = 1; j <= 2 * m; ++j) pw[j] = pw[j - 1] * w;
+      for (std::size_t j = 1; j < kPowers; ++j) pw[j] = pw[j - 1] * w;
       for (int f = 0; f < kFamilies; ++f) {
         const std::complex<double> xf = X[static_cast<std::size_t>(f)];
         const std::complex<double> xr = xf * std::conj(rc);
@@ -318,7 +319,7 @@ class ContinuousCost final : public ceres::CostFunction {
         for (int g = f; g < kFamilies; ++g) {
           const std::complex<double> xx = xf * std::conj(X[static_cast<std::size_t>(g)]);
           auto& sums = mo.xx[static_cast<std::size_t>(pair_index(f, g))];
-          for (std::size_t j = 0; j <= 2 * m; ++j) sums[j] += pw[j] * xx;
+          for (std::size_t j = 0; j < kPowers; ++j) sums[j] += pw[j] * xx;
         }
       }
     }
@@ -340,7 +341,7 @@ class ContinuousCost final : public ceres::CostFunction {
         const int l = b % (m + 1);
         // G[a, b] = Re(i^{j−l} S_fg[j + l]) with S_fg = Σ ω^k X_f X̄_g (f ≤ g).
         const auto& sums = mo.xx[static_cast<std::size_t>(pair_index(f, g))];
-        G(a, b) = re_i_pow(j - l, sums[static_cast<std::size_t>(j + l)]);
+        G(a, b) = re_i_pow(j - l, sums[static_cast<std::size_t>(j) + static_cast<std::size_t>(l)]);
         G(b, a) = G(a, b);
       }
     }

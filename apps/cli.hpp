@@ -60,5 +60,7 @@ Command add_estimate(CLI::App& root);
 Command add_features(CLI::App& root);
 Command add_match(CLI::App& root);
 Command add_identify(CLI::App& root);
+Command add_validate(CLI::App& root);
+Command add_reproduce_thesis(CLI::App& root);
 
 }  // namespace frfkit::cli

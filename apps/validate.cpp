@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `frfkit validate`: closed-loop tracking of a plant with an inverse-model feed-forward
+// (FORMATS.md §5–§7; MATH.md §9–§12).
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "cli.hpp"
+#include "frf/error.hpp"
+#include "frf/plant_model.hpp"
+#include "match/validate.hpp"
+#include "match/validation_file.hpp"
+
+namespace frfkit::cli {
+namespace {
+
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+
+struct ValidateFlags {
+  std::string plant, inverse, trajectory;
+  std::string feedforward = "exact";
+  bool feedforward_given = false;
+  std::string compensation = "none";
+  double k_p = kUnset, k_v = kUnset, T_i = kUnset;
+  double fs = 1000.0;
+  std::string series, out_file;
+};
+
+std::string fmt(double v) { return frf::format_double(v); }
+
+// The library's option names as the flags that set them.
+std::string flag_of(const std::string& field) {
+  static const std::map<std::string, std::string> flags{{"k_p", "--kp"},
+                                                        {"k_v", "--kv"},
+                                                        {"T_i", "--ti"},
+                                                        {"sample_rate_hz", "--fs"},
+                                                        {"compensation", "--compensation"}};
+  const auto it = flags.find(field);
+  return it == flags.end() ? field : it->second;
+}
+
+std::string errors_line(const char* what, const match::TrackingErrors& e) {
+  return std::string("  ") + what + ": angle " + fmt(e.angle_rad) + " rad, speed " +
+         fmt(e.speed_rad_s) + " rad/s, acceleration " + fmt(e.acceleration_rad_s2) + " rad/s²\n";
+}
+
+Outcome validate(const ValidateFlags& f, bool json) {
+  using frf::InputError;
+  check_output(f.out_file, json);
+  if (f.series == "-") throw InputError("", 0, "--series", "needs a file (stdout is the summary)");
+  const frf::PlantModel plant = frf::read_plant_model(f.plant);
+  const std::optional<match::InverseModel> inverse = match::read_validation_inverse(f.inverse);
+
+  match::ValidationOptions options;
+  if (!inverse) {
+    if (f.feedforward_given) {
+      throw InputError("", 0, "--feedforward",
+                       "needs an inverse model (--inverse none is PID only)");
+    }
+    options.feedforward = match::FeedforwardKind::none;
+  } else {
+    options.feedforward = *match::feedforward_kind_from_string(f.feedforward);
+  }
+  options.compensation = *match::compensation_mode_from_string(f.compensation);
+  match::ServoGains& g = options.servo.gains;
+  g = match::thesis_gains(plant.model);
+  if (!std::isnan(f.k_p)) g.k_p = f.k_p;
+  if (!std::isnan(f.k_v)) g.k_v = f.k_v;
+  if (!std::isnan(f.T_i)) g.T_i = f.T_i;
+  options.servo.sample_rate_hz = f.fs;
+  if (!f.trajectory.empty()) options.trajectory = match::read_trajectory_file(f.trajectory);
+  options.record = !f.series.empty();
+  try {
+    options.validate();
+  } catch (const InputError& e) {
+    throw InputError("", 0, flag_of(e.field()), e.reason());
+  }
+
+  const match::ValidationReport report{plant.model, match::inverse_name(inverse), options,
+                                       match::validate_tracking(plant.system, inverse, options)};
+  const match::ValidationResult& r = report.result;
+  match::write_validation_result(f.out_file, report);
+  if (!f.series.empty()) match::write_validation_series(f.series, r);
+
+  Outcome out;
+  out.summary = nlohmann::json::parse(match::validation_result_json(report));
+  out.summary["command"] = "validate";
+  out.summary["samples"] = r.samples;
+  out.summary["output"] = f.out_file;
+  if (!f.series.empty()) out.summary["series"] = f.series;
+  std::ostringstream human;
+  human << "frfkit validate: " << plant.model << " plant, "
+        << (inverse ? report.inverse + " inverse (" + std::string(to_string(options.feedforward)) +
+                          " feed-forward, compensation " +
+                          std::string(to_string(options.compensation)) + ")"
+                    : std::string("PID only"))
+        << ", gains k_p " << fmt(g.k_p) << " k_v " << fmt(g.k_v) << " T_i " << fmt(g.T_i) << ", "
+        << fmt(r.sample_rate_hz) << " Hz, " << fmt(r.duration_s) << " s\n";
+  if (r.status == match::ValidationStatus::ok) {
+    human << errors_line("max error", r.max_error) << errors_line("rms error", r.rms_error);
+  } else {
+    human << "  unstable: " << r.reason << " (stopped after " << r.samples << " samples)\n";
+    out.exit_code = kExitNumerical;
+  }
+  human << "  result -> " << (f.out_file == "-" ? "stdout" : f.out_file) << "\n";
+  if (!f.series.empty()) human << "  series -> " << f.series << "\n";
+  out.human = human.str();
+  return out;
+}
+
+}  // namespace
+
+Command add_validate(CLI::App& root) {
+  auto flags = std::make_shared<ValidateFlags>();
+  CLI::App* app = root.add_subcommand(
+      "validate", "Closed-loop tracking of a plant with an inverse-model feed-forward");
+  app->add_option("--plant", flags->plant, "Plant model file (FORMATS.md §4)")->required();
+  app->add_option("--inverse", flags->inverse,
+                  "Inverse model file (two_mass or three_mass, FORMATS.md §4), or none (PID only)")
+      ->required();
+  app->add_option("--trajectory", flags->trajectory,
+                  "Trajectory file (FORMATS.md §7); default the thesis's move, 6 s");
+  const CLI::Option* feedforward =
+      app->add_option("--feedforward", flags->feedforward,
+                      "exact (MATH.md §9) or thesis (smoothed derivatives, §11)")
+          ->check(CLI::IsMember({"exact", "thesis"}))
+          ->capture_default_str();
+  app->add_option("--compensation", flags->compensation, "none, angle or angle_speed (MATH.md §12)")
+      ->check(CLI::IsMember({"none", "angle", "angle_speed"}))
+      ->capture_default_str();
+  app->add_option("--kp", flags->k_p,
+                  "Position gain [1/s]; default 0.75 (two/three-mass plants), 0.3 (others)");
+  app->add_option("--kv", flags->k_v,
+                  "Velocity gain [N·m·s/rad]; default 1.5 (two/three-mass plants), 0.3 (others)");
+  app->add_option("--ti", flags->T_i,
+                  "Integrator reset time [s]; default 0.25 (two/three-mass plants), 3 (others)");
+  app->add_option("--fs", flags->fs, "Servo rate [Hz]")->capture_default_str();
+  app->add_option("--series", flags->series,
+                  "Also write the run's time series (CSV: t, link/motor references and "
+                  "measurements, torques)");
+  app->add_option("-o,--output-file", flags->out_file,
+                  "Output result (FORMATS.md §6), - for stdout");
+  auto json = add_json_flag(*app);
+  return {app,
+          [flags, json, feedforward] {
+            flags->feedforward_given = feedforward->count() > 0;
+            return validate(*flags, *json);
+          },
+          json};
+}
+
+}  // namespace frfkit::cli

@@ -78,7 +78,7 @@ void check_frf(const Frf& frf, std::size_t min_lines) {
     if (!(std::isfinite(f) && f > 0.0)) fail(where() + ": the frequency must be positive");
     if (i > 0 && !(f > frf.freq_hz[i - 1])) fail(where() + ": frequencies must increase strictly");
     const std::complex<double> g = frf.G[i];
-    if (!(std::isfinite(g.real()) && std::isfinite(g.imag()) && std::abs(g) > 0.0)) {
+    if (!(std::isfinite(g.real()) && std::isfinite(g.imag()) && g != 0.0)) {
       fail(where() + ": the response must be finite and non-zero");
     }
     if (!frf.coherence.empty() && !(frf.coherence[i] >= 0.0 && frf.coherence[i] <= 1.0)) {

@@ -118,9 +118,15 @@ inline double small_angle_atan2(double y, double x) {
   if (!(std::abs(y) <= 0.125 * x)) return std::atan2(y, x);
   const double t = y / x;
   const double u = t * t;
-  double sum = 1.0 / 21.0;
-  for (int k = 9; k >= 0; --k) sum = 1.0 / (2.0 * k + 1.0) - u * sum;
-  return t * sum;
+  // Σ_{k=0}^{10} (−1)^k u^k/(2k + 1) in Estrin's scheme (pairs, then u², u⁴, u⁸): a short
+  // dependency chain instead of Horner's ten.
+  const auto c = [](int k) { return (k % 2 == 0 ? 1.0 : -1.0) / (2.0 * k + 1.0); };
+  const double u2 = u * u;
+  const double u4 = u2 * u2;
+  const double q0 = (c(0) + c(1) * u) + (c(2) + c(3) * u) * u2;
+  const double q1 = (c(4) + c(5) * u) + (c(6) + c(7) * u) * u2;
+  const double q2 = (c(8) + c(9) * u) + c(10) * u2;
+  return t * ((q0 + q1 * u4) + q2 * (u4 * u4));
 }
 
 /// The fit's weighted residuals r_k = √w_k (log G_θ(jω_k) − log Ĝ_k) (MATH.md §8) for the
@@ -145,22 +151,26 @@ inline double small_angle_atan2(double y, double x) {
 /// coefficient derivatives θ_c ∂n_j/∂θ_c come from Model::polynomials on Jets. The phase error
 /// is arg(N D̄ e^{−j arg Ĝ}), already wrapped.
 ///
-/// Every evaluation computes the residuals and the reduced Jacobian and keeps them for its x
-/// (Ceres evaluates the cost at a trial point, then the Jacobian at the same point once the
-/// step is accepted): not thread-safe, one fit owns the object.
+/// Every evaluation computes the residuals, the line residuals and the reduced Jacobian and keeps
+/// them for its x (Ceres evaluates the cost at a trial point, then the Jacobian at the same point
+/// once the step is accepted): not thread-safe, one fit owns the object.
 template <ModelType M, bool kExtras>
 class ContinuousCost final : public ceres::CostFunction {
  public:
   using L = Layout<M, kExtras>;
   static constexpr int kRows = L::kSize + 1;
 
-  explicit ContinuousCost(const FitLines* lines) : lines_(lines) {
+  explicit ContinuousCost(const FitLines* lines) : lines_(lines), line_r_(2 * lines->size()) {
     set_num_residuals(kRows);
     mutable_parameter_block_sizes()->push_back(L::kSize);
   }
 
   /// The 2K weighted line residuals at x into r (2K values); false when not finite.
   bool line_residuals(const double* x, double* r) const {
+    if (cached_ && std::equal(x, x + L::kSize, cached_x_.begin())) {
+      std::copy(line_r_.begin(), line_r_.end(), r);
+      return true;
+    }
     Moments unused;
     return sweep(x, r, unused, false);
   }
@@ -170,7 +180,7 @@ class ContinuousCost final : public ceres::CostFunction {
     if (!(cached_ && std::equal(x, x + L::kSize, cached_x_.begin()))) {
       cached_ = false;
       Moments sums;
-      if (!sweep(x, nullptr, sums, true) || !reduce(sums)) return false;
+      if (!sweep(x, line_r_.data(), sums, true) || !reduce(sums)) return false;
       std::copy(x, x + L::kSize, cached_x_.begin());
       cached_ = true;
     }
@@ -371,6 +381,7 @@ class ContinuousCost final : public ceres::CostFunction {
   }
 
   const FitLines* lines_;
+  mutable std::vector<double> line_r_;  // the line residuals at cached_x_
   mutable std::array<double, L::kSize> cached_x_{};
   mutable bool cached_ = false;
   mutable std::array<double, kRows> r_{};

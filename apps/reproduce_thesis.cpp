@@ -100,6 +100,12 @@ const std::vector<RowSpec> kRows = {
      kNone, "0.007 / 0.028", "exact FRF's terminal pair"},
     {"4.3", "3-mass", "thesis_fig_2_10", "2-mass inverse, highest pair", Inverse::two_highest,
      kNone, "0.070 / 0.250", "exact FRF's highest pair"},
+    {"4.3", "3-mass", "thesis_appendix_c_kg32", "2-mass inverse, lowest pair", Inverse::two_lowest,
+     kNone, "0.006 / 0.026", "the stiffer App C set the PID rows fit (MATH §11), lowest pair"},
+    {"4.3", "3-mass", "thesis_appendix_c_kg32", "2-mass inverse, terminal pair",
+     Inverse::two_terminal, kNone, "0.007 / 0.028", "App C k_g 32 k_l 20, terminal pair"},
+    {"4.3", "3-mass", "thesis_appendix_c_kg32", "2-mass inverse, highest pair",
+     Inverse::two_highest, kNone, "0.070 / 0.250", "App C k_g 32 k_l 20, highest pair"},
 };
 
 // The plant's exact motor FRF, acc_m / τ_m, 0.05–50 Hz on 1500 log-spaced lines, and its

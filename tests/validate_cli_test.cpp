@@ -183,13 +183,14 @@ TEST_F(ValidateCli, NonPositiveGainsAndRatesAndMisusedFlagsAreRefusedByFlag) {
 }
 
 // The rows of `reproduce-thesis --json`: Table 4.1's 21 (PID only, 2-mass and 3-mass inverses on
-// 2-mass, 3-mass, multi-mass and FEM plants, compensated FEM rows) and Table 4.3's 3.
+// 2-mass, 3-mass, multi-mass and FEM plants, compensated FEM rows) and Table 4.3's 6 (Fig 2.10 and
+// App C k_g 32).
 TEST_F(ValidateCli, ReproduceThesisGivesMath11FiguresAndTable4Point3Order) {
   const frfkit::test::CliRun r = run("reproduce-thesis --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["command"], "reproduce-thesis");
-  ASSERT_EQ(j["rows"].size(), 24U);
+  ASSERT_EQ(j["rows"].size(), 27U);
   auto find = [&j](const std::string& table, const std::string& plant_file,
                    const std::string& controller) {
     for (const auto& row : j["rows"]) {

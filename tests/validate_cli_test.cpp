@@ -31,7 +31,7 @@ class ValidateCli : public frfkit::test::CliTest {
     EXPECT_TRUE(fs::exists(path("result.json"))) << args;
     if (!fs::exists(path("result.json"))) return {};
     const auto summary = nlohmann::json::parse(r.out);
-    const auto file = nlohmann::json::parse(slurp(path("result.json")));
+    auto file = nlohmann::json::parse(slurp(path("result.json")));
     EXPECT_EQ(summary["status"], file["status"]);
     return file;
   }
@@ -86,7 +86,7 @@ TEST_F(ValidateCli, TheExactInverseOfThePlantItselfTracksWithinMicroradians) {
 
 TEST_F(ValidateCli, ATrajectoryFileSetsTheRunAndTheSeriesHasOneRowPerSample) {
   const std::string t = trajectory("\"q0\": 0.5, \"q1\": -0.5,\n" + kLimits +
-                                   "\"extra_smoothing\": 2, \"settle_s\": 1.0");
+                                   R"("extra_smoothing": 2, "settle_s": 1.0)");
   const fs::path series = path("series.csv");
   const auto j =
       result_of("--plant " + plant("thesis_fig_2_7") + " --inverse " + plant("thesis_fig_2_7") +
@@ -141,13 +141,13 @@ TEST_F(ValidateCli, BadTrajectoriesAreRefusedNamingFileLineAndField) {
       "\"extra_smoothing\": 3, \"settle_s\": 4.5");
   expect_failure(base + " --trajectory " + zero, 2,
                  "frfkit validate: " + zero + ":3: limits[1]: must be positive and finite, got 0");
-  const std::string smooth = trajectory("\"q0\": 0, \"q1\": 1,\n" + kLimits +
-                                        "\"extra_smoothing\": -1, \"settle_s\": 4.5");
+  const std::string smooth =
+      trajectory("\"q0\": 0, \"q1\": 1,\n" + kLimits + R"("extra_smoothing": -1, "settle_s": 4.5)");
   expect_failure(
       base + " --trajectory " + smooth, 2,
       "frfkit validate: " + smooth + ":4: extra_smoothing: must be between 0 and 8, got -1");
   const std::string still =
-      trajectory("\"q0\": 1, \"q1\": 1,\n" + kLimits + "\"extra_smoothing\": 3, \"settle_s\": 4.5");
+      trajectory("\"q0\": 1, \"q1\": 1,\n" + kLimits + R"("extra_smoothing": 3, "settle_s": 4.5)");
   expect_failure(base + " --trajectory " + still, 2,
                  "frfkit validate: " + still + ":2: q1: must differ from q0 (no move)");
   const std::string settle =

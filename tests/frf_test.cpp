@@ -278,3 +278,27 @@ TEST(FrfError, MalformedRowsAreRejectedAsInATimeLog) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string band_error(double lo, double hi) {
+  try {
+    frf::check_band_option(lo, hi);
+  } catch (const frf::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(FrfBand, CheckBandOptionNamesTheRuleAndTheValues) {
+  EXPECT_EQ(band_error(0.0, 0.0), "");  // the whole FRF
+  EXPECT_EQ(band_error(0.2, 20.0), "");
+  EXPECT_EQ(band_error(0.0, 20.0), "");
+  EXPECT_EQ(band_error(5.0, 2.0), "--band: LO must be below HI, got 5:2");
+  EXPECT_EQ(band_error(3.0, 3.0), "--band: LO must be below HI, got 3:3");
+  EXPECT_EQ(band_error(-1.0, 5.0), "--band: the limits must be finite and non-negative, got -1:5");
+  EXPECT_EQ(band_error(1.0, std::numeric_limits<double>::infinity()),
+            "--band: the limits must be finite and non-negative, got 1:inf");
+}

@@ -460,14 +460,7 @@ std::string band_text(double lo, double hi) { return num(lo) + "–" + num(hi) +
 }  // namespace
 
 void FeatureOptions::validate() const {
-  if (!(std::isfinite(band_lo_hz) && std::isfinite(band_hi_hz) && band_lo_hz >= 0.0 &&
-        band_hi_hz >= 0.0)) {
-    fail("--band", "the limits must be finite and non-negative, got " + num(band_lo_hz) + ":" +
-                       num(band_hi_hz));
-  }
-  if (!(band_lo_hz == 0.0 && band_hi_hz == 0.0) && !(band_lo_hz < band_hi_hz)) {
-    fail("--band", "LO must be below HI, got " + num(band_lo_hz) + ":" + num(band_hi_hz));
-  }
+  check_band_option(band_lo_hz, band_hi_hz);
   if (!(min_coherence >= 0.0 && min_coherence <= 1.0)) {
     fail("--min-coherence", "must be between 0 and 1, got " + num(min_coherence));
   }

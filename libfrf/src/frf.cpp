@@ -87,6 +87,17 @@ void check_frf(const Frf& frf, std::size_t min_lines) {
   }
 }
 
+void check_band_option(double lo_hz, double hi_hz) {
+  const auto fail = [&](const std::string& reason) {
+    throw InputError("", 0, "--band",
+                     reason + ", got " + format_double(lo_hz) + ":" + format_double(hi_hz));
+  };
+  if (!(std::isfinite(lo_hz) && std::isfinite(hi_hz) && lo_hz >= 0.0 && hi_hz >= 0.0)) {
+    fail("the limits must be finite and non-negative");
+  }
+  if (!(lo_hz == 0.0 && hi_hz == 0.0) && !(lo_hz < hi_hz)) fail("LO must be below HI");
+}
+
 std::pair<double, double> resolve_band(const Frf& frf, double lo_hz, double hi_hz) {
   constexpr double kTolerance = 1e-9;  // relative slack at the first and last line
   const double first = frf.freq_hz.front();

@@ -410,14 +410,7 @@ std::optional<FitMethod> fit_method_from_string(std::string_view name) {
 }
 
 void FitOptions::validate() const {
-  if (!(std::isfinite(band_lo_hz) && std::isfinite(band_hi_hz) && band_lo_hz >= 0.0 &&
-        band_hi_hz >= 0.0)) {
-    fail("--band", "the limits must be finite and non-negative, got " + num(band_lo_hz) + ":" +
-                       num(band_hi_hz));
-  }
-  if (!(band_lo_hz == 0.0 && band_hi_hz == 0.0) && !(band_lo_hz < band_hi_hz)) {
-    fail("--band", "LO must be below HI, got " + num(band_lo_hz) + ":" + num(band_hi_hz));
-  }
+  frf::check_band_option(band_lo_hz, band_hi_hz);
   if (hold == frf::Hold::zoh && !(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
     fail("--fs", "a zoh hold needs a positive sample rate, got " + num(sample_rate_hz));
   }

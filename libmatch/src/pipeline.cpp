@@ -142,11 +142,7 @@ void MatchOptions::validate() const {
     throw frf::InputError("", 0, "--min-coherence",
                           "must be between 0 and 1, got " + frf::format_double(min_coherence));
   }
-  const bool whole = band_lo_hz == 0.0 && band_hi_hz == 0.0;
-  if (!whole && !(band_lo_hz >= 0.0 && band_hi_hz > band_lo_hz && std::isfinite(band_hi_hz))) {
-    throw frf::InputError("", 0, "--band",
-                          "must be 0 <= LO < HI, got " + num(band_lo_hz) + ":" + num(band_hi_hz));
-  }
+  frf::check_band_option(band_lo_hz, band_hi_hz);
 }
 
 std::string_view to_string(MatchOptions::Method m) {

@@ -34,6 +34,11 @@ void write_frf(const std::string& path, const Frf& frf);
 /// e.g. "frf: line 7 (2.5 Hz): the response must be finite and non-zero". O(lines).
 void check_frf(const Frf& frf, std::size_t min_lines);
 
+/// Checks a `--band LO:HI` option [Hz] on its own (0:0 takes the whole FRF): throws
+/// InputError("", 0, "--band", …) for a limit that is not finite or negative ("the limits must
+/// be finite and non-negative, got -1:5") or LO ≥ HI ("LO must be below HI, got 5:2").
+void check_band_option(double lo_hz, double hi_hz);
+
 /// A fit band [lo, hi] in Hz: the FRF's first to last line when hi is 0, else lo:hi, which
 /// must lie within them (up to 1e-9 relative); otherwise throws InputError("", 0, "--band",
 /// "0.1:30 Hz is outside the FRF's 0.2–20 Hz"). Expects a checked, non-empty FRF.

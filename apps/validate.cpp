@@ -51,7 +51,7 @@ Outcome validate(const ValidateFlags& f, bool json) {
   check_output(f.out_file, json);
   if (f.series == "-") throw InputError("", 0, "--series", "needs a file (stdout is the summary)");
   const frf::PlantModel plant = frf::read_plant_model(f.plant);
-  const std::optional<match::InverseModel> inverse = match::read_validation_inverse(f.inverse);
+  const std::optional<match::InverseParams> inverse = match::read_validation_inverse(f.inverse);
 
   match::ValidationOptions options;
   if (!inverse) {

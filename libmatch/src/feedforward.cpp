@@ -131,7 +131,7 @@ Inverse three_mass_inverse(Cascade& c, const Form& x, const ThreeMassParams& p,
   return r;
 }
 
-Inverse build_inverse(Cascade& c, const Form& x, const InverseModel& model,
+Inverse build_inverse(Cascade& c, const Form& x, const InverseParams& model,
                       const FeedforwardOptions& o) {
   if (o.kind == FeedforwardKind::none) {
     Inverse r;
@@ -208,7 +208,7 @@ void FeedforwardOptions::validate() const {
   }
 }
 
-Feedforward::Feedforward(const Trajectory& trajectory, const InverseModel& model,
+Feedforward::Feedforward(const Trajectory& trajectory, const InverseParams& model,
                          const FeedforwardOptions& options)
     : options_(options), q0_(trajectory.options().q0), q1_(trajectory.options().q1) {
   options_.validate();

@@ -221,7 +221,7 @@ void ValidationOptions::validate() const {
 }
 
 ValidationResult validate_tracking(const frf::StateSpace& plant,
-                                   const std::optional<InverseModel>& inverse,
+                                   const std::optional<InverseParams>& inverse,
                                    const ValidationOptions& options) {
   options.validate();
   if (options.feedforward != FeedforwardKind::none && !inverse) {
@@ -234,7 +234,7 @@ ValidationResult validate_tracking(const frf::StateSpace& plant,
   const auto samples =
       static_cast<std::size_t>(std::llround((traj.duration() + options.trajectory.settle_s) / T));
   const SampledPlant sampled = sample_plant(plant, traj, T, samples);
-  const InverseModel model = inverse.value_or(TwoMassParams{});
+  const InverseParams model = inverse.value_or(TwoMassParams{});
   FeedforwardOptions ff_options{.kind = options.feedforward, .omega_c = options.omega_c};
 
   if (options.compensation == CompensationMode::none) {

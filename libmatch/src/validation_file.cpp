@@ -13,7 +13,7 @@
 
 #include "frf/atomic_file.hpp"
 #include "frf/error.hpp"
-#include "inverse_variant.hpp"
+#include "match/model_file.hpp"
 
 namespace match {
 namespace {
@@ -126,9 +126,11 @@ TrajectoryOptions read_trajectory_file(const std::string& path) {
   return parse_trajectory(read_text(path), path);
 }
 
-std::optional<InverseModel> read_validation_inverse(const std::string& path) {
+std::optional<InverseParams> read_validation_inverse(const std::string& path) {
   if (path == "none") return std::nullopt;
-  return detail::read_inverse_variant(path);
+  const InverseModel m = read_inverse_model(path);
+  if (m.model == ModelType::two_mass) return m.two_mass;
+  return m.three_mass;
 }
 
 ServoGains thesis_gains(const std::string& plant_model) {
@@ -136,7 +138,7 @@ ServoGains thesis_gains(const std::string& plant_model) {
                                                                   : ServoGains::thesis_multi_mass();
 }
 
-std::string inverse_name(const std::optional<InverseModel>& inverse) {
+std::string inverse_name(const std::optional<InverseParams>& inverse) {
   if (!inverse) return "none";
   return std::holds_alternative<TwoMassParams>(*inverse) ? "two_mass" : "three_mass";
 }

@@ -14,8 +14,9 @@
 
 namespace match {
 
-/// An inverse model (FORMATS.md §4): two-mass or three-mass parameters.
-using InverseModel = std::variant<TwoMassParams, ThreeMassParams>;
+/// The parameters of an inverse model (FORMATS.md §4), two-mass or three-mass, for the
+/// feed-forward; model_file.hpp's InverseModel is the same read from a file.
+using InverseParams = std::variant<TwoMassParams, ThreeMassParams>;
 
 /// How the feed-forward is formed (FORMATS.md §6 `feedforward`).
 enum class FeedforwardKind {
@@ -87,7 +88,7 @@ class Feedforward {
  public:
   /// Throws frf::InputError for invalid options or parameters, or a trajectory with too few
   /// continuous derivatives (field "extra_smoothing"). kind none ignores `model`.
-  Feedforward(const Trajectory& trajectory, const InverseModel& model,
+  Feedforward(const Trajectory& trajectory, const InverseParams& model,
               const FeedforwardOptions& options);
 
   /// The reference at t [s], exact; O(m³) for m filter states (a matrix exponential).

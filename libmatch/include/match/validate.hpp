@@ -108,7 +108,7 @@ struct ValidationResult {
 /// feed-through; std::invalid_argument for inconsistent dimensions. Thread safe (no shared
 /// state); cost O(samples · n²) for n plant states, twice with compensation.
 ValidationResult validate_tracking(const frf::StateSpace& plant,
-                                   const std::optional<InverseModel>& inverse,
+                                   const std::optional<InverseParams>& inverse,
                                    const ValidationOptions& options);
 
 }  // namespace match

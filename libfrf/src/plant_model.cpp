@@ -11,32 +11,12 @@
 
 #include "frf/beam_fem.hpp"
 #include "frf/error.hpp"
+#include "frf/json_lines.hpp"
 
 namespace frf {
 namespace {
 
 using nlohmann::json;
-
-std::size_t line_at(const std::string& text, std::size_t pos) {
-  pos = std::min(pos, text.size());
-  return 1 + static_cast<std::size_t>(
-                 std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
-}
-
-// The line of "key" (after "parent" when given, a dotted path such as "parameters.damping"
-// read one key after the other), or 0 if it is not in the text.
-std::size_t line_of_key(const std::string& text, const std::string& key,
-                        const std::string& parent = "") {
-  std::size_t from = 0;
-  for (std::size_t begin = 0; begin < parent.size();) {
-    const std::size_t end = std::min(parent.find('.', begin), parent.size());
-    from = text.find('"' + parent.substr(begin, end - begin) + '"', from);
-    if (from == std::string::npos) return 0;
-    begin = end + 1;
-  }
-  const std::size_t at = text.find('"' + key + '"', from);
-  return at == std::string::npos ? 0 : line_at(text, at);
-}
 
 class Reader {
  public:
@@ -208,9 +188,7 @@ PlantModel parse_plant_model(const std::string& text, const std::string& name) {
   try {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (const auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
-    throw InputError(name, line_at(text, e.byte == 0 ? 0 : e.byte - 1), "json", what);
+    throw_json_syntax_error(name, text, e.byte, e.what());
   }
   const Reader r(text, name);
   if (!doc.is_object()) throw InputError(name, 1, "json", "a model file is a JSON object");

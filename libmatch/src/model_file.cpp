@@ -11,20 +11,13 @@
 
 #include "frf/atomic_file.hpp"
 #include "frf/error.hpp"
+#include "frf/json_lines.hpp"
 #include "frf/plant_model.hpp"
 
 namespace match {
 namespace {
 
 using nlohmann::ordered_json;
-
-// The line of the first `"model"` key, or 0.
-std::size_t line_of_model_key(const std::string& text) {
-  const std::size_t at = text.find("\"model\"");
-  if (at == std::string::npos) return 0;
-  return 1 + static_cast<std::size_t>(
-                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
-}
 
 ordered_json array_of(const std::vector<double>& values) {
   ordered_json a = ordered_json::array();
@@ -42,7 +35,7 @@ InverseModel parse_inverse_model(const std::string& text, const std::string& nam
     if (const auto it = doc.find("model"); it != doc.end() && it->is_string()) {
       const std::string m = it->get<std::string>();
       if (m == "multi_mass" || m == "beam_fem") {
-        throw frf::InputError(name, line_of_model_key(text), "model",
+        throw frf::InputError(name, frf::line_of_key(text, "model"), "model",
                               m + " is a plant-only model, not an inverse model (two_mass or "
                                   "three_mass)");
       }

@@ -13,6 +13,7 @@
 
 #include "frf/atomic_file.hpp"
 #include "frf/error.hpp"
+#include "frf/json_lines.hpp"
 #include "match/model_file.hpp"
 
 namespace match {
@@ -21,26 +22,13 @@ namespace {
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-// The line (from 1) of byte `pos`.
-std::size_t line_at(const std::string& text, std::size_t pos) {
-  pos = std::min(pos, text.size());
-  return 1 + static_cast<std::size_t>(
-                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
-}
-
-// The line of the first "key" in the text, or 0 when it is not there.
-std::size_t line_of_key(const std::string& text, const std::string& key) {
-  const std::size_t at = text.find('"' + key + '"');
-  return at == std::string::npos ? 0 : line_at(text, at);
-}
-
 class Reader {
  public:
   Reader(const std::string& text, const std::string& name) : text_(text), name_(name) {}
 
   // `field` may be indexed ("limits[2]"): the line is that of its key.
   [[noreturn]] void fail(const std::string& field, const std::string& reason) const {
-    throw frf::InputError(name_, line_of_key(text_, field.substr(0, field.find('['))), field,
+    throw frf::InputError(name_, frf::line_of_key(text_, field.substr(0, field.find('['))), field,
                           reason);
   }
 
@@ -84,9 +72,7 @@ TrajectoryOptions parse_trajectory(const std::string& text, const std::string& n
   try {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (const auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
-    throw frf::InputError(name, line_at(text, e.byte == 0 ? 0 : e.byte - 1), "json", what);
+    frf::throw_json_syntax_error(name, text, e.byte, e.what());
   }
   if (!doc.is_object()) throw frf::InputError(name, 1, "json", "a trajectory is a JSON object");
   const Reader r(text, name);

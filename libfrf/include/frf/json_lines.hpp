@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Lines of a JSON text for FILE:LINE: FIELD messages (FORMATS.md §4, §7): the model, plant and
+// trajectory readers find where a key sits in the text they parsed.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+namespace frf {
+
+/// The line (from 1) of byte `pos` of `text` (the last line for pos past the end).
+std::size_t line_at(const std::string& text, std::size_t pos);
+
+/// The line of the first `"key"` in `text`, after `parent` when given (a dotted path such as
+/// "parameters.damping", found one key after the other), or 0 when it is not there.
+std::size_t line_of_key(const std::string& text, const std::string& key,
+                        const std::string& parent = "");
+
+/// Throws the InputError for a JSON syntax error: `name`, the line of byte `byte` (as the
+/// parser reports it, one past the offending character), field "json", and the parser's
+/// message `what` without its "[json.exception…] " prefix.
+[[noreturn]] void throw_json_syntax_error(const std::string& name, const std::string& text,
+                                          std::size_t byte, const std::string& what);
+
+}  // namespace frf

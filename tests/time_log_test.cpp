@@ -249,6 +249,37 @@ TEST(TimeLogRead, ReadsManyRowsThatGrowLongerFromSeekableAndUnseekableStreams) {
   EXPECT_EQ(read_error(text + "30000,abc\n"), "log.csv:30004: x: 'abc' is not a number");
 }
 
+TEST(TimeLogRead, LargeFileByPathEqualsTheStreamReadValuesAndErrors) {
+  // Above 8 MiB read_log(path) parses the rows in chunks on several threads (csv_table_test.cpp
+  // places errors at the chunk boundaries); the log and the error are those of the stream.
+  std::string text = "# format: frfkit.log/1\n# hold: zoh\nt,tau_m,acc_m\n";
+  for (int k = 0; k < 200000; ++k) {
+    text += frf::format_double(k / 1000.0) + "," + frf::format_double(std::sin(0.01 * k)) + "," +
+            frf::format_double(std::cos(0.37 * k)) + "\n";
+  }
+  ASSERT_GT(text.size(), std::size_t{8} << 20);
+  const TempDir dir;
+  spit(dir.file("log.csv"), text);
+  const frf::TimeLog by_path = frf::read_log(dir.file("log.csv"));
+  const frf::TimeLog by_stream = parse(text);
+  EXPECT_EQ(by_path.metadata, by_stream.metadata);
+  EXPECT_EQ(by_path.names, by_stream.names);
+  EXPECT_TRUE(by_path.columns == by_stream.columns);
+  EXPECT_EQ(by_path.rows(), 200000U);
+
+  const std::size_t late = text.find('\n', text.size() * 3 / 4) + 1;
+  text.replace(late, text.find(',', late) - late, "0");
+  spit(dir.file("log.csv"), text);
+  const std::string expected = read_error(text);
+  EXPECT_TRUE(expected.starts_with("log.csv:")) << expected;
+  try {
+    frf::read_log(dir.file("log.csv"));
+    FAIL() << "no exception";
+  } catch (const frf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.file("log.csv") + expected.substr(7));
+  }
+}
+
 // ---------------------------------------------------------------- reading: errors
 
 TEST(TimeLogError, MissingFileNamesTheSystemReason) {

@@ -89,6 +89,19 @@ struct CsvTable {
 /// column name); no header or no data rows (line 0, "file").
 CsvTable read_csv_table(std::istream& in, const std::string& file, const CsvTableOptions& options);
 
+/// read_csv_table of the file at `path` (errors name `path`): the same table, or the same first
+/// error, on every input. The data rows of a seekable file larger than 8 MiB are read by `chunks`
+/// threads at once (0: one per hardware thread), each through a stream of its own, into columns
+/// reserved from a count of the lines: after the header, chunk k + 1 starts after the first '\n'
+/// at or after byte h + (size - h) / chunks * (k + 1), h the offset just after the header line.
+/// A chunk reads well-formed rows only, with their checks (its first row is checked against the
+/// row before when the chunks are joined), and stops at the first other line (a comment, an empty
+/// or malformed line, a failed check); the rows are kept in file order up to there, and the
+/// sequential reader reads the rest of the file from that line on. Throws as read_csv_table, and
+/// as open_input when the file cannot be opened.
+CsvTable read_csv_table_file(const std::string& path, const CsvTableOptions& options,
+                             std::size_t chunks = 0);
+
 /// Opens `path` for reading in binary mode; throws frf::InputError(path, 0, "file",
 /// "cannot open: <strerror>") when it cannot.
 std::ifstream open_input(const std::string& path);

@@ -53,6 +53,21 @@ std::vector<double> take(detail::CsvTable& table, std::string_view name) {
   return i == detail::CsvTable::npos ? std::vector<double>{} : std::move(table.columns[i]);
 }
 
+/// The frequency response of a table read.
+Frf frf_from_table(detail::CsvTable table) {
+  Frf frf;
+  frf.metadata = std::move(table.metadata);
+  frf.freq_hz = take(table, "freq_hz");
+  const std::vector<double> re = take(table, "re");
+  const std::vector<double> im = take(table, "im");
+  frf.G.resize(re.size());
+  for (std::size_t i = 0; i < re.size(); ++i) frf.G[i] = {re[i], im[i]};
+  frf.coherence = take(table, "coherence");
+  frf.std_re = take(table, "std_re");
+  frf.std_im = take(table, "std_im");
+  return frf;
+}
+
 }  // namespace
 
 void check_frf(const Frf& frf, std::size_t min_lines) {
@@ -138,23 +153,11 @@ void write_frf(const std::string& path, const Frf& frf) {
 }
 
 Frf read_frf(std::istream& in, const std::string& name_for_errors) {
-  detail::CsvTable table = detail::read_csv_table(in, name_for_errors, frf_table_options());
-  Frf frf;
-  frf.metadata = std::move(table.metadata);
-  frf.freq_hz = take(table, "freq_hz");
-  const std::vector<double> re = take(table, "re");
-  const std::vector<double> im = take(table, "im");
-  frf.G.resize(re.size());
-  for (std::size_t i = 0; i < re.size(); ++i) frf.G[i] = {re[i], im[i]};
-  frf.coherence = take(table, "coherence");
-  frf.std_re = take(table, "std_re");
-  frf.std_im = take(table, "std_im");
-  return frf;
+  return frf_from_table(detail::read_csv_table(in, name_for_errors, frf_table_options()));
 }
 
 Frf read_frf(const std::string& path) {
-  std::ifstream in = detail::open_input(path);
-  return read_frf(in, path);
+  return frf_from_table(detail::read_csv_table_file(path, frf_table_options()));
 }
 
 }  // namespace frf

@@ -118,6 +118,21 @@ void check_writable(const TimeLog& log) {
   }
 }
 
+/// The log of a table read, after the checks of FORMATS.md §1 that need the whole table.
+TimeLog log_from_table(detail::CsvTable table, const std::string& file,
+                       const ReadLogOptions& options) {
+  check_sample_rate(table, file);
+  const std::size_t t = table.find("t");
+  if (t != detail::CsvTable::npos && options.require_even_time) {
+    check_even_time(table, table.columns[t], file);
+  }
+  TimeLog log;
+  log.metadata = std::move(table.metadata);
+  log.names = std::move(table.names);
+  log.columns = std::move(table.columns);
+  return log;
+}
+
 }  // namespace
 
 std::size_t TimeLog::rows() const { return columns.empty() ? 0 : columns.front().size(); }
@@ -163,22 +178,12 @@ void TimeLog::set_meta(std::string key, std::string value) {
 
 TimeLog read_log(std::istream& in, const std::string& name_for_errors,
                  const ReadLogOptions& options) {
-  detail::CsvTable table = detail::read_csv_table(in, name_for_errors, log_table_options());
-  check_sample_rate(table, name_for_errors);
-  const std::size_t t = table.find("t");
-  if (t != detail::CsvTable::npos && options.require_even_time) {
-    check_even_time(table, table.columns[t], name_for_errors);
-  }
-  TimeLog log;
-  log.metadata = std::move(table.metadata);
-  log.names = std::move(table.names);
-  log.columns = std::move(table.columns);
-  return log;
+  return log_from_table(detail::read_csv_table(in, name_for_errors, log_table_options()),
+                        name_for_errors, options);
 }
 
 TimeLog read_log(const std::string& path, const ReadLogOptions& options) {
-  std::ifstream in = detail::open_input(path);
-  return read_log(in, path, options);
+  return log_from_table(detail::read_csv_table_file(path, log_table_options()), path, options);
 }
 
 void write_log(std::ostream& out, const TimeLog& log) {

@@ -99,6 +99,7 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
     lines.omega.push_back(omega);
     const double norm = std::norm(frf.G[i]);
     lines.log_mag.push_back(0.5 * std::log(norm));
+    lines.mag2.push_back(norm);
     const double inv_abs = 1.0 / std::sqrt(norm);  // e^{−j arg Ĝ} = conj(Ĝ)/|Ĝ|, no trig
     lines.unwind_re.push_back(frf.G[i].real() * inv_abs);
     lines.unwind_im.push_back(-frf.G[i].imag() * inv_abs);

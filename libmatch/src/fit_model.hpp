@@ -26,10 +26,10 @@ namespace match::detail {
 
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-/// The lines of the band with a non-zero weight: ω [rad/s], ln|Ĝ|, arg Ĝ, e^{−j arg Ĝ} (as
-/// cos, sin), √w_k and, for the sampled-data model, z⁻¹ = e^{−jωT}.
+/// The lines of the band with a non-zero weight: ω [rad/s], ln|Ĝ|, |Ĝ|², arg Ĝ, e^{−j arg Ĝ}
+/// (as cos, sin), √w_k and, for the sampled-data model, z⁻¹ = e^{−jωT}.
 struct FitLines {
-  std::vector<double> omega, log_mag, phase, sqrt_w;
+  std::vector<double> omega, log_mag, mag2, phase, sqrt_w;
   std::vector<double> unwind_re, unwind_im;
   std::vector<std::complex<double>> z_inv;
   double period_s = 0.0;
@@ -110,16 +110,10 @@ inline double wrap_shift(double a) {
   return std::remainder(a, kTwoPi) - a;
 }
 
-/// atan2(y, x): for |y| ≤ x/8 (a phase error near a fit) by the series
-/// t − t³/3 + t⁵/5 − … in t = y/x to t²¹ (truncation below 1e-21 relative), a few ulps and several
-/// times faster than libm's atan2, which sets and restores the rounding mode on every call; libm
-/// otherwise.
-inline double small_angle_atan2(double y, double x) {
-  if (!(std::abs(y) <= 0.125 * x)) return std::atan2(y, x);
-  const double t = y / x;
-  const double u = t * t;
-  // Σ_{k=0}^{10} (−1)^k u^k/(2k + 1) in Estrin's scheme (pairs, then u², u⁴, u⁸): a short
-  // dependency chain instead of Horner's ten.
+/// t Σ_{k=0}^{10} (−1)^k u^k/(2k + 1): atan t for u = t², atanh t for u = −t², to t²¹
+/// (truncation below 1e-21 relative for |t| ≤ 1/8), in Estrin's scheme (pairs, then u², u⁴, u⁸):
+/// a short dependency chain instead of Horner's ten.
+inline double odd_series(double t, double u) {
   const auto c = [](int k) { return (k % 2 == 0 ? 1.0 : -1.0) / (2.0 * k + 1.0); };
   const double u2 = u * u;
   const double u4 = u2 * u2;
@@ -127,6 +121,27 @@ inline double small_angle_atan2(double y, double x) {
   const double q1 = (c(4) + c(5) * u) + (c(6) + c(7) * u) * u2;
   const double q2 = (c(8) + c(9) * u) + c(10) * u2;
   return t * ((q0 + q1 * u4) + q2 * (u4 * u4));
+}
+
+/// atan2(y, x): for |y| ≤ x/8 (a phase error near a fit) by odd_series in t = y/x, a few ulps
+/// and several times faster than libm's atan2, which sets and restores the rounding mode on
+/// every call; libm otherwise.
+inline double small_angle_atan2(double y, double x) {
+  if (!(std::abs(y) <= 0.125 * x)) return std::atan2(y, x);
+  const double t = y / x;
+  return odd_series(t, t * t);
+}
+
+/// Whether a, b > 0 are close enough for half_log_ratio: |a − b| ≤ (a + b)/8, a/b within
+/// [7/9, 9/7] (a magnitude error near a fit).
+inline bool near_ratio(double a, double b) { return std::abs(a - b) <= 0.125 * (a + b); }
+
+/// ½ ln(a/b) = atanh((a − b)/(a + b)) for near_ratio(a, b), by odd_series: no libm call, and
+/// the difference a − b taken before any rounding of a/b, so the error is a few units of 1e-16
+/// absolute however large ln a and ln b are.
+inline double half_log_ratio(double a, double b) {
+  const double t = (a - b) / (a + b);
+  return odd_series(t, -t * t);
 }
 
 /// The fit's weighted residuals r_k = √w_k (log G_θ(jω_k) − log Ĝ_k) (MATH.md §8) for the
@@ -147,47 +162,77 @@ inline double small_angle_atan2(double y, double x) {
 /// a few complex line factors X_f (times √w) and a constant K. A residual pair (Re, Im) of a
 /// line contributes Re(a conj(b)) to (JᵀJ)'s entry of columns a, b, and s^j conj(s^l) =
 /// ω^{j+l} i^{j−l}, so JᵀJ = K G Kᵀ with G[(f, j), (g, l)] = Re(i^{j−l} Σ_k ω_k^{j+l} X_f X̄_g)
-/// and Jᵀr = K t with t[(f, j)] = Re(i^j Σ_k ω_k^j X_f r̄_k), r_k = Re + j Im of line k. The
-/// coefficient derivatives θ_c ∂n_j/∂θ_c come from Model::polynomials on Jets. The phase error
-/// is arg(N D̄ e^{−j arg Ĝ}), already wrapped.
+/// and Jᵀr = K t with t[(f, j)] = Re(i^j Σ_k ω_k^j X_f r̄_k), r_k = Re + j Im of line k: the
+/// sums are two matrix products of a table of ω_k^p with the per-line factors. The coefficient
+/// derivatives θ_c ∂n_j/∂θ_c come from Model::polynomials on Jets. The magnitude error is
+/// ½ ln(|num|²/(|den|² |Ĝ|²)) and the phase error arg(num conj(den) e^{−j arg Ĝ}), already
+/// wrapped, both by series near a fit (half_log_ratio, small_angle_atan2).
 ///
-/// Every evaluation computes the residuals, the line residuals and the reduced Jacobian and keeps
-/// them for its x (Ceres evaluates the cost at a trial point, then the Jacobian at the same point
-/// once the step is accepted): not thread-safe, one fit owns the object.
+/// An evaluation at a new x sweeps the lines once: the residuals, kept with the line factors
+/// for that x. The reduced Jacobian (the products, JᵀJ's eigen-decomposition) is formed only
+/// when a Jacobian is asked for: Ceres evaluates only the cost at a trial point, for which any
+/// residual vector of norm ‖r‖ does ([0, …, 0, ‖r‖]), and the Jacobian at the same point once
+/// the step is accepted. Two points are kept, the last one a Jacobian was asked for (the
+/// accepted point) and the latest other: the fit's final figures at the solution, after a last
+/// trial step Ceres rejected, need no new sweep. Not thread-safe: one fit owns the object.
 template <ModelType M, bool kExtras>
 class ContinuousCost final : public ceres::CostFunction {
  public:
   using L = Layout<M, kExtras>;
   static constexpr int kRows = L::kSize + 1;
 
-  explicit ContinuousCost(const FitLines* lines) : lines_(lines), line_r_(2 * lines->size()) {
+  explicit ContinuousCost(const FitLines* lines)
+      : lines_(lines),
+        powers_(static_cast<Eigen::Index>(lines->size()), kPowers),
+        slots_{Slot(lines->size()), Slot(lines->size())} {
     set_num_residuals(kRows);
     mutable_parameter_block_sizes()->push_back(L::kSize);
+    for (Eigen::Index i = 0; i < powers_.rows(); ++i) {
+      powers_(i, 0) = 1.0;
+      for (Eigen::Index j = 1; j < kPowers; ++j) {
+        powers_(i, j) = powers_(i, j - 1) * lines->omega[static_cast<std::size_t>(i)];
+      }
+    }
   }
 
   /// The 2K weighted line residuals at x into r (2K values); false when not finite.
   bool line_residuals(const double* x, double* r) const {
-    if (cached_ && std::equal(x, x + L::kSize, cached_x_.begin())) {
-      std::copy(line_r_.begin(), line_r_.end(), r);
-      return true;
+    for (const Slot& slot : slots_) {
+      if (slot.holds(x)) {
+        std::copy(slot.line_r.begin(), slot.line_r.end(), r);
+        return true;
+      }
     }
-    Moments unused;
-    return sweep(x, r, unused, false);
+    double rr = 0.0;
+    return sweep(x, r, nullptr, rr);
   }
 
   bool Evaluate(double const* const* parameters, double* r, double** jacobians) const override {
     const double* x = parameters[0];
-    if (!(cached_ && std::equal(x, x + L::kSize, cached_x_.begin()))) {
-      cached_ = false;
-      Moments sums;
-      if (!sweep(x, line_r_.data(), sums, true) || !reduce(sums)) return false;
-      std::copy(x, x + L::kSize, cached_x_.begin());
-      cached_ = true;
+    std::size_t s = 0;
+    while (s < slots_.size() && !slots_[s].holds(x)) ++s;
+    if (s == slots_.size()) {
+      s = 1 - reduced_slot_;  // keep the point last reduced: the accepted one
+      Slot& slot = slots_[s];
+      slot.swept = false;
+      slot.reduced = false;
+      if (!sweep(x, slot.line_r.data(), &slot.factors, slot.rr)) return false;
+      std::copy(x, x + L::kSize, slot.x.begin());
+      slot.swept = true;
     }
-    std::copy(r_.begin(), r_.end(), r);
-    if (jacobians != nullptr && jacobians[0] != nullptr) {
-      std::copy(jac_.begin(), jac_.end(), jacobians[0]);
+    Slot& slot = slots_[s];
+    if (jacobians == nullptr || jacobians[0] == nullptr) {
+      std::fill(r, r + L::kSize, 0.0);
+      r[L::kSize] = std::sqrt(slot.rr);
+      return true;
     }
+    if (!slot.reduced) {
+      if (!reduce(x, slot)) return false;
+      slot.reduced = true;
+    }
+    reduced_slot_ = s;
+    std::copy(slot.r.begin(), slot.r.end(), r);
+    std::copy(slot.jac.begin(), slot.jac.end(), jacobians[0]);
     return true;
   }
 
@@ -197,17 +242,45 @@ class ContinuousCost final : public ceres::CostFunction {
   static constexpr int kFamilies = kExtras ? 4 : 2;  // U, −V, then −1 (delay), −N/Q (friction)
   static constexpr int kBasis = kFamilies * (m + 1);
   static constexpr int kPairs = kFamilies * (kFamilies + 1) / 2;
-  static constexpr std::size_t kPowers = 2 * m + 1;  // ω⁰ … ω^{2m}
+  static constexpr int kPowers = 2 * m + 1;  // ω⁰ … ω^{2m}
 
-  /// The line sums: Σ ω^k X_f X̄_g (pairs f ≤ g), Σ ω^k X_f r̄, Σ r², and K.
-  struct Moments {
-    std::array<std::array<std::complex<double>, kPowers>, kPairs> xx{};
-    std::array<std::array<std::complex<double>, m + 1>, kFamilies> xr{};
-    double rr = 0.0;
-    Eigen::Matrix<double, L::kSize, kBasis> K = Eigen::Matrix<double, L::kSize, kBasis>::Zero();
+  static constexpr int pair_index(int f, int g) {
+    return f * kFamilies - f * (f - 1) / 2 + (g - f);
+  }
+
+  /// The columns of factors_: per pair f ≤ g of families (pair_index order) Re(X_f X̄_g) and, for
+  /// f < g, Im(X_f X̄_g) (X_f X̄_f is real); then Re and Im of X_f r̄ per family.
+  static constexpr std::array<int, kPairs + 1> kPairColumn = [] {
+    std::array<int, kPairs + 1> first{};
+    for (int f = 0; f < kFamilies; ++f) {
+      for (int g = f; g < kFamilies; ++g) {
+        const auto p = static_cast<std::size_t>(pair_index(f, g));
+        first[p + 1] = first[p] + (f < g ? 2 : 1);
+      }
+    }
+    return first;
+  }();
+  static constexpr int kXrColumn = kPairColumn[kPairs];
+  static constexpr int kColumns = kXrColumn + 2 * kFamilies;
+
+  using Factors = Eigen::Matrix<double, Eigen::Dynamic, kColumns>;
+
+  /// One evaluated point: the residuals and line factors of a sweep, and the reduced Jacobian
+  /// once asked for.
+  struct Slot {
+    explicit Slot(std::size_t lines)
+        : line_r(2 * lines), factors(static_cast<Eigen::Index>(lines), kColumns) {}
+    bool holds(const double* at) const { return swept && std::equal(at, at + L::kSize, x.begin()); }
+
+    std::array<double, L::kSize> x{};
+    std::vector<double> line_r;  // the line residuals at x
+    Factors factors;             // per line, see kPairColumn
+    double rr = 0.0;             // Σ r² at x
+    bool swept = false;          // x, line_r, factors and rr are set
+    bool reduced = false;        // r and jac too
+    std::array<double, kRows> r{};
+    std::array<double, kRows * L::kSize> jac{};  // row-major
   };
-
-  static int pair_index(int f, int g) { return f * kFamilies - f * (f - 1) / 2 + (g - f); }
 
   /// Re(i^d z).
   static double re_i_pow(int d, std::complex<double> z) {
@@ -223,41 +296,18 @@ class ContinuousCost final : public ceres::CostFunction {
     }
   }
 
-  /// One pass over the lines: the residuals into r (when not null) and, with `moments`, the
-  /// sums of Moments. False when a residual is not finite.
-  bool sweep(const double* x, double* r, Moments& mo, bool moments) const {
-    using Jet = ceres::Jet<double, np>;
-    const std::size_t k = lines_->size();
-    // The coefficients and their derivatives in log θ: θ_i on the i-th dual part.
-    std::array<Jet, np> p;
-    for (int i = 0; i < np; ++i) {
-      const double theta = std::exp(x[i]);
-      p[static_cast<std::size_t>(i)] = Jet(theta);
-      p[static_cast<std::size_t>(i)].v[i] = theta;
-    }
-    std::array<Jet, m + 1> nj;
-    std::array<Jet, m + 1> dj;
-    Model<M>::polynomials(p.data(), nj.data(), dj.data());
+  /// One pass over the lines: the residuals into r, their Σ r² into rr and, unless null, the
+  /// line factors into `factors`. False when a residual is not finite.
+  bool sweep(const double* x, double* r, Factors* factors, double& rr) const {
+    std::array<double, np> p{};
+    for (int i = 0; i < np; ++i) p[static_cast<std::size_t>(i)] = std::exp(x[i]);
     std::array<double, m + 1> n{};
     std::array<double, m + 1> d{};
-    for (std::size_t j = 0; j <= m; ++j) {
-      n[j] = nj[j].a;
-      d[j] = dj[j].a;
-      if (moments) {
-        const auto e = static_cast<Eigen::Index>(j);
-        mo.K.template block<np, 1>(0, e) = nj[j].v;
-        mo.K.template block<np, 1>(0, e + m + 1) = dj[j].v;
-      }
-    }
-    if constexpr (kExtras) {
-      if (moments) {
-        mo.K(L::kDelay, 2 * (m + 1) + 1) = 1.0;  // −s: family −1 at power 1
-        mo.K(L::kFriction, 3 * (m + 1)) = 1.0;   // −N/Q at power 0
-      }
-    }
+    Model<M>::polynomials(p.data(), n.data(), d.data());
     const double d_m = kExtras ? x[L::kFriction] : 0.0;
     const double delay = kExtras ? x[L::kDelay] : 0.0;
-    double rr = 0.0;
+    const std::size_t k = lines_->size();
+    rr = 0.0;
     for (std::size_t i = 0; i < k; ++i) {
       const double w = lines_->omega[i];
       // s^j = (jω)^j = σ_j for even j, j σ_j for odd j, σ_j = (−1)^⌊j/2⌋ ω^j.
@@ -290,7 +340,10 @@ class ContinuousCost final : public ceres::CostFunction {
       const double na = ar * ar + ai * ai;
       const double nb = br * br + bi * bi;
       const double sw = lines_->sqrt_w[i];
-      const double re = 0.5 * std::log(na / nb) - lines_->log_mag[i];
+      const double inv_nb = 1.0 / nb;
+      const double nb_ref = nb * lines_->mag2[i];
+      const double re = near_ratio(na, nb_ref) ? half_log_ratio(na, nb_ref)
+                                               : 0.5 * std::log(na * inv_nb) - lines_->log_mag[i];
       // arg(num conj(den) e^{−j arg Ĝ}): the phase error wrapped into (−π, π].
       const double qr0 = ar * br + ai * bi;
       const double qi0 = ai * br - ar * bi;
@@ -303,61 +356,86 @@ class ContinuousCost final : public ceres::CostFunction {
       }
       const std::complex<double> rc(sw * re, sw * im);
       rr += std::norm(rc);
-      if (r != nullptr) {
-        r[i] = rc.real();
-        r[i + k] = rc.imag();
-      }
-      if (!moments) continue;
+      r[i] = rc.real();
+      r[i + k] = rc.imag();
+      if (factors == nullptr) continue;
       // The line factors X_f, times √w.
       std::array<std::complex<double>, kFamilies> X;
-      const std::complex<double> inv_den = std::complex<double>(sw * br, -sw * bi) / nb;
-      X[0] = std::complex<double>(sw * nr, -sw * ni) / (nr * nr + ni * ni);  // √w/N
-      X[1] = -inv_den;                                                       // −√w/D
+      const std::complex<double> inv_den(sw * br * inv_nb, -sw * bi * inv_nb);
+      const double sw_nn = sw / (kExtras ? nr * nr + ni * ni : na);
+      X[0] = std::complex<double>(sw_nn * nr, -sw_nn * ni);  // √w/N
+      X[1] = -inv_den;                                       // −√w/D
       if constexpr (kExtras) {
         X[0] -= d_m * inv_den;                           // √w (1/N − d_m/Q)
         X[1] = -std::complex<double>(0.0, w) * inv_den;  // −√w s/Q
         X[2] = -sw;                                      // −√w (times s)
         X[3] = -std::complex<double>(nr, ni) * inv_den;  // −√w N/Q
       }
-      std::array<double, kPowers> pw{};
-      pw[0] = 1.0;
-      for (std::size_t j = 1; j < kPowers; ++j) pw[j] = pw[j - 1] * w;
+      const auto row = static_cast<Eigen::Index>(i);
       for (int f = 0; f < kFamilies; ++f) {
         const std::complex<double> xf = X[static_cast<std::size_t>(f)];
         const std::complex<double> xr = xf * std::conj(rc);
-        for (std::size_t j = 0; j <= m; ++j) mo.xr[static_cast<std::size_t>(f)][j] += pw[j] * xr;
-        for (int g = f; g < kFamilies; ++g) {
+        (*factors)(row, kXrColumn + 2 * f) = xr.real();
+        (*factors)(row, kXrColumn + 2 * f + 1) = xr.imag();
+        (*factors)(row, kPairColumn[static_cast<std::size_t>(pair_index(f, f))]) = std::norm(xf);
+        for (int g = f + 1; g < kFamilies; ++g) {
           const std::complex<double> xx = xf * std::conj(X[static_cast<std::size_t>(g)]);
-          auto& sums = mo.xx[static_cast<std::size_t>(pair_index(f, g))];
-          for (std::size_t j = 0; j < kPowers; ++j) sums[j] += pw[j] * xx;
+          const int c = kPairColumn[static_cast<std::size_t>(pair_index(f, g))];
+          (*factors)(row, c) = xx.real();
+          (*factors)(row, c + 1) = xx.imag();
         }
       }
     }
-    mo.rr = rr;
     return std::isfinite(rr);
   }
 
-  /// r_ and jac_ (the square-root information form) from the moments; false when JᵀJ is not
-  /// finite.
-  bool reduce(const Moments& mo) const {
+  /// slot.r and slot.jac (the square-root information form) at the slot's x from its factors
+  /// and rr; false when JᵀJ is not finite.
+  bool reduce(const double* x, Slot& slot) const {
+    // K: the coefficients' derivatives in log θ, θ_i on the i-th dual part.
+    using Jet = ceres::Jet<double, np>;
+    std::array<Jet, np> p;
+    for (int i = 0; i < np; ++i) {
+      const double theta = std::exp(x[i]);
+      p[static_cast<std::size_t>(i)] = Jet(theta);
+      p[static_cast<std::size_t>(i)].v[i] = theta;
+    }
+    std::array<Jet, m + 1> nj;
+    std::array<Jet, m + 1> dj;
+    Model<M>::polynomials(p.data(), nj.data(), dj.data());
+    Eigen::Matrix<double, L::kSize, kBasis> K = Eigen::Matrix<double, L::kSize, kBasis>::Zero();
+    for (int j = 0; j <= m; ++j) {
+      K.template block<np, 1>(0, j) = nj[static_cast<std::size_t>(j)].v;
+      K.template block<np, 1>(0, j + m + 1) = dj[static_cast<std::size_t>(j)].v;
+    }
+    if constexpr (kExtras) {
+      K(L::kDelay, 2 * (m + 1) + 1) = 1.0;  // −s: family −1 at power 1
+      K(L::kFriction, 3 * (m + 1)) = 1.0;   // −N/Q at power 0
+    }
+    // The line sums Σ_k ω_k^p (column of factors_) in one product: p ≤ 2m for the pairs, p ≤ m
+    // used for X_f r̄.
+    const Eigen::Matrix<double, kPowers, kColumns> sums = powers_.transpose() * slot.factors;
+    const auto xx = sums.template leftCols<kXrColumn>();
+    const auto xr = sums.template rightCols<2 * kFamilies>();
     Eigen::Matrix<double, kBasis, kBasis> G;
     Eigen::Matrix<double, kBasis, 1> t;
     for (int a = 0; a < kBasis; ++a) {
       const int f = a / (m + 1);
       const int j = a % (m + 1);
-      t(a) = re_i_pow(j, mo.xr[static_cast<std::size_t>(f)][static_cast<std::size_t>(j)]);
+      t(a) = re_i_pow(j, {xr(j, 2 * f), xr(j, 2 * f + 1)});
       for (int b = a; b < kBasis; ++b) {
         const int g = b / (m + 1);
         const int l = b % (m + 1);
         // G[a, b] = Re(i^{j−l} S_fg[j + l]) with S_fg = Σ ω^k X_f X̄_g (f ≤ g).
-        const auto& sums = mo.xx[static_cast<std::size_t>(pair_index(f, g))];
-        G(a, b) = re_i_pow(j - l, sums[static_cast<std::size_t>(j) + static_cast<std::size_t>(l)]);
+        const int c = kPairColumn[static_cast<std::size_t>(pair_index(f, g))];
+        const std::complex<double> sum(xx(j + l, c), f < g ? xx(j + l, c + 1) : 0.0);
+        G(a, b) = re_i_pow(j - l, sum);
         G(b, a) = G(a, b);
       }
     }
     using Square = Eigen::Matrix<double, L::kSize, L::kSize>;
-    const Square h = mo.K * G * mo.K.transpose();
-    const Eigen::Matrix<double, L::kSize, 1> g = mo.K * t;
+    const Square h = K * G * K.transpose();
+    const Eigen::Matrix<double, L::kSize, 1> g = K * t;
     if (!h.allFinite() || !g.allFinite()) return false;
     const Eigen::SelfAdjointEigenSolver<Square> eigen(h);
     if (eigen.info() != Eigen::Success) return false;
@@ -368,24 +446,22 @@ class ContinuousCost final : public ceres::CostFunction {
     double qq = 0.0;
     for (int e = 0; e < L::kSize; ++e) {
       const auto u = static_cast<std::size_t>(e);
-      r_[u] = 0.0;
+      slot.r[u] = 0.0;
       if (!(lambda(e) > floor)) continue;  // a direction J does not see
       const double root = std::sqrt(lambda(e));
       jt.row(e) = root * eigen.eigenvectors().col(e).transpose();
-      r_[u] = eigen.eigenvectors().col(e).dot(g) / root;
-      qq += r_[u] * r_[u];
+      slot.r[u] = eigen.eigenvectors().col(e).dot(g) / root;
+      qq += slot.r[u] * slot.r[u];
     }
-    r_[L::kSize] = std::sqrt(std::max(0.0, mo.rr - qq));
-    std::copy(jt.data(), jt.data() + jac_.size(), jac_.begin());
+    slot.r[L::kSize] = std::sqrt(std::max(0.0, slot.rr - qq));
+    std::copy(jt.data(), jt.data() + slot.jac.size(), slot.jac.begin());
     return true;
   }
 
   const FitLines* lines_;
-  mutable std::vector<double> line_r_;  // the line residuals at cached_x_
-  mutable std::array<double, L::kSize> cached_x_{};
-  mutable bool cached_ = false;
-  mutable std::array<double, kRows> r_{};
-  mutable std::array<double, kRows * L::kSize> jac_{};  // row-major
+  Eigen::Matrix<double, Eigen::Dynamic, kPowers> powers_;  // ω_k^p, p = 0 … 2m
+  mutable std::array<Slot, 2> slots_;
+  mutable std::size_t reduced_slot_ = 1;  // the slot a Jacobian was last asked for at
 };
 
 /// Roots of Σ c_j s^j (coefficients of s⁰ first, c_0 ≠ 0, top coefficient ≠ 0): eigenvalues of

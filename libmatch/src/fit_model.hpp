@@ -184,7 +184,8 @@ class ContinuousCost final : public ceres::CostFunction {
   explicit ContinuousCost(const FitLines* lines)
       : lines_(lines),
         powers_(static_cast<Eigen::Index>(lines->size()), kPowers),
-        slots_{Slot(lines->size()), Slot(lines->size())} {
+        slots_{Slot(lines->size()), Slot(lines->size())},
+        scratch_(lines->size()) {
     set_num_residuals(kRows);
     mutable_parameter_block_sizes()->push_back(L::kSize);
     for (Eigen::Index i = 0; i < powers_.rows(); ++i) {
@@ -282,6 +283,24 @@ class ContinuousCost final : public ceres::CostFunction {
     std::array<double, kRows * L::kSize> jac{};  // row-major
   };
 
+  /// A sweep's per-line values between its passes (first_pass's outputs).
+  struct Scratch {
+    explicit Scratch(std::size_t k)
+        : nr(k),
+          ni(k),
+          br(k),
+          bi(k),
+          na(k),
+          b(k),
+          inv_nb(k),
+          inv_nn(k),
+          py(k),
+          px(k),
+          re(k),
+          im(k) {}
+    std::vector<double> nr, ni, br, bi, na, b, inv_nb, inv_nn, py, px, re, im;
+  };
+
   /// Re(i^d z).
   static double re_i_pow(int d, std::complex<double> z) {
     switch (((d % 4) + 4) % 4) {
@@ -296,36 +315,42 @@ class ContinuousCost final : public ceres::CostFunction {
     }
   }
 
-  /// One pass over the lines: the residuals into r, their Σ r² into rr and, unless null, the
-  /// line factors into `factors`. False when a residual is not finite.
-  bool sweep(const double* x, double* r, Factors* factors, double& rr) const {
-    std::array<double, np> p{};
-    for (int i = 0; i < np; ++i) p[static_cast<std::size_t>(i)] = std::exp(x[i]);
-    std::array<double, m + 1> n{};
-    std::array<double, m + 1> d{};
-    Model<M>::polynomials(p.data(), n.data(), d.data());
-    const double d_m = kExtras ? x[L::kFriction] : 0.0;
-    const double delay = kExtras ? x[L::kDelay] : 0.0;
-    const std::size_t k = lines_->size();
-    rr = 0.0;
+  /// Re and Im of Σ_j c_j (jω)^j, u = −ω²: even and odd parts by Horner's rule in u.
+  static void at_j_omega(const std::array<double, m + 1>& c, double omega, double u, double& re,
+                         double& im) {
+    static_assert(m == 2 || m == 4);
+    if constexpr (m == 2) {
+      re = c[0] + u * c[2];
+      im = omega * c[1];
+    } else {
+      re = c[0] + u * (c[2] + u * c[4]);
+      im = omega * (c[1] + u * c[3]);
+    }
+  }
+
+  /// The first pass of a sweep, branch-free so that the compiler vectorises it (restrict
+  /// parameters: it honours restrict only there). Per line: N (nr, ni) and den (br, bi), |num|²
+  /// (na), |den|² |Ĝ|² (b), 1/|den|², 1/|N|², the phase error's atan2(py, px) arguments, and the
+  /// errors by series (re = half_log_ratio(na, b), im = small_angle_atan2(py, px)), right where
+  /// near_ratio(na, b) and |py| ≤ px/8.
+  static void first_pass(std::size_t k, std::array<double, m + 1> n, std::array<double, m + 1> d,
+                         double d_m, const double* __restrict omega, const double* __restrict mag2,
+                         const double* __restrict unwind_re, const double* __restrict unwind_im,
+                         double* __restrict nr_out, double* __restrict ni_out,
+                         double* __restrict br_out, double* __restrict bi_out,
+                         double* __restrict na_out, double* __restrict b_out,
+                         double* __restrict inv_nb_out, double* __restrict inv_nn_out,
+                         double* __restrict py_out, double* __restrict px_out,
+                         double* __restrict re_out, double* __restrict im_out) {
     for (std::size_t i = 0; i < k; ++i) {
-      const double w = lines_->omega[i];
-      // s^j = (jω)^j = σ_j for even j, j σ_j for odd j, σ_j = (−1)^⌊j/2⌋ ω^j.
-      std::array<double, m + 1> sp{};
-      sp[0] = 1.0;
-      for (std::size_t j = 1; j <= m; ++j) sp[j] = (j % 2 == 0 ? -w : w) * sp[j - 1];
-      // Re and Im of Σ c_j s^j.
-      const auto eval = [&sp](const std::array<double, m + 1>& c, double& re, double& im) {
-        re = c[0];
-        im = 0.0;
-        for (std::size_t j = 1; j <= m; ++j) (j % 2 == 0 ? re : im) += c[j] * sp[j];
-      };
+      const double w = omega[i];
+      const double u = -w * w;
       double nr = 0.0;
       double ni = 0.0;
       double dr = 0.0;
       double di = 0.0;
-      eval(n, nr, ni);
-      eval(d, dr, di);
+      at_j_omega(n, w, u, nr, ni);
+      at_j_omega(d, w, u, dr, di);
       // log G = log(num) − log(den): num = N, den = D; with the extras num = sN, den = Q.
       double ar = nr;
       double ai = ni;
@@ -339,42 +364,81 @@ class ContinuousCost final : public ceres::CostFunction {
       }
       const double na = ar * ar + ai * ai;
       const double nb = br * br + bi * bi;
-      const double sw = lines_->sqrt_w[i];
-      const double inv_nb = 1.0 / nb;
-      const double nb_ref = nb * lines_->mag2[i];
-      const double re = near_ratio(na, nb_ref) ? half_log_ratio(na, nb_ref)
-                                               : 0.5 * std::log(na * inv_nb) - lines_->log_mag[i];
-      // arg(num conj(den) e^{−j arg Ĝ}): the phase error wrapped into (−π, π].
-      const double qr0 = ar * br + ai * bi;
-      const double qi0 = ai * br - ar * bi;
-      const double ur0 = lines_->unwind_re[i];
-      const double ui0 = lines_->unwind_im[i];
-      double im = small_angle_atan2(qi0 * ur0 + qr0 * ui0, qr0 * ur0 - qi0 * ui0);
-      if constexpr (kExtras) {
-        im -= w * delay;
-        im += wrap_shift(im);
+      const double b = nb * mag2[i];
+      const double tl = (na - b) / (na + b);
+      // arg(num conj(den) e^{−j arg Ĝ}) = atan2(py, px).
+      const double qr = ar * br + ai * bi;
+      const double qi = ai * br - ar * bi;
+      const double py = qi * unwind_re[i] + qr * unwind_im[i];
+      const double px = qr * unwind_re[i] - qi * unwind_im[i];
+      const double ta = py / px;
+      re_out[i] = odd_series(tl, -tl * tl);
+      im_out[i] = odd_series(ta, ta * ta);
+      nr_out[i] = nr;
+      ni_out[i] = ni;
+      br_out[i] = br;
+      bi_out[i] = bi;
+      na_out[i] = na;
+      b_out[i] = b;
+      inv_nb_out[i] = 1.0 / nb;
+      inv_nn_out[i] = 1.0 / (kExtras ? nr * nr + ni * ni : na);
+      py_out[i] = py;
+      px_out[i] = px;
+    }
+  }
+
+  /// One sweep over the lines: the residuals into r, their Σ r² into rr and, unless null, the
+  /// line factors into `factors`. False when a residual is not finite. Three passes: first_pass
+  /// over every line; libm for the few lines far from a fit; the weights and the line factors.
+  bool sweep(const double* x, double* r, Factors* factors, double& rr) const {
+    std::array<double, np> p{};
+    for (int i = 0; i < np; ++i) p[static_cast<std::size_t>(i)] = std::exp(x[i]);
+    std::array<double, m + 1> n{};
+    std::array<double, m + 1> d{};
+    Model<M>::polynomials(p.data(), n.data(), d.data());
+    const double d_m = kExtras ? x[L::kFriction] : 0.0;
+    const double delay = kExtras ? x[L::kDelay] : 0.0;
+    const std::size_t k = lines_->size();
+    Scratch& s = scratch_;
+    first_pass(k, n, d, d_m, lines_->omega.data(), lines_->mag2.data(), lines_->unwind_re.data(),
+               lines_->unwind_im.data(), s.nr.data(), s.ni.data(), s.br.data(), s.bi.data(),
+               s.na.data(), s.b.data(), s.inv_nb.data(), s.inv_nn.data(), s.py.data(), s.px.data(),
+               s.re.data(), s.im.data());
+    for (std::size_t i = 0; i < k; ++i) {
+      if (!near_ratio(s.na[i], s.b[i])) {
+        s.re[i] = 0.5 * std::log(s.na[i] * s.inv_nb[i]) - lines_->log_mag[i];
       }
-      const std::complex<double> rc(sw * re, sw * im);
-      rr += std::norm(rc);
-      r[i] = rc.real();
-      r[i + k] = rc.imag();
-      if (factors == nullptr) continue;
+      if (!(std::abs(s.py[i]) <= 0.125 * s.px[i])) s.im[i] = std::atan2(s.py[i], s.px[i]);
+      if constexpr (kExtras) {
+        s.im[i] -= lines_->omega[i] * delay;
+        s.im[i] += wrap_shift(s.im[i]);
+      }
+      r[i] = lines_->sqrt_w[i] * s.re[i];
+      r[i + k] = lines_->sqrt_w[i] * s.im[i];
+    }
+    rr = Eigen::Map<const Eigen::VectorXd>(r, static_cast<Eigen::Index>(2 * k)).squaredNorm();
+    if (!std::isfinite(rr)) return false;
+    if (factors == nullptr) return true;
+    for (std::size_t i = 0; i < k; ++i) {
+      const double sw = lines_->sqrt_w[i];
       // The line factors X_f, times √w.
       std::array<std::complex<double>, kFamilies> X;
-      const std::complex<double> inv_den(sw * br * inv_nb, -sw * bi * inv_nb);
-      const double sw_nn = sw / (kExtras ? nr * nr + ni * ni : na);
-      X[0] = std::complex<double>(sw_nn * nr, -sw_nn * ni);  // √w/N
-      X[1] = -inv_den;                                       // −√w/D
+      const double sw_nb = sw * s.inv_nb[i];
+      const double sw_nn = sw * s.inv_nn[i];
+      const std::complex<double> inv_den(sw_nb * s.br[i], -sw_nb * s.bi[i]);
+      X[0] = std::complex<double>(sw_nn * s.nr[i], -sw_nn * s.ni[i]);  // √w/N
+      X[1] = -inv_den;                                                 // −√w/D
       if constexpr (kExtras) {
-        X[0] -= d_m * inv_den;                           // √w (1/N − d_m/Q)
-        X[1] = -std::complex<double>(0.0, w) * inv_den;  // −√w s/Q
-        X[2] = -sw;                                      // −√w (times s)
-        X[3] = -std::complex<double>(nr, ni) * inv_den;  // −√w N/Q
+        X[0] -= d_m * inv_den;                                          // √w (1/N − d_m/Q)
+        X[1] = -std::complex<double>(0.0, lines_->omega[i]) * inv_den;  // −√w s/Q
+        X[2] = -sw;                                                     // −√w (times s)
+        X[3] = -std::complex<double>(s.nr[i], s.ni[i]) * inv_den;       // −√w N/Q
       }
+      const std::complex<double> r_bar(r[i], -r[i + k]);
       const auto row = static_cast<Eigen::Index>(i);
       for (int f = 0; f < kFamilies; ++f) {
         const std::complex<double> xf = X[static_cast<std::size_t>(f)];
-        const std::complex<double> xr = xf * std::conj(rc);
+        const std::complex<double> xr = xf * r_bar;
         (*factors)(row, kXrColumn + 2 * f) = xr.real();
         (*factors)(row, kXrColumn + 2 * f + 1) = xr.imag();
         (*factors)(row, kPairColumn[static_cast<std::size_t>(pair_index(f, f))]) = std::norm(xf);
@@ -386,7 +450,7 @@ class ContinuousCost final : public ceres::CostFunction {
         }
       }
     }
-    return std::isfinite(rr);
+    return true;
   }
 
   /// slot.r and slot.jac (the square-root information form) at the slot's x from its factors
@@ -461,6 +525,7 @@ class ContinuousCost final : public ceres::CostFunction {
   const FitLines* lines_;
   Eigen::Matrix<double, Eigen::Dynamic, kPowers> powers_;  // ω_k^p, p = 0 … 2m
   mutable std::array<Slot, 2> slots_;
+  mutable Scratch scratch_;
   mutable std::size_t reduced_slot_ = 1;  // the slot a Jacobian was last asked for at
 };
 

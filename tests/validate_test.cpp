@@ -20,6 +20,7 @@
 #include "frf/chain.hpp"
 #include "frf/error.hpp"
 #include "frf/features.hpp"
+#include "frf/plant_model.hpp"
 #include "match/closed_form.hpp"
 
 namespace {
@@ -243,6 +244,25 @@ TEST(Validate, AnUnstableGainSetIsReportedAndTheRunStoppedWithoutNaN) {
   // The thesis gains on the same plant are stable.
   EXPECT_EQ(run(plant(kFig210), kFig27, match::FeedforwardKind::exact).status,
             match::ValidationStatus::ok);
+}
+
+// The Fig 2.10 inverse on the two-resonance beam: the compensated inverse (γ = α ≈ −0.71 from
+// the calibration) needs the trajectory's 8th derivative, so its torque steps at t = 0 and
+// excites beam modes the rigid-body torque leaves alone. The loop is stable (the gains are the
+// thesis's): the nominal run under the feed-forward's own torque keeps that from reading as an
+// instability (it stopped after one sample, at 1240 × a rigid-body-only bound, before).
+TEST(Validate, AFeedforwardTorqueStepOnABeamIsNotAnInstability) {
+  const frf::StateSpace beam =
+      frf::read_plant_model(std::string(FRFKIT_DATASETS) + "/plants/beam_fem_two_resonances.json")
+          .system;
+  for (const auto mode : {match::CompensationMode::none, match::CompensationMode::angle}) {
+    const match::ValidationResult r =
+        match::validate_tracking(beam, kFig210, {.compensation = mode});
+    EXPECT_EQ(r.status, match::ValidationStatus::ok) << r.reason;
+    EXPECT_EQ(r.samples, 6000U);
+    EXPECT_TRUE(std::isfinite(r.max_error.angle_rad));
+    EXPECT_GT(r.max_error.angle_rad, 0.0);
+  }
 }
 
 TEST(Validate, EnumsRoundTripThroughTheirNames) {

@@ -21,12 +21,27 @@ constexpr Eigen::Index kPosM = 0, kVelM = 1, kAccM = 2, kPosL = 3;
 // Rows of the discretised plant used here.
 constexpr Eigen::Index kOutPosM = 0, kOutVelM = 1, kOutPosL = 2, kOutVelL = 3, kOutAccL = 4;
 
-/// The plant discretised at the servo rate with the rows the run reads, and the nominal
-/// state bounds of the instability check.
+/// The plant discretised at the servo rate with the rows the run reads, and the state bounds
+/// of the rigid-body nominal run.
 struct SampledPlant {
   frf::DiscreteStateSpace d;
   Eigen::VectorXd bound;
 };
+
+/// The largest |x_i| of the sampled plant run open loop from rest under the held torques
+/// `tau`: a nominal run of FORMATS.md §6.
+Eigen::VectorXd open_loop_bound(const frf::DiscreteStateSpace& d, const std::vector<double>& tau) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(d.Phi.rows());
+  Eigen::VectorXd next(x.size());
+  Eigen::VectorXd bound = Eigen::VectorXd::Zero(x.size());
+  for (const double u : tau) {
+    next.noalias() = d.Phi * x;
+    next += d.Gamma0 * u;
+    x.swap(next);
+    bound = bound.cwiseMax(x.cwiseAbs());
+  }
+  return bound;
+}
 
 SampledPlant sample_plant(const frf::StateSpace& plant, const Trajectory& traj, double T,
                           std::size_t samples) {
@@ -51,11 +66,9 @@ SampledPlant sample_plant(const frf::StateSpace& plant, const Trajectory& traj, 
   const Feedforward link(traj, TwoMassParams{}, {.kind = FeedforwardKind::none});
   std::vector<MotorReference> ref(samples);
   link.sample(0.5 * T, T, ref);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(plant.states());
-  for (const MotorReference& r : ref) {
-    x = out.d.Phi * x + out.d.Gamma0 * (r.acceleration / d_acc);
-    out.bound = out.bound.cwiseMax(x.cwiseAbs());
-  }
+  std::vector<double> tau(samples);
+  for (std::size_t k = 0; k < samples; ++k) tau[k] = ref[k].acceleration / d_acc;
+  out.bound = open_loop_bound(out.d, tau);
   const double floor = kBoundFloor * out.bound.maxCoeff();
   out.bound = out.bound.cwiseMax(floor > 0.0 ? floor : 1.0);
   return out;
@@ -99,6 +112,22 @@ Run run_loop(const SampledPlant& plant, const Trajectory& traj, const Feedforwar
   }
 
   const frf::DiscreteStateSpace& d = plant.d;
+  // The second nominal run: the plant open loop under this run's own feed-forward torque. A
+  // feed-forward that excites modes the rigid-body torque leaves alone (a compensated inverse
+  // steps its torque where the trajectory's highest derivative jumps) is not an instability.
+  // Run only once a state leaves the first bound: the torques are known for the whole run, so
+  // the bound is the same as if it had been run first.
+  Eigen::VectorXd bound = plant.bound;
+  bool with_feedforward = false;
+  const auto within = [&](Eigen::Index i, double v) {
+    if (std::abs(v) <= kUnstableFactor * bound(i)) return true;
+    if (with_feedforward) return false;
+    std::vector<double> tau_ff(samples);
+    for (std::size_t k = 0; k < samples; ++k) tau_ff[k] = mid[k].torque;
+    bound = bound.cwiseMax(open_loop_bound(plant.d, tau_ff));
+    with_feedforward = true;
+    return std::abs(v) <= kUnstableFactor * bound(i);
+  };
   Servo servo(o.servo);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(d.Phi.rows());
   Eigen::VectorXd next(x.size());
@@ -143,10 +172,10 @@ Run run_loop(const SampledPlant& plant, const Trajectory& traj, const Feedforwar
     x.swap(next);
     r.samples = k + 1;
     for (Eigen::Index i = 0; i < x.size(); ++i) {
-      if (!(std::abs(x(i)) <= kUnstableFactor * plant.bound(i))) {
+      if (!within(i, x(i))) {
         r.status = ValidationStatus::unstable;
         r.reason = "state " + std::to_string(i) + " reached " + frf::format_double(x(i)) +
-                   " (nominal bound " + frf::format_double(plant.bound(i)) +
+                   " (nominal bound " + frf::format_double(bound(i)) +
                    ") at t = " + frf::format_double(static_cast<double>(k + 1) * T) + " s";
         r.max_error = r.rms_error = {};
         return run;

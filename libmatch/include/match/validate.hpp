@@ -89,10 +89,11 @@ struct ValidationResult {
 /// torque is the inverse model's at t_k + T/2 and the servo references φ_m,ref, φ̇_m,ref its
 /// values at t_k (MATH.md §9). Errors are taken at the samples.
 ///
-/// Stability: the nominal bound of each state is its largest magnitude when the plant is
-/// driven open loop by the rigid-body torque J_m q̈(t) (J_m = 1/D of the acc_m row), floored at
-/// 1e-9 of the largest such bound; the run stops with status unstable as soon as a state
-/// exceeds 1e3 times its bound or is not finite.
+/// Stability: the nominal bound of each state is the larger of its largest magnitudes in two
+/// open-loop runs of the plant, one driven by the rigid-body torque J_m q̈(t) (J_m = 1/D of the
+/// acc_m row; floored at 1e-9 of the largest such bound), one by the run's own feed-forward
+/// torque; the run stops with status unstable as soon as a state exceeds 1e3 times its bound
+/// or is not finite.
 ///
 /// Compensation (MATH.md §12): a calibration run without it records Δ = φ_l − φ_l,ref and
 /// c = φ_l,ref − φ_m,ref (and Δ̇, ċ) at the samples, fits Δ = α c + β (and Δ̇ = γ ċ for

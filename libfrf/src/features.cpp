@@ -59,12 +59,6 @@ struct Line {
   double sqrt_weight = std::sqrt(weight);
 };
 
-/// log q for Im q ≥ 0 (a second-order section at s = jω): ln|q| + j arg q without the scaling
-/// that std::log(complex) does to avoid overflow, which sections (|q| within 1e±10) never need.
-Complex section_log(Complex q) {
-  return {0.5 * std::log(std::norm(q)), std::atan2(q.imag(), q.real())};
-}
-
 /// A local extremum of log|G| at line `index` of the gated lines.
 struct Extremum {
   std::size_t index;
@@ -179,44 +173,50 @@ Complex section(double omega, double omega_n, double zeta) {
   return {1.0 - x * x, 2.0 * zeta * x};
 }
 
-/// Imaginary part wrapped into (−π, π].
-Complex wrap(Complex v) { return {v.real(), std::remainder(v.imag(), kTwoPi)}; }
-
-/// The weighted complex log residuals √w (log G_θ − log Ĝ), real parts then imaginary parts,
-/// and optionally the Jacobian.
+/// The weighted complex log residuals √w (log G_θ − log Ĝ), real parts then imaginary parts
+/// (wrapped into (−π, π]), and optionally the Jacobian. G_θ = Z/(J_tot P) with Z, P the products
+/// of the zero and pole sections, so each line takes one log, ½ ln(|Z|²/|P|²), and one atan2,
+/// arg(Z P̄ conj(Ĝ)): the sum of the sections' arguments modulo 2π, which the wrap needs
+/// anyway. Z and P stay far inside double range: |q| ≤ (ω/ω_n)² per section, ≤ 10 sections.
 void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& r,
                Eigen::MatrixXd* jac) {
   const auto k = static_cast<Eigen::Index>(lines.size());
   const int n = m.pairs();
   r.resize(2 * k);
   if (jac != nullptr) jac->resize(2 * k, m.theta.size());
+  // ω_n and ζ of each section: pair p's zero at 2p, its pole at 2p + 1.
+  std::vector<std::pair<double, double>> sections;
+  sections.reserve(2 * static_cast<std::size_t>(n));
+  for (int p = 0; p < n; ++p) {
+    sections.emplace_back(m.omega_z(p), m.zeta_z(p));
+    sections.emplace_back(m.omega_p(p), m.zeta_p(p));
+  }
   for (Eigen::Index i = 0; i < k; ++i) {
     const Line& l = lines[static_cast<std::size_t>(i)];
     const double sw = l.sqrt_weight;
-    Complex log_g = -m.theta(0);
-    for (int p = 0; p < n; ++p) {
-      const std::array<std::pair<double, double>, 2> sec = {std::pair{m.omega_z(p), m.zeta_z(p)},
-                                                            std::pair{m.omega_p(p), m.zeta_p(p)}};
-      for (int z = 0; z < 2; ++z) {
-        const double sign = z == 0 ? 1.0 : -1.0;
-        const auto [wn, zeta] = sec[static_cast<std::size_t>(z)];
-        const Complex q = section(l.omega, wn, zeta);
-        log_g += sign * section_log(q);
-        if (jac != nullptr) {
-          const double x = l.omega / wn;
-          const Complex d_log_omega = Complex(2.0 * x * x, -2.0 * zeta * x) / q;
-          const Complex d_zeta = Complex(0.0, 2.0 * x) / q;
-          const Eigen::Index col = 1 + 4 * p + 2 * z;
-          (*jac)(i, col) = sw * sign * d_log_omega.real();
-          (*jac)(i + k, col) = sw * sign * d_log_omega.imag();
-          (*jac)(i, col + 1) = sw * sign * d_zeta.real();
-          (*jac)(i + k, col + 1) = sw * sign * d_zeta.imag();
-        }
+    Complex zeros = 1.0;
+    Complex poles = 1.0;
+    for (std::size_t j = 0; j < sections.size(); ++j) {
+      const bool is_zero = j % 2 == 0;
+      const auto [wn, zeta] = sections[j];
+      const Complex q = section(l.omega, wn, zeta);
+      (is_zero ? zeros : poles) *= q;
+      if (jac != nullptr) {
+        const double sign = is_zero ? 1.0 : -1.0;
+        const double x = l.omega / wn;
+        const Complex inv_q = std::conj(q) / std::norm(q);
+        const Complex d_log_omega = Complex(2.0 * x * x, -2.0 * zeta * x) * inv_q;
+        const Complex d_zeta = Complex(0.0, 2.0 * x) * inv_q;
+        const auto col = static_cast<Eigen::Index>(1 + 2 * j);
+        (*jac)(i, col) = sw * sign * d_log_omega.real();
+        (*jac)(i + k, col) = sw * sign * d_log_omega.imag();
+        (*jac)(i, col + 1) = sw * sign * d_zeta.real();
+        (*jac)(i + k, col + 1) = sw * sign * d_zeta.imag();
       }
     }
-    const Complex e = wrap(log_g - l.log_g);
-    r(i) = sw * e.real();
-    r(i + k) = sw * e.imag();
+    const Complex phase = zeros * std::conj(poles) * std::conj(l.g);
+    r(i) = sw * (0.5 * std::log(std::norm(zeros) / std::norm(poles)) - m.theta(0) - l.log_g.real());
+    r(i + k) = sw * std::atan2(phase.imag(), phase.real());
     if (jac != nullptr) {
       (*jac)(i, 0) = -sw;
       (*jac)(i + k, 0) = 0.0;

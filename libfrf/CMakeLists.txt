@@ -8,7 +8,8 @@ target_include_directories(frf PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(frf
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::FFTW3 $<BUILD_INTERFACE:frfkit_warnings>)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::FFTW3 Threads::Threads
+          $<BUILD_INTERFACE:frfkit_warnings>)
 
 install(TARGETS frf EXPORT frfkitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

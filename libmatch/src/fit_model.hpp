@@ -123,11 +123,13 @@ inline double odd_series(double t, double u) {
   return t * ((q0 + q1 * u4) + q2 * (u4 * u4));
 }
 
-/// atan2(y, x): for |y| ≤ x/8 (a phase error near a fit) by odd_series in t = y/x, a few ulps
-/// and several times faster than libm's atan2, which sets and restores the rounding mode on
-/// every call; libm otherwise.
-inline double small_angle_atan2(double y, double x) {
-  if (!(std::abs(y) <= 0.125 * x)) return std::atan2(y, x);
+/// Whether atan_ratio(y, x) is atan2(y, x): |y| ≤ x/8 (a phase error near a fit).
+inline bool small_angle(double y, double x) { return std::abs(y) <= 0.125 * x; }
+
+/// atan2(y, x) for small_angle(y, x), by odd_series in t = y/x: branch-free, a few ulps, and
+/// several times faster than libm's atan2, which sets and restores the rounding mode on every
+/// call.
+inline double atan_ratio(double y, double x) {
   const double t = y / x;
   return odd_series(t, t * t);
 }
@@ -136,7 +138,7 @@ inline double small_angle_atan2(double y, double x) {
 /// [7/9, 9/7] (a magnitude error near a fit).
 inline bool near_ratio(double a, double b) { return std::abs(a - b) <= 0.125 * (a + b); }
 
-/// ½ ln(a/b) = atanh((a − b)/(a + b)) for near_ratio(a, b), by odd_series: no libm call, and
+/// ½ ln(a/b) = atanh((a − b)/(a + b)) for near_ratio(a, b), by odd_series: branch-free, and
 /// the difference a − b taken before any rounding of a/b, so the error is a few units of 1e-16
 /// absolute however large ln a and ln b are.
 inline double half_log_ratio(double a, double b) {
@@ -166,7 +168,7 @@ inline double half_log_ratio(double a, double b) {
 /// sums are two matrix products of a table of ω_k^p with the per-line factors. The coefficient
 /// derivatives θ_c ∂n_j/∂θ_c come from Model::polynomials on Jets. The magnitude error is
 /// ½ ln(|num|²/(|den|² |Ĝ|²)) and the phase error arg(num conj(den) e^{−j arg Ĝ}), already
-/// wrapped, both by series near a fit (half_log_ratio, small_angle_atan2).
+/// wrapped, both by series near a fit (half_log_ratio, atan_ratio).
 ///
 /// An evaluation at a new x sweeps the lines once: the residuals, kept with the line factors
 /// for that x. The reduced Jacobian (the products, JᵀJ's eigen-decomposition) is formed only
@@ -331,8 +333,8 @@ class ContinuousCost final : public ceres::CostFunction {
   /// The first pass of a sweep, branch-free so that the compiler vectorises it (restrict
   /// parameters: it honours restrict only there). Per line: N (nr, ni) and den (br, bi), |num|²
   /// (na), |den|² |Ĝ|² (b), 1/|den|², 1/|N|², the phase error's atan2(py, px) arguments, and the
-  /// errors by series (re = half_log_ratio(na, b), im = small_angle_atan2(py, px)), right where
-  /// near_ratio(na, b) and |py| ≤ px/8.
+  /// errors by series (re = half_log_ratio(na, b), im = atan_ratio(py, px)), right where
+  /// near_ratio(na, b) and small_angle(py, px).
   static void first_pass(std::size_t k, std::array<double, m + 1> n, std::array<double, m + 1> d,
                          double d_m, const double* __restrict omega, const double* __restrict mag2,
                          const double* __restrict unwind_re, const double* __restrict unwind_im,
@@ -365,15 +367,13 @@ class ContinuousCost final : public ceres::CostFunction {
       const double na = ar * ar + ai * ai;
       const double nb = br * br + bi * bi;
       const double b = nb * mag2[i];
-      const double tl = (na - b) / (na + b);
       // arg(num conj(den) e^{−j arg Ĝ}) = atan2(py, px).
       const double qr = ar * br + ai * bi;
       const double qi = ai * br - ar * bi;
       const double py = qi * unwind_re[i] + qr * unwind_im[i];
       const double px = qr * unwind_re[i] - qi * unwind_im[i];
-      const double ta = py / px;
-      re_out[i] = odd_series(tl, -tl * tl);
-      im_out[i] = odd_series(ta, ta * ta);
+      re_out[i] = half_log_ratio(na, b);
+      im_out[i] = atan_ratio(py, px);
       nr_out[i] = nr;
       ni_out[i] = ni;
       br_out[i] = br;
@@ -408,7 +408,7 @@ class ContinuousCost final : public ceres::CostFunction {
       if (!near_ratio(s.na[i], s.b[i])) {
         s.re[i] = 0.5 * std::log(s.na[i] * s.inv_nb[i]) - lines_->log_mag[i];
       }
-      if (!(std::abs(s.py[i]) <= 0.125 * s.px[i])) s.im[i] = std::atan2(s.py[i], s.px[i]);
+      if (!small_angle(s.py[i], s.px[i])) s.im[i] = std::atan2(s.py[i], s.px[i]);
       if constexpr (kExtras) {
         s.im[i] -= lines_->omega[i] * delay;
         s.im[i] += wrap_shift(s.im[i]);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The pieces every subcommand shares: registration, summaries, exit codes (FORMATS.md §5).
+// The pieces every subcommand shares: registration, summaries, exit codes (docs/FORMATS.md §5).
 #pragma once
 
 #include <functional>
@@ -14,7 +14,7 @@
 
 namespace frfkit::cli {
 
-/// Exit codes of FORMATS.md §5.
+/// Exit codes of docs/FORMATS.md §5.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitNumerical = 1;  // a numerical outcome that is not a result
 inline constexpr int kExitBadInput = 2;   // bad input or usage
@@ -37,7 +37,7 @@ struct Command {
 std::shared_ptr<bool> add_json_flag(CLI::App& app);
 
 /// The checks of `-o FILE` every writing subcommand makes: throws InputError("-o") when no
-/// output file is given and ("--json") for `--json` with `-o -` (FORMATS.md §5).
+/// output file is given and ("--json") for `--json` with `-o -` (docs/FORMATS.md §5).
 void check_output(const std::string& out_file, bool json);
 
 /// Runs the command: prints the summary, maps InputError to exit 2 with a one-line reason.

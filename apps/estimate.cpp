@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `frfkit estimate`: the FRF of one log, or of several records of one experiment averaged
-// (FORMATS.md §2, §5; MATH.md §6).
+// (docs/FORMATS.md §2, §5; docs/MATH.md §6).
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -254,7 +254,7 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
     if (records.size() > 1) result.set_meta("records", std::to_string(records.size()));
   }
 
-  // vel_m and pos_m are converted to the acceleration FRF exactly: ×jω, ×(jω)² (MATH.md §6).
+  // vel_m and pos_m are converted to the acceleration FRF exactly: ×jω, ×(jω)² (docs/MATH.md §6).
   const int order = output_name == "pos_m" ? 2 : output_name == "vel_m" ? 1 : 0;
   if (order > 0) {
     for (std::size_t i = 0; i < result.G.size(); ++i) {
@@ -284,9 +284,11 @@ Command add_estimate(CLI::App& root) {
   auto flags = std::make_shared<Flags>();
   CLI::App* app =
       root.add_subcommand("estimate", "Estimate the FRF from a chirp log (or several records)");
-  app->add_option("LOG", flags->logs, "Time logs (FORMATS.md §1) of one experiment")->required();
+  app->add_option("LOG", flags->logs, "Time logs (docs/FORMATS.md §1) of one experiment")
+      ->required();
   add_estimate_options(*app, flags->estimate);
-  app->add_option("-o,--output-file", flags->out_file, "Output FRF (FORMATS.md §2), - for stdout");
+  app->add_option("-o,--output-file", flags->out_file,
+                  "Output FRF (docs/FORMATS.md §2), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The FRF estimation `estimate` and `identify` share (FORMATS.md §1, §2, §5; MATH.md §6).
+// The FRF estimation `estimate` and `identify` share (docs/FORMATS.md §1, §2, §5; docs/MATH.md §6).
 #pragma once
 
 #include <cstddef>

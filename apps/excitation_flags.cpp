@@ -28,7 +28,7 @@ void add_excitation_flags(CLI::App& app, ExcitationFlags& flags) {
   app.add_option("--fade", flags.fade_s, "Raised-cosine fade in and out of a chirp [s]")
       ->capture_default_str();
   app.add_option("--excitation-file", flags.file,
-                 "Play back the tau_m column of a log (FORMATS.md §1) at its own sample rate, "
+                 "Play back the tau_m column of a log (docs/FORMATS.md §1) at its own sample rate, "
                  "e.g. one written by `frfkit excite` or a controller");
 }
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The excitation flags `simulate` and `excite` share (FORMATS.md §5).
+// The excitation flags `simulate` and `excite` share (docs/FORMATS.md §5).
 #pragma once
 
 #include <string>
@@ -30,7 +30,7 @@ struct Excitation {
 void add_excitation_flags(CLI::App& app, ExcitationFlags& flags);
 
 /// The excitation the flags ask for; throws frf::InputError naming the flag that breaks a rule,
-/// or the file, line and column of a bad excitation file (FORMATS.md §1).
+/// or the file, line and column of a bad excitation file (docs/FORMATS.md §1).
 Excitation make_excitation(const ExcitationFlags& flags);
 
 }  // namespace frfkit::cli

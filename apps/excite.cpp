@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `frfkit excite`: the excitation alone, for playback on a real controller (FORMATS.md §5).
+// `frfkit excite`: the excitation alone, for playback on a real controller (docs/FORMATS.md §5).
 #include <memory>
 #include <sstream>
 
@@ -18,7 +18,7 @@ Command add_excite(CLI::App& root) {
   auto flags = std::make_shared<Flags>();
   CLI::App* app = root.add_subcommand("excite", "Write the excitation alone (t, tau_m) as CSV");
   add_excitation_flags(*app, flags->excitation);
-  app->add_option("-o,--output", flags->output, "Output CSV (FORMATS.md §1), - for stdout");
+  app->add_option("-o,--output", flags->output, "Output CSV (docs/FORMATS.md §1), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `frfkit features`: resonance / anti-resonance pairs of an FRF (FORMATS.md §3, MATH.md §7).
+// `frfkit features`: resonance / anti-resonance pairs of an FRF (docs/FORMATS.md §3, docs/MATH.md
+// §7).
 #include <memory>
 #include <sstream>
 
@@ -19,11 +20,12 @@ Command add_features(CLI::App& root) {
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* app = root.add_subcommand("features", "Find resonance / anti-resonance pairs");
-  app->add_option("FRF", flags->frf, "FRF file (FORMATS.md §2)")->required();
+  app->add_option("FRF", flags->frf, "FRF file (docs/FORMATS.md §2)")->required();
   app->add_option("--band", flags->band, "Band LO:HI [Hz] (default: the whole FRF)");
   app->add_option("--min-coherence", flags->min_coherence, "Lines below it are not used")
       ->capture_default_str();
-  app->add_option("-o,--output", flags->out_file, "Output features (FORMATS.md §3), - for stdout");
+  app->add_option("-o,--output", flags->out_file,
+                  "Output features (docs/FORMATS.md §3), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

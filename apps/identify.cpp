@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `frfkit identify`: estimate + features + match in one step, in memory (FORMATS.md §5).
+// `frfkit identify`: estimate + features + match in one step, in memory (docs/FORMATS.md §5).
 #include <memory>
 
 #include "cli.hpp"
@@ -19,11 +19,11 @@ Command add_identify(CLI::App& root) {
   flags->estimate.estimator = "lpm";  // the best on one chirp record (tests/accuracy_test.cpp)
   CLI::App* app =
       root.add_subcommand("identify", "Estimate, find the pairs and match a model, from one log");
-  app->add_option("LOG", flags->log, "Time log (FORMATS.md §1)")->required();
+  app->add_option("LOG", flags->log, "Time log (docs/FORMATS.md §1)")->required();
   add_estimate_options(*app, flags->estimate);
   add_match_options(*app, flags->match);
   app->add_option("-o,--output-file", flags->out_file,
-                  "Output model (FORMATS.md §4), - for stdout");
+                  "Output model (docs/FORMATS.md §4), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

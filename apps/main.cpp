@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// frfkit: the command line (FORMATS.md §5). Thin: every subcommand lives in its own file.
+// frfkit: the command line (docs/FORMATS.md §5). Thin: every subcommand lives in its own file.
 #include <iostream>
 #include <vector>
 

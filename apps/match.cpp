@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `frfkit match`: inverse-model parameters matched to an FRF (FORMATS.md §4, §5; MATH.md §8).
+// `frfkit match`: inverse-model parameters matched to an FRF (docs/FORMATS.md §4, §5; docs/MATH.md
+// §8).
 #include <memory>
 
 #include "cli.hpp"
@@ -17,11 +18,12 @@ Command add_match(CLI::App& root) {
   auto flags = std::make_shared<Flags>();
   CLI::App* app =
       root.add_subcommand("match", "Match a two- or three-mass inverse model to an FRF");
-  app->add_option("FRF", flags->frf, "FRF file (FORMATS.md §2), motor acceleration over torque")
+  app->add_option("FRF", flags->frf,
+                  "FRF file (docs/FORMATS.md §2), motor acceleration over torque")
       ->required();
   add_match_options(*app, flags->match);
   app->add_option("-o,--output-file", flags->out_file,
-                  "Output model (FORMATS.md §4), - for stdout");
+                  "Output model (docs/FORMATS.md §4), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The matching flags `match` and `identify` share, parsed into match::MatchOptions; the
 // algorithm is match::match_frf (match/pipeline.hpp); here: summary and model file
-// (FORMATS.md §4, §5; MATH.md §8).
+// (docs/FORMATS.md §4, §5; docs/MATH.md §8).
 #pragma once
 
 #include <string>

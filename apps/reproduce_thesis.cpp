@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `frfkit reproduce-thesis`: Tables 4.1–4.3 of the thesis on the bundled plants, frfkit's
-// numbers beside the thesis's (FORMATS.md §5; MATH.md §11, §13).
+// numbers beside the thesis's (docs/FORMATS.md §5; docs/MATH.md §11, §13).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -47,31 +47,32 @@ using match::CompensationMode;
 constexpr CompensationMode kNone = CompensationMode::none;
 constexpr CompensationMode kAngle = CompensationMode::angle;
 
-// MATH.md §13. Multi-mass: the thesis's chains cannot be rebuilt (unstated tip inertia), the
+// docs/MATH.md §13. Multi-mass: the thesis's chains cannot be rebuilt (unstated tip inertia), the
 // closest chain is Appendix D's lumped link; FEM: frfkit's beam_fem presets stand in for the
 // thesis's ADAMS model.
 const std::vector<RowSpec> kRows = {
     {"4.1", "2-mass", "thesis_fig_2_7", "PID only", Inverse::none, kNone, "0.020 / 0.080",
      "Fig 2.7's set (k_g 5) is softer than the thesis's PID row; its 0.020 matches App B k_g 32"},
     {"4.1", "2-mass", "thesis_appendix_b_kg32", "PID only", Inverse::none, kNone, "0.020 / 0.080",
-     "angle matches (MATH §11); the thesis's speed error reproduces on no set"},
+     "angle matches (docs/MATH.md §11); the thesis's speed error reproduces on no set"},
     {"4.1", "3-mass", "thesis_fig_2_10", "PID only", Inverse::none, kNone, "0.110 / 0.360",
      "Fig 2.10's set (k_g 5, k_l 5) is softer; the thesis's row fits App C (next row)"},
     {"4.1", "3-mass", "thesis_appendix_c_kg32", "PID only", Inverse::none, kNone, "0.110 / 0.360",
-     "App C k_g 32 k_l 20 is the closest stiff set (MATH §11)"},
+     "App C k_g 32 k_l 20 is the closest stiff set (docs/MATH.md §11)"},
     {"4.1", "multi-mass", "thesis_appendix_d_n5", "PID only", Inverse::none, kNone,
      "0.090 / 0.290-0.300", "closest chain (App D lumped link, n 5): tip load not stated"},
     {"4.1", "multi-mass", "thesis_appendix_d_n15", "PID only", Inverse::none, kNone,
      "0.090 / 0.290-0.300", "closest chain (App D lumped link, n 15): tip load not stated"},
     {"4.1", "FEM", "beam_fem_one_resonance", "PID only", Inverse::none, kNone, "0.110 / 0.31-0.36",
-     "frfkit's FEM preset, not the thesis's ADAMS beam (MATH §5)"},
+     "frfkit's FEM preset, not the thesis's ADAMS beam (docs/MATH.md §5)"},
     {"4.1", "FEM", "beam_fem_two_resonances", "PID only", Inverse::none, kNone, "0.110 / 0.31-0.36",
-     "frfkit's FEM preset, not the thesis's ADAMS beam (MATH §5)"},
+     "frfkit's FEM preset, not the thesis's ADAMS beam (docs/MATH.md §5)"},
     {"4.1", "2-mass", "thesis_fig_2_7", "2-mass inverse", Inverse::own, kNone, "0.004 / 0.008",
      "model = plant: the thesis variant's error is its smoothing filter alone"},
     {"4.1", "3-mass", "thesis_fig_2_10", "2-mass inverse", Inverse::two_lowest, kNone,
      "0.006 / 0.026",
-     "Fig 2.10's soft set; the thesis's row fits a stiffer one like its PID row (MATH §11)"},
+     "Fig 2.10's soft set; the thesis's row fits a stiffer one like its PID row (docs/MATH.md "
+     "§11)"},
     {"4.1", "multi-mass", "thesis_appendix_d_n5", "2-mass inverse", Inverse::two_lowest, kNone,
      "0.003-0.004 / 0.007-0.012", "closest chain n 5, lowest pair of its exact FRF"},
     {"4.1", "multi-mass", "thesis_appendix_d_n15", "2-mass inverse", Inverse::two_lowest, kNone,
@@ -79,11 +80,11 @@ const std::vector<RowSpec> kRows = {
     {"4.1", "FEM", "beam_fem_one_resonance", "2-mass inverse", Inverse::two_lowest, kNone,
      "0.004-0.006 / 0.030-0.035", "frfkit FEM preset, lowest pair of its exact FRF"},
     {"4.1", "FEM", "beam_fem_one_resonance", "2-mass inverse, angle comp.", Inverse::two_lowest,
-     kAngle, "0.003 / -", "§3.6 compensation fitted on a calibration run (MATH §12)"},
+     kAngle, "0.003 / -", "§3.6 compensation fitted on a calibration run (docs/MATH.md §12)"},
     {"4.1", "FEM", "beam_fem_two_resonances", "2-mass inverse", Inverse::two_lowest, kNone,
      "0.004-0.006 / 0.030-0.035", "frfkit FEM preset, lowest pair of its exact FRF"},
     {"4.1", "FEM", "beam_fem_two_resonances", "2-mass inverse, angle comp.", Inverse::two_lowest,
-     kAngle, "0.003 / -", "§3.6 compensation fitted on a calibration run (MATH §12)"},
+     kAngle, "0.003 / -", "§3.6 compensation fitted on a calibration run (docs/MATH.md §12)"},
     {"4.1", "3-mass", "thesis_fig_2_10", "3-mass inverse", Inverse::own, kNone, "0.004 / 0.007",
      "model = plant: the thesis variant's error is its smoothing filter alone"},
     {"4.1", "multi-mass", "thesis_appendix_d_n5", "3-mass inverse", Inverse::three, kNone,
@@ -93,7 +94,7 @@ const std::vector<RowSpec> kRows = {
     {"4.1", "FEM", "beam_fem_two_resonances", "3-mass inverse", Inverse::three, kNone,
      "0.006 / 0.034", "frfkit FEM preset, two lowest pairs of its exact FRF"},
     {"4.1", "FEM", "beam_fem_two_resonances", "3-mass inverse, angle comp.", Inverse::three, kAngle,
-     "0.003 / -", "§3.6 compensation fitted on a calibration run (MATH §12)"},
+     "0.003 / -", "§3.6 compensation fitted on a calibration run (docs/MATH.md §12)"},
     {"4.3", "3-mass", "thesis_fig_2_10", "2-mass inverse, lowest pair", Inverse::two_lowest, kNone,
      "0.006 / 0.026", "exact FRF's lowest pair"},
     {"4.3", "3-mass", "thesis_fig_2_10", "2-mass inverse, terminal pair", Inverse::two_terminal,
@@ -101,7 +102,8 @@ const std::vector<RowSpec> kRows = {
     {"4.3", "3-mass", "thesis_fig_2_10", "2-mass inverse, highest pair", Inverse::two_highest,
      kNone, "0.070 / 0.250", "exact FRF's highest pair"},
     {"4.3", "3-mass", "thesis_appendix_c_kg32", "2-mass inverse, lowest pair", Inverse::two_lowest,
-     kNone, "0.006 / 0.026", "the stiffer App C set the PID rows fit (MATH §11), lowest pair"},
+     kNone, "0.006 / 0.026",
+     "the stiffer App C set the PID rows fit (docs/MATH.md §11), lowest pair"},
     {"4.3", "3-mass", "thesis_appendix_c_kg32", "2-mass inverse, terminal pair",
      Inverse::two_terminal, kNone, "0.007 / 0.028", "App C k_g 32 k_l 20, terminal pair"},
     {"4.3", "3-mass", "thesis_appendix_c_kg32", "2-mass inverse, highest pair",
@@ -109,7 +111,7 @@ const std::vector<RowSpec> kRows = {
 };
 
 // The plant's exact motor FRF, acc_m / τ_m, 0.05–50 Hz on 1500 log-spaced lines, and its
-// features (MATH.md §7).
+// features (docs/MATH.md §7).
 frf::Features exact_features(const frf::StateSpace& plant) {
   constexpr int kLines = 1500;
   std::vector<double> omega(kLines);
@@ -241,11 +243,12 @@ Outcome reproduce(double fs) {
   }
 
   std::ostringstream human;
-  human << "frfkit reproduce-thesis: max link angle / speed error over the thesis's move (6 s), "
-           "servo sampled at "
-        << frf::format_double(fs)
-        << " Hz, thesis gains by plant type; 'thesis ff' is the thesis's smoothed feed-forward "
-           "(MATH §11), 'exact ff' frfkit's (MATH §9)\n\nTable 4.1 (by controller)\n";
+  human
+      << "frfkit reproduce-thesis: max link angle / speed error over the thesis's move (6 s), "
+         "servo sampled at "
+      << frf::format_double(fs)
+      << " Hz, thesis gains by plant type; 'thesis ff' is the thesis's smoothed feed-forward "
+         "(docs/MATH.md §11), 'exact ff' frfkit's (docs/MATH.md §9)\n\nTable 4.1 (by controller)\n";
   header(human);
   for (const Row& r : rows) {
     if (std::string(r.spec->table) == "4.1") print(human, r);

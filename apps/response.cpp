@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `frfkit response`: a plant's exact FRF, continuous or sampled-data (FORMATS.md §5, MATH.md §6).
+// `frfkit response`: a plant's exact FRF, continuous or sampled-data (docs/FORMATS.md §5,
+// docs/MATH.md §6).
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -28,7 +29,7 @@ Command add_response(CLI::App& root) {
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* app = root.add_subcommand("response", "Write a plant's exact frequency response");
-  app->add_option("--plant", flags->plant, "Plant model file (FORMATS.md §4)")->required();
+  app->add_option("--plant", flags->plant, "Plant model file (docs/FORMATS.md §4)")->required();
   app->add_option("--f0", flags->f0_hz, "Lowest frequency [Hz]")->capture_default_str();
   app->add_option("--f1", flags->f1_hz, "Highest frequency [Hz]")->capture_default_str();
   app->add_option("--points", flags->points, "Log-spaced lines")->capture_default_str();
@@ -40,7 +41,8 @@ Command add_response(CLI::App& root) {
   app->add_option("--hold", flags->hold, "Hold of the sampled-data response")
       ->check(CLI::IsMember({"zoh", "foh"}))
       ->capture_default_str();
-  app->add_option("-o,--output-file", flags->output, "Output FRF (FORMATS.md §2), - for stdout");
+  app->add_option("-o,--output-file", flags->output,
+                  "Output FRF (docs/FORMATS.md §2), - for stdout");
   auto json = add_json_flag(*app);
   return {
       app,

@@ -155,9 +155,9 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
 Command add_simulate(CLI::App& root) {
   auto flags = std::make_shared<SimulateFlags>();
   CLI::App* app = root.add_subcommand("simulate", "Run a chirp experiment on a plant and log it");
-  app->add_option("--plant", flags->plant, "Plant model file (FORMATS.md §4)");
+  app->add_option("--plant", flags->plant, "Plant model file (docs/FORMATS.md §4)");
   app->add_option("--plant-command", flags->plant_command,
-                  "External plant program (FORMATS.md §9 line protocol)");
+                  "External plant program (docs/FORMATS.md §9 line protocol)");
   app->add_option("--plant-timeout", flags->plant_timeout_s,
                   "Longest wait for one answer of an external plant [s]")
       ->capture_default_str();
@@ -182,7 +182,7 @@ Command add_simulate(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--servo-kp", flags->servo_kp, "Closed loop: servo stiffness [N·m/rad]");
   app->add_option("--servo-kd", flags->servo_kd, "Closed loop: servo damping [N·m·s/rad]");
-  app->add_option("-o,--output", flags->output, "Output log (FORMATS.md §1), - for stdout");
+  app->add_option("-o,--output", flags->output, "Output log (docs/FORMATS.md §1), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

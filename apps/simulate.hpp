@@ -9,7 +9,7 @@
 
 namespace frfkit::cli {
 
-/// `frfkit simulate`: a chirp runner on a model or external plant (FORMATS.md §5).
+/// `frfkit simulate`: a chirp runner on a model or external plant (docs/FORMATS.md §5).
 struct SimulateFlags {
   std::string plant;          // --plant P.json
   std::string plant_command;  // --plant-command CMD

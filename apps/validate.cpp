@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `frfkit validate`: closed-loop tracking of a plant with an inverse-model feed-forward
-// (FORMATS.md §5–§7; MATH.md §9–§12).
+// (docs/FORMATS.md §5–§7; docs/MATH.md §9–§12).
 #include <cmath>
 #include <limits>
 #include <map>
@@ -116,18 +116,20 @@ Command add_validate(CLI::App& root) {
   auto flags = std::make_shared<ValidateFlags>();
   CLI::App* app = root.add_subcommand(
       "validate", "Closed-loop tracking of a plant with an inverse-model feed-forward");
-  app->add_option("--plant", flags->plant, "Plant model file (FORMATS.md §4)")->required();
-  app->add_option("--inverse", flags->inverse,
-                  "Inverse model file (two_mass or three_mass, FORMATS.md §4), or none (PID only)")
+  app->add_option("--plant", flags->plant, "Plant model file (docs/FORMATS.md §4)")->required();
+  app->add_option(
+         "--inverse", flags->inverse,
+         "Inverse model file (two_mass or three_mass, docs/FORMATS.md §4), or none (PID only)")
       ->required();
   app->add_option("--trajectory", flags->trajectory,
-                  "Trajectory file (FORMATS.md §7); default the thesis's move, 6 s");
+                  "Trajectory file (docs/FORMATS.md §7); default the thesis's move, 6 s");
   const CLI::Option* feedforward =
       app->add_option("--feedforward", flags->feedforward,
-                      "exact (MATH.md §9) or thesis (smoothed derivatives, §11)")
+                      "exact (docs/MATH.md §9) or thesis (smoothed derivatives, §11)")
           ->check(CLI::IsMember({"exact", "thesis"}))
           ->capture_default_str();
-  app->add_option("--compensation", flags->compensation, "none, angle or angle_speed (MATH.md §12)")
+  app->add_option("--compensation", flags->compensation,
+                  "none, angle or angle_speed (docs/MATH.md §12)")
       ->check(CLI::IsMember({"none", "angle", "angle_speed"}))
       ->capture_default_str();
   app->add_option("--kp", flags->k_p,
@@ -141,7 +143,7 @@ Command add_validate(CLI::App& root) {
                   "Also write the run's time series (CSV: t, link/motor references and "
                   "measurements, torques)");
   app->add_option("-o,--output-file", flags->out_file,
-                  "Output result (FORMATS.md §6), - for stdout");
+                  "Output result (docs/FORMATS.md §6), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json, feedforward] {

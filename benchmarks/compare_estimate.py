@@ -3,7 +3,7 @@
 
 Runs BUILD_DIR/benchmarks/estimate_benchmark (Google Benchmark, --benchmark_format=json, 3
 repetitions) with FRFKIT_ESTIMATE_LOG pointing into a temporary folder, so that the benchmark
-writes the log there (FORMATS.md §1: t, tau_m, acc_m at 1 kHz, the closed form of
+writes the log there (docs/FORMATS.md §1: t, tau_m, acc_m at 1 kHz, the closed form of
 compare_welch.py) and everything below reads that same file. Then, in the same run, times
 (median of 3, wall time):
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The three-mass full-FRF fit (MATH.md §8) of frfkit beside scipy.optimize.least_squares.
+"""The three-mass full-FRF fit (docs/MATH.md §8) of frfkit beside scipy.optimize.least_squares.
 
 Runs match_benchmark's BM_CeresThreeMassFit with --benchmark_format=json, rebuilds its data
 (Fig 2.10's exact FRF on 2000 log-spaced lines 0.1–20 Hz times 1 + 0.01 (sin 37k + j cos 53k)),
@@ -21,11 +21,11 @@ from scipy.optimize import least_squares
 
 NAMES = ["J_m", "J_g", "J_l", "k_g", "k_l", "d_g", "d_l"]
 LINES = 2000
-TRUTH = [0.006, 0.030, 0.060, 5.0, 5.0, 0.030, 0.030]  # Fig 2.10 (MATH.md §13)
+TRUTH = [0.006, 0.030, 0.060, 5.0, 5.0, 0.030, 0.030]  # Fig 2.10 (docs/MATH.md §13)
 
 
 def polynomials(p):
-    """N and D of MATH.md §3, highest power first (numpy.polyval order)."""
+    """N and D of docs/MATH.md §3, highest power first (numpy.polyval order)."""
     J_m, J_g, J_l, k_g, k_l, d_g, d_l = p
     Jt = J_m + J_g + J_l
     n = [J_g * J_l, J_g * d_l + J_l * d_g + J_l * d_l,

@@ -23,7 +23,7 @@ N = 200_000
 
 
 def chain(inertias, stiffnesses, dampings):
-    """MATH.md §4: A = [0 I; -M^-1 K, -M^-1 D], B = [0; M^-1 e0], acc_m = row 0 of the lower half."""
+    """docs/MATH.md §4: A = [0 I; -M^-1 K, -M^-1 D], B = [0; M^-1 e0], acc_m = row 0 of the lower half."""
     n = len(inertias)
     K = np.zeros((n, n))
     D = np.zeros((n, n))

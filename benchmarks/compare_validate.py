@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The closed-loop validation run of frfkit (MATH.md §9, §11) beside the same loop in numpy.
+"""The closed-loop validation run of frfkit (docs/MATH.md §9, §11) beside the same loop in numpy.
 
 Runs validate_benchmark's BM_ValidateThreeMassExact/6 with --benchmark_format=json, then the
-same 6 s run in numpy + scipy.linalg.expm: the thesis's 7-window move (MATH.md §10, the
-subset-sum formula), the exact three-mass inverse of Fig 2.10 (MATH.md §9; its two lags
+same 6 s run in numpy + scipy.linalg.expm: the thesis's 7-window move (docs/MATH.md §10, the
+subset-sum formula), the exact three-mass inverse of Fig 2.10 (docs/MATH.md §9; its two lags
 propagated on the half-sample grid, exact for the Taylor
 polynomial of the reference up to q⁽⁶⁾ at each point), the 1 kHz P–PI servo
 (k_p, k_v, T_i) = (0.75, 1.5, 0.25) with the feed-forward torque taken at mid-interval, and
@@ -25,14 +25,14 @@ import numpy as np
 from scipy.linalg import expm
 
 J_m, J_g, J_l, k_g, k_l, d_g, d_l = 6e-3, 30e-3, 60e-3, 5.0, 5.0, 30e-3, 30e-3  # Fig 2.10
-WINDOWS = [1.0, 0.2, 0.1, 0.05, 0.05, 0.05, 0.05]  # MATH.md §10, q0 = 0, q1 = 1
+WINDOWS = [1.0, 0.2, 0.1, 0.05, 0.05, 0.05, 0.05]  # docs/MATH.md §10, q0 = 0, q1 = 1
 K_P, K_V, T_I = 0.75, 1.5, 0.25
 T = 1e-3
 DURATION = 6.0
 
 
 def trajectory(t):
-    """q, q', ..., q'''' at t (MATH.md §10: Σ_S (−1)^|S| (t − T_S)_+^(n−k) / (n−k)!)."""
+    """q, q', ..., q'''' at t (docs/MATH.md §10: Σ_S (−1)^|S| (t − T_S)_+^(n−k) / (n−k)!)."""
     n = len(WINDOWS)
     scale = 1.0 / np.prod(WINDOWS)
     tc = np.minimum(t, sum(WINDOWS))
@@ -50,7 +50,7 @@ def trajectory(t):
 
 
 def feedforward(t):
-    """φ_m, φ̇_m, τ of MATH.md §9's three-mass inverse on the grid t (step h)."""
+    """φ_m, φ̇_m, τ of docs/MATH.md §9's three-mass inverse on the grid t (step h)."""
     h = t[1] - t[0]
     q = trajectory(t)
     a_l = k_l / d_l
@@ -83,7 +83,7 @@ def feedforward(t):
 
 
 def plant():
-    """Physical three-mass chain (MATH.md §3), x = (φ, φ̇), zoh at T."""
+    """Physical three-mass chain (docs/MATH.md §3), x = (φ, φ̇), zoh at T."""
     Mi = np.diag([1 / J_m, 1 / J_g, 1 / J_l])
     K = np.array([[k_g, -k_g, 0], [-k_g, k_g + k_l, -k_l], [0, -k_l, k_l]])
     D = np.array([[d_g, -d_g, 0], [-d_g, d_g + d_l, -d_l], [0, -d_l, d_l]])

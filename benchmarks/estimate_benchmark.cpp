@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `frfkit estimate` end to end, CSV in, FRF out, through the library calls the CLI makes
-// (apps/estimate.cpp): read_log of a 1e7-row log (FORMATS.md §1: t, tau_m, acc_m at 1 kHz), H1
+// (apps/estimate.cpp): read_log of a 1e7-row log (docs/FORMATS.md §1: t, tau_m, acc_m at 1 kHz), H1
 // with a Hann window, mean detrend, nperseg 8192 and 50 % overlap (2440 segments), then write_frf
-// (FORMATS.md §2, atomic, synced) of the 4095 lines. As in a fresh `frfkit estimate` process,
+// (docs/FORMATS.md §2, atomic, synced) of the 4095 lines. As in a fresh `frfkit estimate` process,
 // every iteration plans its FFT anew (FFTW_ESTIMATE; FFTW's wisdom is forgotten first). Beside it
 // the parts alone: reading, planning, estimating from the columns in memory with the plan in
 // FFTW's wisdom (welch_benchmark's case), writing. Wall time (UseRealTime): reading and writing

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // 1000 identify runs on in-memory FRFs: match::match_frf (features, closed form, Ceres fit;
-// MATH.md §7–§8), the library call behind `frfkit identify` once the FRF is estimated, on 1
+// docs/MATH.md §7–§8), the library call behind `frfkit identify` once the FRF is estimated, on 1
 // and 2 threads. The FRFs are what a 60 s chirp 0.1–20 Hz gives (lines 1/60 Hz apart, 1194 of
 // them): half the Fig 2.7 two-mass plant matched as two_mass, half the Fig 2.10 three-mass
-// plant matched as three_mass (MATH.md §13), each with its own 1 % complex noise. Wall time
+// plant matched as three_mass (docs/MATH.md §13), each with its own 1 % complex noise. Wall time
 // (UseRealTime) of the whole batch; the threads take the next item from a shared counter.
 #include <benchmark/benchmark.h>
 

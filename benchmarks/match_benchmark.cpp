@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Matching: the closed forms (MATH.md §8) and the full-FRF fits (Ceres, NLopt) of a
+// Matching: the closed forms (docs/MATH.md §8) and the full-FRF fits (Ceres, NLopt) of a
 // three-mass model to a 2000-line FRF. benchmarks/compare_match.py runs the same fit with
 // scipy.optimize.least_squares from the start reported in the counters.
 #include <benchmark/benchmark.h>
@@ -41,7 +41,8 @@ const frf::Frf& data() {
   return frf;
 }
 
-/// The pipeline's start: features (MATH.md §7) then the three-mass closed form (MATH.md §8).
+/// The pipeline's start: features (docs/MATH.md §7) then the three-mass closed form (docs/MATH.md
+/// §8).
 const match::ThreeMassParams& start() {
   static const match::ThreeMassParams p = [] {
     const match::ThreeMassMatch m = match::match_three_mass(frf::extract_features(data(), {}));

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Simulated samples per second of LtiPlant (zoh, 1 kHz), a block of 4096 samples per
 // step() call: the thesis two-mass plant (Fig 2.7) and the 15-element lumped link of
-// MATH.md §13 / Appendix D, modal (default) and dense, acc_m alone and all four signals;
-// the finite-element link of MATH.md §5 (beam_fem_two_resonances.json, 20 elements, 42
+// docs/MATH.md §13 / Appendix D, modal (default) and dense, acc_m alone and all four signals;
+// the finite-element link of docs/MATH.md §5 (beam_fem_two_resonances.json, 20 elements, 42
 // states) in full and truncated to its first 3 flexible modes (8 states).
 // Targets on one core: ≥ 2e7 samples/s two-mass, ≥ 5e6 samples/s 15-element chain.
 #include <benchmark/benchmark.h>
@@ -22,7 +22,7 @@ constexpr std::size_t kBlock = 4096;
 frf::Chain two_mass() { return frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3); }
 
 frf::Chain lumped_15() {
-  // Thesis Appendix D (MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
+  // Thesis Appendix D (docs/MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
   frf::LumpedLink link{6e-3, 30e-3, 65.0, 30e-3, 60e-3, 20.0, 30e-3};
   link.elements = 15;
   return frf::lumped_link_chain(link);

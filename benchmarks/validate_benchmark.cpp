@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Closed-loop validation (MATH.md §9, §11): the exact three-mass feed-forward, the 1 kHz P–PI
+// Closed-loop validation (docs/MATH.md §9, §11): the exact three-mass feed-forward, the 1 kHz P–PI
 // servo and the zoh-discretised Fig 2.10 plant, steps per second of a whole validate_tracking
 // run (set-up included: discretisation, nominal run, feed-forward sampling) for the thesis's
 // 6 s run and a 100 s run that amortises the set-up. benchmarks/compare_validate.py runs the

@@ -7,7 +7,7 @@ target_compile_features(match PUBLIC cxx_std_20)
 target_include_directories(match PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# Ceres and NLopt stay out of the public headers (DESIGN.md).
+# Ceres and NLopt stay out of the public headers (docs/DESIGN.md).
 target_link_libraries(match
   PUBLIC frfkit::frf
   PRIVATE Ceres::ceres NLopt::nlopt nlohmann_json::nlohmann_json

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs everything frfkit needs to build, test and benchmark, from Debian 12 packages.
-# Idempotent; run as root (or with sudo). DESIGN.md lists why each one is here.
+# Idempotent; run as root (or with sudo). docs/DESIGN.md lists why each one is here.
 set -euo pipefail
 
 packages=(
@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libfftw3-dev libceres-dev libnlopt-cxx-dev
   nlohmann-json3-dev libcli11-dev libfast-float-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-format clang-tidy
+  clang-format clang-tidy ccache
   python3 python3-numpy python3-scipy python3-pandas
 )
 

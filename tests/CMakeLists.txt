@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# A small external plant program for the FORMATS.md §9 protocol tests.
+# A small external plant program for the docs/FORMATS.md §9 protocol tests.
 add_executable(test_plant_program test_plant_program.cpp)
 target_link_libraries(test_plant_program PRIVATE frfkit::frf frfkit_warnings)
 
@@ -23,3 +23,9 @@ if(NOT FRFKIT_SANITIZE)
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_work
       -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
 endif()
+
+# The repository stands alone: no tracked file refers outside it (and the check can fail).
+add_test(NAME self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/self_contained.sh
+  ${PROJECT_SOURCE_DIR})
+add_test(NAME self_contained_detects COMMAND bash
+  ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_detects.sh)

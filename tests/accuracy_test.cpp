@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // End-to-end accuracy on simulated logs with known truth (issue 3): a 60 s linear chirp
 // 0.1–20 Hz at 1 kHz through the thesis's two-, three- and multi-mass plants with a zero- or
-// first-order hold, 40 dB output noise (MATH.md §6), estimated by the local polynomial method
+// first-order hold, 40 dB output noise (docs/MATH.md §6), estimated by the local polynomial method
 // and passed to the feature extractor. The FRF is compared with the exact sampled-data FRF of
 // the plant discretised with the log's hold; the pairs with the continuous plant's zeros and
 // poles (eigenvalues, chain_truth.hpp); damping only for foh logs (a zoh inflates apparent
-// damping, MATH.md §6).
+// damping, docs/MATH.md §6).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -56,7 +56,7 @@ std::ostream& operator<<(std::ostream& os, const Case& c) {
   return os << c.plant << (c.hold == frf::Hold::zoh ? " zoh" : " foh") << " seed " << c.seed;
 }
 
-/// Median over the estimate's lines in [kBandLo, kBandHi] of |Ĝ − G|/|G| (MATH.md §6), G the
+/// Median over the estimate's lines in [kBandLo, kBandHi] of |Ĝ − G|/|G| (docs/MATH.md §6), G the
 /// exact FRF of the plant discretised with `hold`.
 double median_error(const frf::Frf& est, const frf::Chain& chain, frf::Hold hold) {
   std::vector<double> omega;
@@ -124,7 +124,7 @@ TEST_P(Accuracy, LpmFrfAndFeaturesMatchTheTruthAtFortyDb) {
   ASSERT_EQ(f.status, frf::Features::Status::ok) << f.message;
 
   // The truth: the pairs of the continuous plant with both zero and pole in the band. Poles
-  // map exactly under sampling (MATH.md §6); the zoh moves zeros by about 0.1 % and inflates
+  // map exactly under sampling (docs/MATH.md §6); the zoh moves zeros by about 0.1 % and inflates
   // their apparent damping (42 % on Fig 2.7), so ζ is checked on foh logs only.
   std::vector<Truth> zeros;
   std::vector<Truth> poles;

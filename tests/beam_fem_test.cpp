@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The finite-element flexible link (MATH.md §5): hub-locked frequencies against the exact
+// The finite-element flexible link (docs/MATH.md §5): hub-locked frequencies against the exact
 // clamped beam with a tip mass and rotary inertia, the rigid-rotation coupling, angular
 // momentum, the modal realisation against the finite-element FRF, the motor FRF's shape
-// (MATH.md §1), modal truncation, the bundled presets, and bad model files.
+// (docs/MATH.md §1), modal truncation, the bundled presets, and bad model files.
 #include "frf/beam_fem.hpp"
 
 #include <gtest/gtest.h>
@@ -159,7 +159,7 @@ TEST(BeamFem, HubLockedFrequenciesConvergeFromAboveAsElementsAreAdded) {
 TEST(BeamFem, MassAndStiffnessAreExactOnACubicDeflection) {
   // w(x) = x² (nodal (x_i², 2 x_i), clamped at the root) lies in the Hermite space, so the
   // energies are exact: wᵀ M_ww w = ∫ρA x⁴ dx + m L⁴ + I (2L)², wᵀ K_ww w = ∫EI (w″)² dx
-  // = 4 EI L, and the rigid-rotation coupling (MATH.md §5) cᵀ w = ∫ρA x w dx + m L w(L)
+  // = 4 EI L, and the rigid-rotation coupling (docs/MATH.md §5) cᵀ w = ∫ρA x w dx + m L w(L)
   // + I w′(L) = ρA L⁴/4 + m L³ + 2 I L; the hub entry is J_hub + ∫ρA x² dx + m L² + I.
   const frf::BeamFem b = arm(7);
   const frf::BeamFemMatrices fem = frf::beam_fem_matrices(b);
@@ -323,7 +323,7 @@ TEST(BeamFem, MotorFrfInterlacesAndHasDcGainOverJtotAndHfGainOverJm) {
     Eigen::VectorXd zeros, poles;
     undamped_pairs(b, zeros, poles);
     ASSERT_EQ(zeros.size(), poles.size());
-    // ω_z1 < ω_p1 < ω_z2 < ω_p2 (MATH.md §1): strictly for the first pairs; the high beam
+    // ω_z1 < ω_p1 < ω_z2 < ω_p2 (docs/MATH.md §1): strictly for the first pairs; the high beam
     // modes barely move the motor, their zero and pole agree to the eigensolver's rounding.
     EXPECT_LT(zeros(0), poles(0));
     EXPECT_LT(poles(0), zeros(1));

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Chains and their state spaces (MATH.md §2–§4): the FRFs of physical_state_space()
-// against the transfer functions written out from MATH.md, the undamped zero and pole
+// Chains and their state spaces (docs/MATH.md §2–§4): the FRFs of physical_state_space()
+// against the transfer functions written out from docs/MATH.md, the undamped zero and pole
 // relations, decoupled_state_space() against physical_state_space(), and the lumped link.
 #include <gtest/gtest.h>
 
@@ -70,7 +70,7 @@ constexpr TwoMass kAppendixB32{6e-3, 30e-3, 32.0, 30e-3};
 constexpr ThreeMass kFig210{6e-3, 30e-3, 60e-3, 5.0, 5.0, 30e-3, 30e-3};
 constexpr ThreeMass kAppendixC65{6e-3, 30e-3, 60e-3, 65.0, 20.0, 30e-3, 30e-3};
 
-// MATH.md §3, N(s) and D(s) from s⁴ down to s⁰.
+// docs/MATH.md §3, N(s) and D(s) from s⁴ down to s⁰.
 std::vector<double> three_mass_numerator(const ThreeMass& p) {
   const auto [J_m, J_g, J_l, k_g, k_l, d_g, d_l] = p;
   (void)J_m;
@@ -118,7 +118,7 @@ std::vector<double> squared_zero_frequencies(const frf::StateSpace& ss, Eigen::I
 }
 
 // The smallest non-zero undamped natural frequency [rad/s] of a chain: √ of the
-// eigenvalues of M⁻¹K, from the symmetric M^{-1/2} K M^{-1/2} (MATH.md §4).
+// eigenvalues of M⁻¹K, from the symmetric M^{-1/2} K M^{-1/2} (docs/MATH.md §4).
 double first_mode_rad_s(const frf::Chain& chain) {
   const auto N = static_cast<Eigen::Index>(chain.inertias.size());
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(N, N);
@@ -139,9 +139,9 @@ double first_mode_rad_s(const frf::Chain& chain) {
   return std::sqrt(es.eigenvalues()(1));
 }
 
-// Thesis multi-mass parameters (MATH.md §13, Appendix D).
+// Thesis multi-mass parameters (docs/MATH.md §13, Appendix D).
 frf::LumpedLink thesis_multi_mass(int elements) {
-  // Thesis Appendix D (MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
+  // Thesis Appendix D (docs/MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
   frf::LumpedLink link{6e-3, 30e-3, 65.0, 30e-3, 60e-3, 20.0, 30e-3};
   link.elements = elements;
   return link;
@@ -149,7 +149,7 @@ frf::LumpedLink thesis_multi_mass(int elements) {
 
 using Realisation = frf::StateSpace (*)(const frf::Chain&);
 
-// The band an acceleration FRF is checked on to 1e-12. The physical coordinates of MATH.md §4
+// The band an acceleration FRF is checked on to 1e-12. The physical coordinates of docs/MATH.md §4
 // form acc_m = k (φ_m − φ_g)/J_m from rigid-body angles (ω_p/ω)² larger than the result, so
 // below ~0.5 Hz they lose digits to rounding (1.2e-12 at 0.05 Hz, against a long-double
 // reference); the decoupled coordinates that LtiPlant and `frfkit response` use do not, and
@@ -162,7 +162,7 @@ void expect_two_mass_acceleration_frf(const TwoMass& p, Realisation realise) {
   const auto [J_m, J_g, k_g, d_g] = p;
   const std::vector<double> omega = log_omegas(lowest_checked_hz(realise), 200.0, 400);
   const Eigen::MatrixXcd G = frf::frequency_response(realise(chain_of(p)), omega);
-  // MATH.md §2.
+  // docs/MATH.md §2.
   EXPECT_LE(
       max_relative_error(G, kAccM, omega,
                          [&](Complex s) {
@@ -182,7 +182,7 @@ void expect_three_mass_acceleration_frf(const ThreeMass& p, Realisation realise)
             1e-12);
 }
 
-// Link acceleration (jω)² φ_l / τ of MATH.md §2 / §3 against row pos_l times (jω)².
+// Link acceleration (jω)² φ_l / τ of docs/MATH.md §2 / §3 against row pos_l times (jω)².
 void expect_two_mass_link_frf(const TwoMass& p, Realisation realise) {
   const auto [J_m, J_g, k_g, d_g] = p;
   const std::vector<double> omega = log_omegas(0.05, 200.0, 400);
@@ -276,7 +276,7 @@ TEST(ChainUndamped, ThreeMassZerosAndPolesFollowMath3Relations) {
     EXPECT_NEAR(z[0] * z[1], a0, 1e-12 * a0) << "k_g " << k_g;
     EXPECT_NEAR(w[0] + w[1], b1, 1e-12 * b1) << "k_g " << k_g;
     EXPECT_NEAR(w[0] * w[1], b0, 1e-12 * b0) << "k_g " << k_g;
-    // MATH.md §1: a collocated chain interlaces ω_z1 < ω_p1 < ω_z2 < ω_p2.
+    // docs/MATH.md §1: a collocated chain interlaces ω_z1 < ω_p1 < ω_z2 < ω_p2.
     EXPECT_LT(z[0], w[0]);
     EXPECT_LT(w[0], z[1]);
     EXPECT_LT(z[1], w[1]);
@@ -371,7 +371,7 @@ TEST(LumpedLinkChain, FirstLinkModeRisesStrictlyTowardsItsLimitAsElementsGrow) {
   }
 }
 
-// MATH.md §4 puts each element's inertia at the outer end of its segment, a first-order
+// docs/MATH.md §4 puts each element's inertia at the outer end of its segment, a first-order
 // lumping: ω_1(n_e) ≈ ω_1(∞) − c/n_e. So the increments shrink with the step in 1/n_e (the
 // steps 10→15 and 15→30 are both 1/30 and give equal increments to leading order), and
 // n_e·(ω_1(∞) − ω_1(n_e)) tends to a constant. ω_1(∞) by Richardson from n_e = 400 and 800.

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The truth for features and matching tests: a chain's poles (the free chain's modes) and
 // zeros (the modes with the motor held: the motor acceleration FRF is collocated), from the
-// eigenvalues of M, K, D assembled here independently of chain.cpp (MATH.md §2–§4).
+// eigenvalues of M, K, D assembled here independently of chain.cpp (docs/MATH.md §2–§4).
 #pragma once
 
 #include <algorithm>

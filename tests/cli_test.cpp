@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// End-to-end tests of the frfkit command line (FORMATS.md §5): exit codes, one-line errors
+// End-to-end tests of the frfkit command line (docs/FORMATS.md §5): exit codes, one-line errors
 // naming file, line and field, and no output file after bad input.
 #include <sys/wait.h>
 
@@ -202,7 +202,8 @@ TEST_F(Cli, ResponseWritesTheExactFrfOfTheTwoMassPlant) {
   }
   ASSERT_EQ(rows.size(), 4U);
   EXPECT_EQ(rows[0], "freq_hz,re,im,mag_db,phase_deg,coherence");
-  // MATH.md §2 at f = 1 Hz: G = (J_g s² + d_g s + k_g) / (J_m J_g s² + (J_m+J_g)(d_g s + k_g)).
+  // docs/MATH.md §2 at f = 1 Hz: G = (J_g s² + d_g s + k_g) / (J_m J_g s² + (J_m+J_g)(d_g s +
+  // k_g)).
   const std::complex<double> s(0.0, 2.0 * M_PI);
   const std::complex<double> G =
       (0.03 * s * s + 0.03 * s + 5.0) / (0.006 * 0.03 * s * s + 0.036 * (0.03 * s + 5.0));
@@ -221,7 +222,7 @@ TEST_F(Cli, DemoSimulatesTheBundledThesisPlant) {
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["plant"], "thesis_fig_2_7 two_mass");
   EXPECT_EQ(summary["samples"], 60000);
-  // FORMATS.md §1's example rows are the start of this very log.
+  // docs/FORMATS.md §1's example rows are the start of this very log.
   const frf::TimeLog log = frf::read_log(path("demo.csv").string());
   EXPECT_NEAR(log.column("acc_m")[1], 1.29407e-07, 1e-12);
   EXPECT_NEAR(log.column("pos_l")[2], 2.2432e-17, 1e-21);
@@ -239,7 +240,8 @@ TEST_F(Cli, ExternalPlantInClosedLoopNeedsServoGains) {
 }
 
 TEST_F(Cli, ExternalPlantGivesTheLogOfTheSamePlantInProcess) {
-  // The test plant program simulates the Fig 2.7 plant (zoh) behind the FORMATS.md §9 protocol.
+  // The test plant program simulates the Fig 2.7 plant (zoh) behind the docs/FORMATS.md §9
+  // protocol.
   const std::string plant = std::string(FRFKIT_DATASETS) + "/plants/thesis_fig_2_7.json";
   ASSERT_EQ(run(std::string("simulate --plant-command '") + FRFKIT_TEST_PLANT +
                 "' --duration 3 -o " + path("ext.csv").string())

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Closed-form matching (MATH.md §8) from the undamped frequencies of the thesis's parameter
-// sets (MATH.md §13), the Appendix E.1 iteration's convergence and divergence, the strategies
+// Closed-form matching (docs/MATH.md §8) from the undamped frequencies of the thesis's parameter
+// sets (docs/MATH.md §13), the Appendix E.1 iteration's convergence and divergence, the strategies
 // of Table 4.3, the statuses when no positive solution exists, and the parameter FRFs against
-// the chain state spaces (MATH.md §2–§3).
+// the chain state spaces (docs/MATH.md §2–§3).
 #include "match/closed_form.hpp"
 
 #include <gtest/gtest.h>
@@ -193,7 +193,7 @@ TEST(Strategies, PickThePairsOfTable43) {
   EXPECT_DOUBLE_EQ(terminal.omega_p, kTwoPi * 8.0);
   EXPECT_DOUBLE_EQ(highest.omega_z, kTwoPi * 4.0);
   EXPECT_DOUBLE_EQ(highest.omega_p, kTwoPi * 8.0);
-  // J_m = J_tot ω_z²/ω_p² (MATH.md §8).
+  // J_m = J_tot ω_z²/ω_p² (docs/MATH.md §8).
   EXPECT_DOUBLE_EQ(lowest.params.J_m, 0.1 / 4.0);
   EXPECT_DOUBLE_EQ(terminal.params.J_m, 0.1 / 64.0);
   EXPECT_NE(lowest.message.find("(lowest_pair)"), std::string::npos) << lowest.message;

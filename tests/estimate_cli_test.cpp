@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// End-to-end tests of `frfkit estimate` and `frfkit features` (FORMATS.md §2, §3, §5).
+// End-to-end tests of `frfkit estimate` and `frfkit features` (docs/FORMATS.md §2, §3, §5).
 #include <sys/wait.h>
 
 #include <cmath>
@@ -104,7 +104,7 @@ TEST_F(EstimateCli, EstimateThenFeaturesFindsTheThesisPair) {
   const auto feat = nlohmann::json::parse(slurp(path("feat.json")));
   ASSERT_EQ(feat["resonances"].size(), 1U);
   ASSERT_EQ(feat["anti_resonances"].size(), 1U);
-  // MATH.md §2: ω_z = √(k_g/J_g), ω_p = √(k_g (J_m+J_g)/(J_m J_g)).
+  // docs/MATH.md §2: ω_z = √(k_g/J_g), ω_p = √(k_g (J_m+J_g)/(J_m J_g)).
   const double wz = std::sqrt(5.0 / 0.03);
   const double wp = std::sqrt(5.0 * 0.036 / (0.006 * 0.03));
   EXPECT_NEAR(feat["anti_resonances"][0]["omega_rad_s"].get<double>(), wz, 0.005 * wz);

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Features (MATH.md §7): resonances and anti-resonances recovered from the exact FRFs of the
-// thesis's chains (MATH.md §2–§4), whose zeros and poles come from the closed forms or from
+// Features (docs/MATH.md §7): resonances and anti-resonances recovered from the exact FRFs of the
+// thesis's chains (docs/MATH.md §2–§4), whose zeros and poles come from the closed forms or from
 // eigenvalues, on log-spaced and 60 s record lines, with and without noise; the pair count,
-// bands, the no-pair outcome, warnings and the FORMATS.md §3 JSON.
+// bands, the no-pair outcome, warnings and the docs/FORMATS.md §3 JSON.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,7 +62,7 @@ frf::Frf exact_frf(const frf::Chain& chain, const std::vector<double>& freq_hz) 
   return out;
 }
 
-// (1/J_tot) Π (s²/ω_z² + 2ζ_z s/ω_z + 1)/(s²/ω_p² + 2ζ_p s/ω_p + 1) (MATH.md §7).
+// (1/J_tot) Π (s²/ω_z² + 2ζ_z s/ω_z + 1)/(s²/ω_p² + 2ζ_p s/ω_p + 1) (docs/MATH.md §7).
 frf::Frf product_frf(double j_tot, const std::vector<Truth>& zeros, const std::vector<Truth>& poles,
                      const std::vector<double>& freq_hz) {
   frf::Frf out;
@@ -114,7 +114,7 @@ void expect_sections(const std::vector<frf::Section>& got, const std::vector<Tru
   }
 }
 
-// Fig 2.7 (MATH.md §13) and its closed forms (MATH.md §2).
+// Fig 2.7 (docs/MATH.md §13) and its closed forms (docs/MATH.md §2).
 constexpr double kJm = 6e-3, kJg = 30e-3, kDg = 30e-3, kKg = 5.0;
 constexpr double kJl = 60e-3, kKl = 5.0, kDl = 30e-3;
 
@@ -134,7 +134,7 @@ TwoMassTruth two_mass_truth() {
 frf::Chain two_mass() { return frf::two_mass_chain(kJm, kJg, kKg, kDg); }
 frf::Chain three_mass() { return frf::three_mass_chain(kJm, kJg, kJl, kKg, kKl, kDg, kDl); }
 
-// Zeros and poles of MATH.md §3's N and D.
+// Zeros and poles of docs/MATH.md §3's N and D.
 void three_mass_truth(std::vector<Truth>& zeros, std::vector<Truth>& poles) {
   const double Jm = kJm, Jg = kJg, Jl = kJl, kg = kKg, kl = kKl, dg = kDg, dl = kDl;
   const double Jt = Jm + Jg + Jl;
@@ -164,7 +164,7 @@ void expect_two_mass_exact(const std::vector<double>& grid) {
   expect_sections(f.resonances, t.poles, 1e-6, 1e-4, "resonance");
   EXPECT_NEAR(f.dc_gain / t.dc, 1.0, 1e-6);
   EXPECT_NEAR(f.hf_gain / t.hf, 1.0, 1e-6);
-  // The |G| extremum sits at ω_n √(1 − 2ζ²), below |s| (MATH.md §7).
+  // The |G| extremum sits at ω_n √(1 − 2ζ²), below |s| (docs/MATH.md §7).
   const double zp = t.poles[0].zeta;
   EXPECT_NEAR(f.resonances[0].peak_freq_hz,
               t.poles[0].omega * std::sqrt(1.0 - 2.0 * zp * zp) / kTwoPi, 1e-6);

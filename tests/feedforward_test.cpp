@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The inverse-dynamics feed-forward (MATH.md §9, §11, §12): alone, open loop, on the plant it
+// The inverse-dynamics feed-forward (docs/MATH.md §9, §11, §12): alone, open loop, on the plant it
 // inverts it tracks the move (continuous torque: RK4 on the physical chain; held torque: the
-// exact zoh discretisation) to the figures MATH.md §9 gives; its signals satisfy the model's
+// exact zoh discretisation) to the figures docs/MATH.md §9 gives; its signals satisfy the model's
 // own equations; sample() agrees with evaluate(); bad options are named.
 #include "match/feedforward.hpp"
 
@@ -20,7 +20,7 @@ namespace {
 
 constexpr Eigen::Index kPosL = 3;  // row of frf::kChainOutputs
 
-// MATH.md §13, Fig 2.10 and Fig 2.7.
+// docs/MATH.md §13, Fig 2.10 and Fig 2.7.
 const match::ThreeMassParams kFig210{
     .J_m = 6e-3, .J_g = 30e-3, .J_l = 60e-3, .k_g = 5.0, .k_l = 5.0, .d_g = 30e-3, .d_l = 30e-3};
 const match::TwoMassParams kFig27{.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3};
@@ -72,7 +72,7 @@ TEST(Feedforward, ExactThreeMassInverseAloneTracksTheMoveTo1e8InContinuousTime) 
   const match::Feedforward ff(traj, kFig210, {});
   EXPECT_EQ(ff.states(), 2);
   const frf::StateSpace sys = frf::physical_state_space(kFig210.chain());
-  // MATH.md §9: about 4e-9 rad; RK4 at 0.2 ms contributes far less.
+  // docs/MATH.md §9: about 4e-9 rad; RK4 at 0.2 ms contributes far less.
   EXPECT_LE(continuous_tracking_error(sys, traj, ff, 2e-4), 1e-8);
 }
 
@@ -81,7 +81,7 @@ TEST(Feedforward, HeldTorqueAtMidIntervalTracksTo1e6AndAtTheSampleInstantFarWors
   const match::Feedforward ff(traj, kFig210, {});
   const frf::StateSpace sys = frf::physical_state_space(kFig210.chain());
   const double T = 1e-3;
-  // MATH.md §9: 2e-7 rad at mid-interval, 5e-4 rad at t_k (half a sample late).
+  // docs/MATH.md §9: 2e-7 rad at mid-interval, 5e-4 rad at t_k (half a sample late).
   const double mid = held_tracking_error(sys, traj, ff, T, 0.5 * T);
   const double instant = held_tracking_error(sys, traj, ff, T, 0.0);
   EXPECT_LE(mid, 1e-6);
@@ -98,7 +98,7 @@ TEST(Feedforward, ExactTwoMassInverseAloneTracksTheMoveInContinuousTime) {
   EXPECT_LE(continuous_tracking_error(sys, traj, ff, 2e-4), 1e-8);
 }
 
-// The model's own equations (MATH.md §2): J_g φ̈_l = d_g(φ̇_m − φ̇_l) + k_g(φ_m − φ_l) and
+// The model's own equations (docs/MATH.md §2): J_g φ̈_l = d_g(φ̇_m − φ̇_l) + k_g(φ_m − φ_l) and
 // τ = J_m φ̈_m + J_g φ̈_l, with φ̇_m, φ̈_m against central differences of φ_m, φ̇_m.
 TEST(Feedforward, TwoMassSignalsSatisfyTheModelEquationsAndAreDerivativesOfEachOther) {
   const match::Trajectory traj({});

@@ -53,7 +53,7 @@ frf::Frf exact_frf(const Params& p) {
   return out;
 }
 
-/// The sampled-data FRF of the plant with a zero-order hold (MATH.md §6), acc_m row.
+/// The sampled-data FRF of the plant with a zero-order hold (docs/MATH.md §6), acc_m row.
 template <class Params>
 frf::Frf zoh_frf(const Params& p, double fs) {
   frf::Frf out;
@@ -92,7 +92,8 @@ std::vector<double> natural_frequencies(const std::vector<double>& c) {
   return w;
 }
 
-/// The closed form (MATH.md §8) from the damped zeros and poles (roots of N and D, MATH.md §2).
+/// The closed form (docs/MATH.md §8) from the damped zeros and poles (roots of N and D,
+/// docs/MATH.md §2).
 TwoMassParams damped_start(const TwoMassParams& p) {
   const double J_tot = p.total_inertia();
   const auto z = natural_frequencies({p.k_g, p.d_g, p.J_g});
@@ -102,7 +103,7 @@ TwoMassParams damped_start(const TwoMassParams& p) {
   return m.params;
 }
 
-/// The same for three masses (MATH.md §3's N and D).
+/// The same for three masses (docs/MATH.md §3's N and D).
 ThreeMassParams damped_start(const ThreeMassParams& p) {
   const double Jt = p.total_inertia();
   const std::vector<double> n{p.k_g * p.k_l, p.d_g * p.k_l + p.d_l * p.k_g,
@@ -145,7 +146,8 @@ void expect_relative(const std::vector<double>& got, const std::vector<double>& 
 }
 
 /// Ĝ = G (1 + ε), ε complex with independent N(0, σ_k²) parts; coherence γ² = w/(1 + w) with
-/// w_k ∝ 1/σ_k² (MATH.md §8's weight, below its cap), σ_k from `sigma` to 2·sigma along the band.
+/// w_k ∝ 1/σ_k² (docs/MATH.md §8's weight, below its cap), σ_k from `sigma` to 2·sigma along the
+/// band.
 frf::Frf noisy(const frf::Frf& exact, double sigma, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The local polynomial method (MATH.md §6) on simulated chirp records, against the exact
+// The local polynomial method (docs/MATH.md §6) on simulated chirp records, against the exact
 // sampled-data FRF of the plant for the log's hold: accuracy noise-free and at 40 dB, the
 // front padding, the per-line transient choice, the reported std, and bad input.
 #include "frf/lpm.hpp"
@@ -73,7 +73,7 @@ const Record& record(Plant p, frf::Hold hold, frf::Sweep sweep) {
   return it->second;
 }
 
-/// acc_m over tau_m of the plant discretised with `hold` at z = e^{jωT} (MATH.md §6).
+/// acc_m over tau_m of the plant discretised with `hold` at z = e^{jωT} (docs/MATH.md §6).
 std::vector<Complex> exact(Plant p, frf::Hold hold, const std::vector<double>& freq_hz) {
   std::vector<double> omega(freq_hz.size());
   std::transform(freq_hz.begin(), freq_hz.end(), omega.begin(),
@@ -92,7 +92,7 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
-/// Median over the lines in [f_lo, f_hi] of |Ĝ − G| / |G| (MATH.md §6).
+/// Median over the lines in [f_lo, f_hi] of |Ĝ − G| / |G| (docs/MATH.md §6).
 double median_error(const std::vector<double>& freq_hz, const std::vector<Complex>& G, Plant p,
                     frf::Hold hold, double f_lo, double f_hi) {
   std::vector<double> f;
@@ -114,7 +114,7 @@ double median_error(const frf::Frf& est, Plant p, frf::Hold hold, double f_lo, d
   return median_error(est.freq_hz, est.G, p, hold, f_lo, f_hi);
 }
 
-/// The single-record ratio of DFTs Y(k)/U(k) (rectangular window, MATH.md §6) on the lines
+/// The single-record ratio of DFTs Y(k)/U(k) (rectangular window, docs/MATH.md §6) on the lines
 /// k fs/N in [f_lo, f_hi], by a rotating phasor per line.
 frf::Frf dft_ratio(const std::vector<double>& u, const std::vector<double>& y, double f_lo,
                    double f_hi) {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// LtiPlant: the simulated steady state against the exact sampled-data FRF (MATH.md §6),
+// LtiPlant: the simulated steady state against the exact sampled-data FRF (docs/MATH.md §6),
 // modal against dense realisation, block independence, reset, and the first samples of
-// the FORMATS.md §1 alignment.
+// the docs/FORMATS.md §1 alignment.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,7 +29,7 @@ constexpr Eigen::Index kAccM = 2;  // row of the chain state spaces
 frf::Chain fig_2_7() { return frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3); }
 frf::Chain fig_2_10() { return frf::three_mass_chain(6e-3, 30e-3, 60e-3, 5.0, 5.0, 30e-3, 30e-3); }
 
-// Thesis multi-mass parameters (MATH.md §13, Appendix D).
+// Thesis multi-mass parameters (docs/MATH.md §13, Appendix D).
 frf::Chain thesis_lumped(int elements, double d_l = 30e-3) {
   frf::LumpedLink link;
   link.J_m = 6e-3;
@@ -93,7 +93,7 @@ Complex simulated_gain(frf::LtiPlant& plant, double sigma, double f_hz) {
   return {ab(0), ab(1)};
 }
 
-// The exact sampled-data FRF of the acc_m row (MATH.md §6), from the physical state space.
+// The exact sampled-data FRF of the acc_m row (docs/MATH.md §6), from the physical state space.
 Complex sampled_data_gain(const frf::Chain& chain, frf::Hold hold, double f_hz) {
   const std::vector<double> omega = {kTwoPi * f_hz};
   const frf::DiscreteStateSpace d =
@@ -114,7 +114,7 @@ void expect_steady_state_matches_sampled_data_frf(const frf::Chain& chain) {
   }
 }
 
-// Continuous G(jω) of Fig 2.7 (MATH.md §2).
+// Continuous G(jω) of Fig 2.7 (docs/MATH.md §2).
 Complex fig_2_7_acc(double f_hz) {
   const double J_m = 6e-3, J_g = 30e-3, k_g = 5.0, d_g = 30e-3;
   const Complex s(0.0, kTwoPi * f_hz);
@@ -175,8 +175,8 @@ TEST(LtiPlant, FiveElementLumpedLinkSteadyStateSinusoidMatchesTheSampledDataFrf)
   expect_steady_state_matches_sampled_data_frf(thesis_lumped(5));
 }
 
-// MATH.md §6 on Fig 2.7 at 1 kHz: the simulated zoh response is 2 % off G(jω) at 1 Hz and
-// 1.6 % at 5 Hz; the foh response 2e-5 at 1 Hz and 8.5e-5 at 5 Hz (MATH.md says 9e-5; the
+// docs/MATH.md §6 on Fig 2.7 at 1 kHz: the simulated zoh response is 2 % off G(jω) at 1 Hz and
+// 1.6 % at 5 Hz; the foh response 2e-5 at 1 Hz and 8.5e-5 at 5 Hz (docs/MATH.md says 9e-5; the
 // value is 8.496e-5, see Hold.SampledDataFrfEqualsTheAliasedContinuousResponseThroughTheHold).
 TEST(LtiPlant, SimulatedHoldResponseDiffersFromContinuousAsMath6States) {
   const double sigma = slowest_decay_rate(fig_2_7());
@@ -292,7 +292,7 @@ TEST(LtiPlant, AskingForASignalThePlantLacksThrowsLogicError) {
   }
 }
 
-// FORMATS.md §1: sample 0 is at t_0 from rest, so its outputs are C·0 + D tau[0]:
+// docs/FORMATS.md §1: sample 0 is at t_0 from rest, so its outputs are C·0 + D tau[0]:
 // acc_m[0] = tau[0] / J_m (D = 1/J_m) and the motor angle and speed are exactly 0.
 TEST(LtiPlant, FirstSampleFromRestIsTheDirectFeedthroughOnly) {
   const double J_m = 6e-3;

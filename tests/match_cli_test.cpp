@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// End-to-end tests of `frfkit match` and `frfkit identify` (FORMATS.md §4, §5; MATH.md §8).
+// End-to-end tests of `frfkit match` and `frfkit identify` (docs/FORMATS.md §4, §5; docs/MATH.md
+// §8).
 #include <cmath>
 #include <complex>
 #include <filesystem>
@@ -105,7 +106,7 @@ std::complex<double> pair_frf(std::complex<double> s, double J, double wz, doubl
 TEST_F(MatchCli, ClosedFormOfAnExactFrfGivesTheThesisTwoMassParameters) {
   const fs::path frf = exact_frf(plant("thesis_fig_2_7"));
   const auto model = model_from("match " + frf.string() + " --model two_mass --method closed_form");
-  // MATH.md §8: damped |s| differs from the undamped frequencies by O(d²).
+  // docs/MATH.md §8: damped |s| differs from the undamped frequencies by O(d²).
   expect_parameters_within(model, kFig27, 1e-3, "closed form");
   EXPECT_EQ(model["fit"]["method"], "closed_form");
   EXPECT_EQ(model["fit"]["iterations"], 0);
@@ -259,7 +260,7 @@ TEST_F(MatchCli, IdentifyTwoMassFromAFohLogRecoversTheThesisPlant) {
 
 TEST_F(MatchCli, IdentifyTwoMassFromAZohLogRecoversTheThesisPlant) {
   const fs::path log = simulated_log("thesis_fig_2_7", "zoh");
-  // The fit models the zoh (MATH.md §6); the closed form alone reads d_g 40 % high here.
+  // The fit models the zoh (docs/MATH.md §6); the closed form alone reads d_g 40 % high here.
   expect_parameters_within(model_from("identify " + log.string() + " --model two_mass"), kFig27,
                            0.03, "two_mass zoh");
 }
@@ -278,7 +279,7 @@ TEST_F(MatchCli, IdentifyThreeMassFromAZohLogRecoversTheThesisPlant) {
 }
 
 TEST_F(MatchCli, LowestPairOfTheThreeMassPlantIsItsClosedForm) {
-  // MATH.md §3 undamped frequencies of Fig 2.10: ω² are the roots of J_g J_l x² − (J_g k_l +
+  // docs/MATH.md §3 undamped frequencies of Fig 2.10: ω² are the roots of J_g J_l x² − (J_g k_l +
   // J_l k_g + J_l k_l) x + k_g k_l (zeros) and of J_m J_g J_l x² − (…) x + J_tot k_g k_l (poles).
   // Its dampings are stiffness-proportional (d = 0.006 k), so the damped |s| equal them and
   // ζ = 0.006 ω/2.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Reading and writing inverse-model files (FORMATS.md §4).
+// Reading and writing inverse-model files (docs/FORMATS.md §4).
 #include "match/model_file.hpp"
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// match::match_frf at library level (MATH.md §8): the strategy-aware two-mass fit on a plant
+// match::match_frf at library level (docs/MATH.md §8): the strategy-aware two-mass fit on a plant
 // with several pairs keeps the strategy's closed-form match.
 #include <cmath>
 #include <complex>

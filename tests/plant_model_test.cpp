@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Model files read as plants (FORMATS.md §4).
+// Model files read as plants (docs/FORMATS.md §4).
 #include "frf/plant_model.hpp"
 
 #include <gtest/gtest.h>
@@ -51,7 +51,7 @@ TEST(PlantModel, ReadsAMultiMassChainFromArrays) {
 }
 
 TEST(PlantModel, ReadsAMultiMassChainFromLumpedLinkParameters) {
-  // MATH.md §4 with n_e = 2: link inertias J_l·1/5 and J_l·4/5, springs and dampers ×2.
+  // docs/MATH.md §4 with n_e = 2: link inertias J_l·1/5 and J_l·4/5, springs and dampers ×2.
   const frf::PlantModel m = frf::parse_plant_model(
       model_text("multi_mass", R"("J_m": 0.006, "J_g": 0.03, "k_g": 65, "d_g": 0.03,
         "J_l": 0.06, "k_l": 20, "d_l": 0.03, "elements": 2, "J_tip": 0.01)"),

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `--resample`: a jittery log linearly interpolated onto its mean step (FORMATS.md §1).
+// `--resample`: a jittery log linearly interpolated onto its mean step (docs/FORMATS.md §1).
 #include "frf/resample.hpp"
 
 #include <cmath>

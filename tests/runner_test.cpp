@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Chirp runners: open and closed loop, sensor models, the log they write (FORMATS.md §1).
+// Chirp runners: open and closed loop, sensor models, the log they write (docs/FORMATS.md §1).
 #include "frf/runner.hpp"
 
 #include <cmath>

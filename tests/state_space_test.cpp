@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The sampled-data system of MATH.md §6: discretise() on a case with a closed form, and
+// The sampled-data system of docs/MATH.md §6: discretise() on a case with a closed form, and
 // the hold's effect on the thesis plants against the continuous transfer functions of
-// MATH.md §2 and §3 written out here.
+// docs/MATH.md §2 and §3 written out here.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,9 +23,9 @@ using Complex = std::complex<double>;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr Eigen::Index kAccM = 2;  // row of the chain state spaces
 
-// Thesis Fig 2.7 (MATH.md §2).
+// Thesis Fig 2.7 (docs/MATH.md §2).
 constexpr double kJm = 6e-3, kJg = 30e-3, kKg = 5.0, kDg = 30e-3;
-// Thesis Fig 2.10 link (MATH.md §3), with the Fig 2.7 motor and gearbox.
+// Thesis Fig 2.10 link (docs/MATH.md §3), with the Fig 2.7 motor and gearbox.
 constexpr double kJl = 60e-3, kKl = 5.0, kDl = 30e-3;
 
 Complex two_mass_acc(Complex s) {
@@ -118,14 +118,14 @@ TEST(StateSpace, FohIntegratorFrfIsTheTrapezoidalRule) {
   }
 }
 
-// MATH.md §6: on Fig 2.7 at 1 kHz the zoh acceleration FRF is 2 % off G(jω) at 1 Hz and
+// docs/MATH.md §6: on Fig 2.7 at 1 kHz the zoh acceleration FRF is 2 % off G(jω) at 1 Hz and
 // 1.6 % at 5 Hz (tolerances: half a unit in the last digit given).
 TEST(Hold, ZohAccelerationFrfOfFig27DiffersFromContinuousAsMath6States) {
   EXPECT_NEAR(hold_error(fig_2_7(), two_mass_acc, 1.0, 1e-3, frf::Hold::zoh), 0.02, 0.005);
   EXPECT_NEAR(hold_error(fig_2_7(), two_mass_acc, 5.0, 1e-3, frf::Hold::zoh), 0.016, 0.0005);
 }
 
-// MATH.md §6: the foh differences are 2e-5 at 1 Hz and 9e-5 at 5 Hz. The 5 Hz figure is
+// docs/MATH.md §6: the foh differences are 2e-5 at 1 Hz and 9e-5 at 5 Hz. The 5 Hz figure is
 // 8.496e-5 by the aliasing sum of the next test (and by discretise()), which rounds to 8e-5,
 // not 9e-5: asserted here as 8.5e-5 with a tolerance of half a unit in its last digit.
 TEST(Hold, FohAccelerationFrfOfFig27DiffersFromContinuousAsMath6States) {
@@ -170,7 +170,7 @@ TEST(Hold, SampledDataFrfEqualsTheAliasedContinuousResponseThroughTheHold) {
   }
 }
 
-// MATH.md §6: the foh error shrinks as (ωT)²: halving T divides it by 4, twice over.
+// docs/MATH.md §6: the foh error shrinks as (ωT)²: halving T divides it by 4, twice over.
 // Frequencies away from the anti-resonances (Fig 2.7: 2.05 Hz; Fig 2.10: 0.96, 3.10 Hz).
 TEST(Hold, FohErrorShrinksAsOmegaTSquaredOnTheTwoMassPlant) {
   for (const double f : {0.5, 1.0, 5.0, 10.0, 20.0}) {
@@ -192,7 +192,7 @@ TEST(Hold, FohErrorShrinksAsOmegaTSquaredOnTheThreeMassPlant) {
   }
 }
 
-// MATH.md §6: poles map exactly, z = e^{sT}: the eigenvalues of Φ are e^{λT}.
+// docs/MATH.md §6: poles map exactly, z = e^{sT}: the eigenvalues of Φ are e^{λT}.
 TEST(StateSpace, DiscretisedPolesAreTheExponentialsOfTheContinuousOnes) {
   const frf::StateSpace s = frf::physical_state_space(fig_2_10());
   const double T = 1e-3;
@@ -213,7 +213,7 @@ TEST(StateSpace, DiscretisedPolesAreTheExponentialsOfTheContinuousOnes) {
 // so the exact Φ has the block [1 T; 0 1] there and Γ0 = [T²/2; T] / J_tot, however stiff
 // the elastic part. On the 15-element thesis chain ‖A T‖ ≈ 1.4e4.
 TEST(StateSpace, DiscretiseKeepsTheRigidBodyBlockOfAStiffChainExact) {
-  // Thesis Appendix D (MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
+  // Thesis Appendix D (docs/MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
   frf::LumpedLink link{6e-3, 30e-3, 65.0, 30e-3, 60e-3, 20.0, 30e-3};
   link.elements = 15;
   const frf::Chain chain = frf::lumped_link_chain(link);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// An external plant for the FORMATS.md §9 protocol tests: the thesis two-mass plant
+// An external plant for the docs/FORMATS.md §9 protocol tests: the thesis two-mass plant
 // (J_m 6e-3, J_g 30e-3, k_g 5, d_g 30e-3) sampled with a zero-order hold, one sample per
 // line, answering `acc_m pos_m vel_m pos_l`. It checks that t_k = k / fs exactly (exit
 // status 4 otherwise). One flag makes it misbehave:

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The window-cascade trajectory of MATH.md §10: the thesis's default move and its realised
-// maxima (the figures MATH.md §10 gives), derivatives against central differences of the
+// The window-cascade trajectory of docs/MATH.md §10: the thesis's default move and its realised
+// maxima (the figures docs/MATH.md §10 gives), derivatives against central differences of the
 // analytic lower derivative, every limit respected over a sweep of moves and limits (short
 // moves included), continuity at the breakpoints, and bad options.
 #include "match/trajectory.hpp"
@@ -24,7 +24,7 @@ TEST(Trajectory, ThesisMoveHasTheSevenWindowsAndTheRealisedMaximaOfMath10) {
   EXPECT_NEAR(traj.duration(), 1.5, 1e-15);
   EXPECT_EQ(traj.continuous_derivatives(), 6);
   const match::TrajectoryMaxima m = traj.realised_maxima();
-  // MATH.md §10: v 1, a 4.958, j 45.8, s 666.7.
+  // docs/MATH.md §10: v 1, a 4.958, j 45.8, s 666.7.
   EXPECT_NEAR(m.velocity, 1.0, 5e-4);
   EXPECT_NEAR(m.acceleration, 4.958, 5e-4);
   EXPECT_NEAR(m.jerk, 45.8, 0.05);
@@ -107,7 +107,7 @@ TEST(Trajectory, FourWindowsMeetEachLimitExactlyWhenEveryWindowIsLongEnough) {
 }
 
 TEST(Trajectory, ShortMoveLengthensItsWindowsFromTheLastOneUp) {
-  // Δq = 0.2: T₁ = 0.2 would be shorter than T₂ + T₃ + T₄ = 0.35 (MATH.md §10).
+  // Δq = 0.2: T₁ = 0.2 would be shorter than T₂ + T₃ + T₄ = 0.35 (docs/MATH.md §10).
   const match::Trajectory traj({.q0 = 0.0, .q1 = 0.2, .extra_smoothing = 0});
   ASSERT_EQ(traj.windows().size(), 4U);
   EXPECT_NEAR(traj.windows()[0], 0.35, 1e-15);

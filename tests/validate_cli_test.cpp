@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// End-to-end tests of `frfkit validate` (FORMATS.md §5–§7): the result file, the thesis gains
+// End-to-end tests of `frfkit validate` (docs/FORMATS.md §5–§7): the result file, the thesis gains
 // by plant type, the time series, an unstable loop recorded, and bad input refused by name.
 #include <filesystem>
 #include <fstream>
@@ -43,7 +43,7 @@ class ValidateCli : public frfkit::test::CliTest {
 
 const std::string kLimits = "\"limits\": [1.0, 5.0, 50.0, 1000.0],\n";
 
-// MATH.md §11: Fig 2.7 PID only, 0.0586 rad / 0.500 rad/s.
+// docs/MATH.md §11: Fig 2.7 PID only, 0.0586 rad / 0.500 rad/s.
 TEST_F(ValidateCli, PidOnlyOnFig27GivesTheMath11FiguresWithTheLumpedGains) {
   const auto j = result_of("--plant " + plant("thesis_fig_2_7") + " --inverse none");
   EXPECT_EQ(j["format"], "frfkit.validation/1");
@@ -112,7 +112,7 @@ TEST_F(ValidateCli, ATrajectoryFileSetsTheRunAndTheSeriesHasOneRowPerSample) {
   EXPECT_EQ(last.substr(last.find(',') + 1, 5), "-0.5,");  // the reference ends at q1
 }
 
-// k_v T / J_m ≫ 2: the sampled velocity loop diverges; the result records it (FORMATS §5).
+// k_v T / J_m ≫ 2: the sampled velocity loop diverges; the result records it (docs/FORMATS.md §5).
 TEST_F(ValidateCli, AnUnstableGainSetIsRecordedWithItsReasonAndExitsOne) {
   const fs::path series = path("series.csv");
   const auto j = result_of("--plant " + plant("thesis_fig_2_10") + " --inverse " +
@@ -209,7 +209,7 @@ TEST_F(ValidateCli, ReproduceThesisGivesMath11FiguresAndTable4Point3Order) {
     EXPECT_FALSE(row["note"].get<std::string>().empty());
   }
   EXPECT_EQ(types, (std::set<std::string>{"2-mass", "3-mass", "multi-mass", "FEM"}));
-  // MATH.md §11's PID-only figures, within 3 %.
+  // docs/MATH.md §11's PID-only figures, within 3 %.
   struct Pid {
     const char* file;
     double angle, speed;

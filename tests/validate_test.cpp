@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Closed-loop tracking runs (MATH.md §9, §11–§13): the PID-only figures of MATH.md §11 on its
-// four plants, the thesis's inverse-model errors with its own feed-forward variant, the exact
+// Closed-loop tracking runs (docs/MATH.md §9, §11–§13): the PID-only figures of docs/MATH.md §11 on
+// its four plants, the thesis's inverse-model errors with its own feed-forward variant, the exact
 // inverse two orders of magnitude below them, the thesis's Table 4.3 order of the two-mass
 // matching strategies on three-mass plants, the §3.6 compensation of a compliance the inverse
 // model gets wrong, and bad input: rejected options, and an unstable loop reported and stopped.
@@ -25,7 +25,7 @@
 
 namespace {
 
-// MATH.md §13.
+// docs/MATH.md §13.
 const match::TwoMassParams kFig27{.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3};
 const match::TwoMassParams kAppB32{.J_m = 6e-3, .J_g = 30e-3, .k_g = 32.0, .d_g = 30e-3};
 const match::ThreeMassParams kFig210{
@@ -46,7 +46,7 @@ match::ValidationResult run(const frf::StateSpace& sys,
   return match::validate_tracking(sys, inv, {.feedforward = kind});
 }
 
-// MATH.md §11: the faithful reproduction's PID-only figures, max angle / speed error.
+// docs/MATH.md §11: the faithful reproduction's PID-only figures, max angle / speed error.
 TEST(Validate, PidOnlyErrorsAreWithin3PercentOfMath11OnItsFourPlants) {
   struct Case {
     const char* name;
@@ -68,7 +68,7 @@ TEST(Validate, PidOnlyErrorsAreWithin3PercentOfMath11OnItsFourPlants) {
   }
 }
 
-// MATH.md §13 / Table 4.1: 0.004 rad two-on-two and three-on-three with the thesis's inverse.
+// docs/MATH.md §13 / Table 4.1: 0.004 rad two-on-two and three-on-three with the thesis's inverse.
 TEST(Validate, ThesisFeedforwardVariantReproducesTheThesisAngleErrorsWithin1Point5) {
   const match::ValidationResult two = run(plant(kFig27), kFig27, match::FeedforwardKind::thesis);
   const match::ValidationResult three =
@@ -97,7 +97,7 @@ TEST(Validate, ExactMatchedInverseWithTheSampledServoIsAHundredTimesBetterThanTh
 }
 
 // The exact features of a three-mass plant: its damped zeros (N(s)) and poles (D(s)) of
-// MATH.md §3 as sections, and the DC gain 1/J_tot.
+// docs/MATH.md §3 as sections, and the DC gain 1/J_tot.
 frf::Features exact_features(const match::ThreeMassParams& p) {
   const double Jt = p.total_inertia();
   const Eigen::Matrix<double, 5, 1> N{p.k_g * p.k_l, p.d_g * p.k_l + p.d_l * p.k_g,

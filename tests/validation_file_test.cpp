@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Trajectory files (FORMATS.md §7) read strictly, and validation results (§6) written as
+// Trajectory files (docs/FORMATS.md §7) read strictly, and validation results (§6) written as
 // specified: error figures only for a stable run.
 #include "match/validation_file.hpp"
 

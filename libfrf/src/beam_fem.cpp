@@ -18,7 +18,7 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("BeamFem: " + what);
 }
 
-// Link-side matrices over [θ, w_1, w′_1, …, w_n, w′_n] (MATH.md §5).
+// Link-side matrices over [θ, w_1, w′_1, …, w_n, w′_n] (docs/MATH.md §5).
 struct LinkMatrices {
   Eigen::MatrixXd M, K;
 };
@@ -81,7 +81,7 @@ LinkMatrices link_matrices(const BeamFem& b) {
   return out;
 }
 
-// The bending damping on the deflection block (MATH.md §5): modal, M V diag(2ζω) Vᵀ M with
+// The bending damping on the deflection block (docs/MATH.md §5): modal, M V diag(2ζω) Vᵀ M with
 // V the mass-normalised modes of the hub-locked beam, or Rayleigh α M + β K.
 Eigen::MatrixXd beam_damping(const BeamFem& b, const Eigen::MatrixXd& Mw,
                              const Eigen::MatrixXd& Kw) {
@@ -158,7 +158,7 @@ BeamFemModel beam_fem_model(const BeamFem& beam) {
   const double L = beam.length_m;
   const double N = beam.gear_ratio;
 
-  // MATH.md §5 in modal coordinates, the rigid-body mode apart as decoupled_state_space
+  // docs/MATH.md §5 in modal coordinates, the rigid-body mode apart as decoupled_state_space
   // does for the chains of §4: the rigid rotation exactly (K r = D r = 0 hold entry by
   // entry), the flexible modes from K φ = ω² M φ, made M-orthogonal to it to rounding.
   Eigen::VectorXd rigid = Eigen::VectorXd::Zero(q);

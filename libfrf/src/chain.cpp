@@ -47,7 +47,7 @@ Chain lumped_link_chain(const LumpedLink& link) {
   if (link.elements < 1) throw std::invalid_argument("LumpedLink: elements must be >= 1");
   if (!(link.J_tip >= 0.0)) throw std::invalid_argument("LumpedLink: J_tip must be >= 0");
   const int n = link.elements;
-  // MATH.md §4: element i has inertia J_l i²/Σj² (point masses at radius iL/n_e), and
+  // docs/MATH.md §4: element i has inertia J_l i²/Σj² (point masses at radius iL/n_e), and
   // n_e springs of n_e k_l (and dampers n_e d_l) in series give the link's k_l (d_l).
   double sum_sq = 0.0;
   for (int j = 1; j <= n; ++j) sum_sq += static_cast<double>(j) * j;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Internal: the strict CSV reader shared by the time log (FORMATS.md §1) and the frequency
-// response (FORMATS.md §2). Not installed.
+// Internal: the strict CSV reader shared by the time log (docs/FORMATS.md §1) and the frequency
+// response (docs/FORMATS.md §2). Not installed.
 #pragma once
 
 #include <cstddef>

@@ -50,7 +50,7 @@ std::string num(double v) {
   return s.str();
 }
 
-/// A line used for picking and fitting: ω [rad/s], the measured G, its weight (MATH.md §8).
+/// A line used for picking and fitting: ω [rad/s], the measured G, its weight (docs/MATH.md §8).
 struct Line {
   double omega;
   Complex g;
@@ -118,7 +118,7 @@ std::vector<std::vector<Extremum>> simplify(const std::vector<double>& y, std::v
   return by_count;
 }
 
-/// ζ from the half-power width around extremum `x` (MATH.md §7: ζ ≈ Δω/(2ω)); the crossing of
+/// ζ from the half-power width around extremum `x` (docs/MATH.md §7: ζ ≈ Δω/(2ω)); the crossing of
 /// log|G| = y_x ∓ ½ ln 2 is looked for within a factor 2 in ω on each side.
 double half_power_zeta(const std::vector<Line>& lines, const std::vector<double>& y,
                        const Extremum& x) {
@@ -318,7 +318,7 @@ Model start_model(const Picks& picks, const std::vector<Line>& lines,
     const auto& [z, pk] = picks.pairs[static_cast<std::size_t>(p)];
     const double zz = half_power_zeta(lines, y, z);
     const double zp = half_power_zeta(lines, y, pk);
-    // The section's |G| extremum lies at ω_n √(1 − 2ζ²) (MATH.md §7).
+    // The section's |G| extremum lies at ω_n √(1 − 2ζ²) (docs/MATH.md §7).
     m.theta(1 + 4 * p) = std::log(lines[z.index].omega / std::sqrt(1.0 - 2.0 * zz * zz));
     m.theta(2 + 4 * p) = zz;
     m.theta(3 + 4 * p) = std::log(lines[pk.index].omega / std::sqrt(1.0 - 2.0 * zp * zp));
@@ -414,7 +414,7 @@ sorted_sections(const Model& m) {
   return {zeros, poles};
 }
 
-/// z1 < p1 < z2 < p2 < …, as a collocated chain's FRF has (MATH.md §7).
+/// z1 < p1 < z2 < p2 < …, as a collocated chain's FRF has (docs/MATH.md §7).
 bool interlaced(const std::vector<std::pair<double, double>>& zeros,
                 const std::vector<std::pair<double, double>>& poles) {
   for (std::size_t i = 0; i < zeros.size(); ++i) {
@@ -501,7 +501,7 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
     if (!frf.coherence.empty()) {
       const double c = frf.coherence[i];
       if (c < options.min_coherence) continue;
-      w = c / (1.0 - std::min(c, 0.999));  // MATH.md §8: γ²/(1 − min(γ², 0.999))
+      w = c / (1.0 - std::min(c, 0.999));  // docs/MATH.md §8: γ²/(1 − min(γ², 0.999))
     }
     lines.push_back({kTwoPi * f, frf.G[i], w});
   }

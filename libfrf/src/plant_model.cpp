@@ -104,7 +104,7 @@ Chain read_chain(const std::string& model, const json& p, const Reader& r) {
                             r.number(p, "d_g", Rule::non_negative),
                             r.number(p, "d_l", Rule::non_negative));
   }
-  // multi_mass: explicit arrays, or the lumped link of MATH.md §4.
+  // multi_mass: explicit arrays, or the lumped link of docs/MATH.md §4.
   if (p.contains("inertias")) {
     Chain c{r.numbers(p, "inertias", Rule::positive), r.numbers(p, "stiffnesses", Rule::positive),
             r.numbers(p, "dampings", Rule::non_negative)};
@@ -134,7 +134,7 @@ Chain read_chain(const std::string& model, const json& p, const Reader& r) {
   return lumped_link_chain(link);
 }
 
-// The beam_fem parameters of FORMATS.md §4 (MATH.md §5).
+// The beam_fem parameters of docs/FORMATS.md §4 (docs/MATH.md §5).
 BeamFem read_beam(const json& p, const Reader& r) {
   using Rule = Reader::Rule;
   // Beyond a few hundred elements the dense O(n³) eigenproblem takes seconds; the modes

@@ -20,7 +20,7 @@ namespace frf {
 namespace {
 
 constexpr std::string_view kFormat = "frfkit.log/1";
-constexpr double kMaxJitter = 1e-6;  // FORMATS.md §1
+constexpr double kMaxJitter = 1e-6;  // docs/FORMATS.md §1
 
 using detail::trim;
 
@@ -118,7 +118,7 @@ void check_writable(const TimeLog& log) {
   }
 }
 
-/// The log of a table read, after the checks of FORMATS.md §1 that need the whole table.
+/// The log of a table read, after the checks of docs/FORMATS.md §1 that need the whole table.
 TimeLog log_from_table(detail::CsvTable table, const std::string& file,
                        const ReadLogOptions& options) {
   check_sample_rate(table, file);

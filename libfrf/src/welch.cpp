@@ -530,7 +530,7 @@ std::vector<std::complex<double>> WelchSpectra::Sry() const {
 
 namespace {
 
-/// Hv of MATH.md §6, (Syy − Suu + √((Suu − Syy)² + 4|Suy|²)) / (2 Syu), with the numerator
+/// Hv of docs/MATH.md §6, (Syy − Suu + √((Suu − Syy)² + 4|Suy|²)) / (2 Syu), with the numerator
 /// rationalised when Syy − Suu < 0 so that it does not cancel.
 std::complex<double> total_least_squares(double suu, double syy, std::complex<double> suy) {
   const double a = syy - suu;

@@ -90,13 +90,13 @@ TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p
                 hz(omega_p) + " (a collocated two-mass FRF has 0 < ω_z < ω_p)";
     return m;
   }
-  // MATH.md §8.
+  // docs/MATH.md §8.
   const double J_tot = 1.0 / dc_gain;
   TwoMassParams& p = m.params;
   p.J_m = J_tot * (omega_z * omega_z) / (omega_p * omega_p);
   p.J_g = J_tot - p.J_m;
   p.k_g = p.J_g * omega_z * omega_z;
-  // ζ_z = d_g / (2 √(J_g k_g)) (MATH.md §2).
+  // ζ_z = d_g / (2 √(J_g k_g)) (docs/MATH.md §2).
   p.d_g = 2.0 * std::max(zeta_z, 0.0) * std::sqrt(p.J_g * p.k_g);
   m.status = MatchStatus::ok;
   m.message = "two_mass from the pair " + hz(omega_z) + " / " + hz(omega_p);
@@ -123,7 +123,7 @@ ThreeMassMatch closed_form_three_mass(double dc_gain, double omega_z1, double om
                 " / " + hz(omega_p2) + " do not interlace (ω_z1 < ω_p1 < ω_z2 < ω_p2)";
     return m;
   }
-  // MATH.md §8 (with §3's a₁, a₀, b₁, b₀).
+  // docs/MATH.md §8 (with §3's a₁, a₀, b₁, b₀).
   const double J_tot = 1.0 / dc_gain;
   const double z1 = omega_z1 * omega_z1;
   const double z2 = omega_z2 * omega_z2;
@@ -195,7 +195,7 @@ TwoMassMatch appendix_e1(double dc_gain, double omega_z, double omega_p,
   m.message = std::string("Appendix E.1 ") + (r >= 1.0 ? "does not converge" : "did not converge") +
               " in " + std::to_string(options.max_iterations) +
               " iterations: its contraction factor r = ω_z²/(ω_p² − ω_z²) = " + num(r) +
-              (r >= 1.0 ? " is not below 1 (J_g ≤ J_m, MATH.md §8)" : "");
+              (r >= 1.0 ? " is not below 1 (J_g ≤ J_m, docs/MATH.md §8)" : "");
   return m;
 }
 

@@ -74,7 +74,7 @@ class Cascade {
     return y;
   }
 
-  /// ω²/(s + ω²) twice after a derivative: Eq. 3.9 as printed (MATH.md §11).
+  /// ω²/(s + ω²) twice after a derivative: Eq. 3.9 as printed (docs/MATH.md §11).
   Form smoothed_derivative(const Form& x, double omega_c) {
     const double w2 = omega_c * omega_c;
     return lag(lag(derivative(x), 1.0, 1.0 / w2), 1.0, 1.0 / w2);
@@ -91,7 +91,7 @@ struct Inverse {
   Form position, velocity, acceleration, torque;
 };
 
-// MATH.md §9 (exact) and §11 / thesis Eq. 3.7 (thesis), two-mass.
+// docs/MATH.md §9 (exact) and §11 / thesis Eq. 3.7 (thesis), two-mass.
 Inverse two_mass_inverse(Cascade& c, const Form& x, const TwoMassParams& p,
                          const FeedforwardOptions& o) {
   const Form acc_l = c.derivative(c.derivative(x));
@@ -108,7 +108,7 @@ Inverse two_mass_inverse(Cascade& c, const Form& x, const TwoMassParams& p,
   return r;
 }
 
-// MATH.md §9 (exact) and §11 / thesis Eq. 3.8 (thesis), three-mass.
+// docs/MATH.md §9 (exact) and §11 / thesis Eq. 3.8 (thesis), three-mass.
 Inverse three_mass_inverse(Cascade& c, const Form& x, const ThreeMassParams& p,
                            const FeedforwardOptions& o) {
   const bool thesis = o.kind == FeedforwardKind::thesis;
@@ -154,7 +154,7 @@ int highest_order(const Form& f) {
 }
 
 /// The distinct subset sums T_S of the windows within [0, duration]: the breakpoints of the
-/// piecewise-polynomial trajectory (MATH.md §10).
+/// piecewise-polynomial trajectory (docs/MATH.md §10).
 std::vector<double> breakpoints(const Trajectory& traj) {
   std::vector<double> sums{0.0};
   for (const double w : traj.windows()) {
@@ -218,7 +218,7 @@ Feedforward::Feedforward(const Trajectory& trajectory, const InverseParams& mode
 
   // The uncompensated model gives c; with a relation a second model runs on
   // s = φ_l − γ c (γ = speed_slope), and its position gets −(α − γ) c − β on top, so its
-  // input is φ_l − α c − β in angle and φ_l⁽ᵏ⁾ − γ c⁽ᵏ⁾ in every derivative (MATH.md §12).
+  // input is φ_l − α c − β in angle and φ_l⁽ᵏ⁾ − γ c⁽ᵏ⁾ in every derivative (docs/MATH.md §12).
   Cascade cascade;
   const Form link = Cascade::phi(0);
   Inverse inv = build_inverse(cascade, link, model, options_);

@@ -30,7 +30,7 @@ using detail::FitLines;
 constexpr double kZetaStart = 0.02;      // damping ratio of a damping that starts at 0
 constexpr double kBandTolerance = 1e-9;  // relative slack at the FRF's first and last line
 constexpr double kSearchFactor = 10.0;   // NLopt box: each θ within a factor 10 of the start
-constexpr double kWeightCap = 0.999;     // MATH.md §8: w = γ²/(1 − min(γ², 0.999))
+constexpr double kWeightCap = 0.999;     // docs/MATH.md §8: w = γ²/(1 − min(γ², 0.999))
 
 [[noreturn]] void fail(const std::string& field, const std::string& reason) {
   throw frf::InputError("", 0, field, reason);
@@ -40,8 +40,8 @@ std::string num(double v) { return frf::format_double(v); }
 
 std::string band_text(double lo, double hi) { return num(lo) + "–" + num(hi) + " Hz"; }
 
-/// The parameter structs as arrays in FORMATS.md §4's order, and the (inertia, stiffness)
-/// each damping's ζ = 0.02 start is scaled by: d = 2ζ √(J k) (MATH.md §2).
+/// The parameter structs as arrays in docs/FORMATS.md §4's order, and the (inertia, stiffness)
+/// each damping's ζ = 0.02 start is scaled by: d = 2ζ √(J k) (docs/MATH.md §2).
 template <ModelType M>
 struct Api;
 
@@ -74,7 +74,7 @@ constexpr std::array<std::pair<FitMethod, std::string_view>, 2> kMethodNames{{
     {FitMethod::nlopt, "nlopt"},
 }};
 
-/// The weighted lines of the band (MATH.md §8), after checking the FRF and the band.
+/// The weighted lines of the band (docs/MATH.md §8), after checking the FRF and the band.
 FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parameters,
                       FitResult& result) {
   frf::check_frf(frf, 1);
@@ -292,7 +292,7 @@ void solve(const FitLines& lines, const std::array<double, detail::Model<M>::kPa
     return;
   }
 
-  // Errors on the lines, unweighted (MATH.md §8's log error: real part ln-magnitude, imaginary
+  // Errors on the lines, unweighted (docs/MATH.md §8's log error: real part ln-magnitude, imaginary
   // part phase).
   const std::size_t k = lines.size();
   r.resize(2 * k);
@@ -320,7 +320,7 @@ void solve(const FitLines& lines, const std::array<double, detail::Model<M>::kPa
 
   // Standard deviations: the covariance (J^T J)^{-1} of the weighted residuals at the
   // solution, scaled by the residual variance s² = 2·cost/(2K − p) = Σ r²/(n − p) over the
-  // n = 2K real residuals and p free variables (MATH.md §8), then σ_θ = θ σ_{log θ}.
+  // n = 2K real residuals and p free variables (docs/MATH.md §8), then σ_θ = θ σ_{log θ}.
   const double dof = 2.0 * kd - static_cast<double>(free_index.size());
   Eigen::MatrixXd c;
   if (dof <= 0.0 || !inverse_normal_matrix(*cost, x.data(), L::kSize, free_index, c)) {
@@ -357,7 +357,7 @@ FitResult fit(const frf::Frf& frf, const typename Api<M>::Params& start,
   for (std::size_t j = 0; j < Model::kDampings.size(); ++j) {
     double& d = theta[static_cast<std::size_t>(Model::kDampings[j])];
     const auto [inertia, stiffness] = Api<M>::kDampingScale[j];
-    // ζ = d / (2√(J k)) (MATH.md §2): a damping of 0 starts at ζ = 0.02.
+    // ζ = d / (2√(J k)) (docs/MATH.md §2): a damping of 0 starts at ζ = 0.02.
     if (!(d > 0.0)) {
       d = 2.0 * kZetaStart *
           std::sqrt(theta[static_cast<std::size_t>(inertia)] *

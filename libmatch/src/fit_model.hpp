@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The residuals of the full-FRF fit (MATH.md §8), shared by the Ceres solve (fit.cpp) and the
+// The residuals of the full-FRF fit (docs/MATH.md §8), shared by the Ceres solve (fit.cpp) and the
 // NLopt search (global_search.cpp). Private to libmatch: Ceres stays out of public headers.
 #pragma once
 
@@ -36,8 +36,8 @@ struct FitLines {
   std::size_t size() const { return omega.size(); }
 };
 
-/// The polynomials N(s), D(s) of G = N/D (MATH.md §2, §3), coefficients of s⁰ first, from the
-/// parameters θ in FORMATS.md §4's order.
+/// The polynomials N(s), D(s) of G = N/D (docs/MATH.md §2, §3), coefficients of s⁰ first, from the
+/// parameters θ in docs/FORMATS.md §4's order.
 template <ModelType M>
 struct Model;
 
@@ -93,7 +93,7 @@ struct Model<ModelType::three_mass> {
   }
 };
 
-/// The layout of the variables x: log θ (FORMATS.md §4's order), then, with extras, the dead
+/// The layout of the variables x: log θ (docs/FORMATS.md §4's order), then, with extras, the dead
 /// time T_d [s] and the motor friction d_m [N·m·s/rad] (both ≥ 0, not logged: 0 is allowed).
 template <ModelType M, bool kExtras>
 struct Layout {
@@ -146,8 +146,8 @@ inline double half_log_ratio(double a, double b) {
   return odd_series(t, -t * t);
 }
 
-/// The fit's weighted residuals r_k = √w_k (log G_θ(jω_k) − log Ĝ_k) (MATH.md §8) for the
-/// continuous model, G_θ = N/D (MATH.md §2, §3), times e^{−jωT_d} and with motor friction
+/// The fit's weighted residuals r_k = √w_k (log G_θ(jω_k) − log Ĝ_k) (docs/MATH.md §8) for the
+/// continuous model, G_θ = N/D (docs/MATH.md §2, §3), times e^{−jωT_d} and with motor friction
 /// G = sN/(sD + d_m N) (fit.hpp) when kExtras: real parts of the K lines in r[0, K), imaginary
 /// parts (the phase error, wrapped into (−π, π]) in r[K, 2K), with their analytic Jacobian.
 ///
@@ -534,7 +534,7 @@ class ContinuousCost final : public ceres::CostFunction {
 std::vector<std::complex<double>> polynomial_roots(std::span<const double> c);
 
 /// The sampled-data FRF at z_k = e^{jω_k T} of G = sN/(sD + d_m N) (d_m = 0: G = N/D) with the
-/// input held by a zero-order hold (MATH.md §6), by partial fractions:
+/// input held by a zero-order hold (docs/MATH.md §6), by partial fractions:
 /// G(s)/s = N(s)/Q(s) = Σ_i r_i/(s − p_i), Q = sD + d_m N (a pole at 0 when d_m = 0),
 /// r_i = N(p_i)/Q'(p_i), G_zoh(z) = (1 − z⁻¹) Σ_i r_i/(1 − e^{p_i T} z⁻¹). Writes `out` (one
 /// value per line); returns false when a value is not finite (repeated poles).
@@ -578,7 +578,7 @@ struct SearchResult {
 };
 
 /// Bounded global minimisation of cost(x) over lower ≤ x ≤ upper (NLopt): GN_DIRECT_L, then
-/// LN_BOBYQA polishing the better of its best point and the start `x` (MATH.md §8). `x` is the
+/// LN_BOBYQA polishing the better of its best point and the start `x` (docs/MATH.md §8). `x` is the
 /// start on entry and the solution on return. A cost that cannot be evaluated is +∞.
 SearchResult global_search(const std::function<double(const double*)>& cost, std::vector<double>& x,
                            const std::vector<double>& lower, const std::vector<double>& upper);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Bounded global search for the full-FRF fit (MATH.md §8: NLopt when the start is poor).
+// Bounded global search for the full-FRF fit (docs/MATH.md §8: NLopt when the start is poor).
 #include <algorithm>
 #include <cmath>
 #include <functional>

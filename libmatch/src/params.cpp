@@ -24,7 +24,7 @@ void check_non_negative(double v, const char* name) {
   }
 }
 
-// MATH.md §3's D(s), highest power first (Horner).
+// docs/MATH.md §3's D(s), highest power first (Horner).
 Complex three_mass_denominator(const ThreeMassParams& p, Complex s) {
   const double Jt = p.total_inertia();
   const double d4 = p.J_m * p.J_g * p.J_l;

@@ -24,7 +24,7 @@ constexpr std::array<std::pair<Method, std::string_view>, 4> kMethods{{
     {Method::nlopt, "nlopt"},
 }};
 
-/// MATH.md §8's closed form, d_g from ζ_z1 and, for three masses, stiffness-proportional
+/// docs/MATH.md §8's closed form, d_g from ζ_z1 and, for three masses, stiffness-proportional
 /// dampings d = β k with β the mean of 2ζ/ω over the four sections: every mode of such a chain,
 /// and of its motor-clamped part (the zeros), has ζ = βω/2.
 void closed_form(const frf::Features& feat, const MatchOptions& o, MatchOutcome& out) {
@@ -75,8 +75,8 @@ struct Errors {
 };
 
 /// Unweighted rms errors of the model's FRF against `frf` on the lines in [lo, hi] (as the fit
-/// reports them): the sampled-data FRF when the FRF's hold is zoh at a known rate (MATH.md §6),
-/// continuous otherwise.
+/// reports them): the sampled-data FRF when the FRF's hold is zoh at a known rate (docs/MATH.md
+/// §6), continuous otherwise.
 Errors model_errors(const frf::Frf& frf, const InverseModel& model, double lo, double hi) {
   std::vector<double> omega;
   std::vector<std::complex<double>> measured;

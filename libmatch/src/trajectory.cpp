@@ -53,7 +53,7 @@ void TrajectoryOptions::validate() const {
 Trajectory::Trajectory(const TrajectoryOptions& options) : options_(options) {
   options_.validate();
   const auto& l = options_.limits;
-  // MATH.md §10: T₁ = |Δq|/v, T₂ = v/a, T₃ = a/j, T₄ = j/s.
+  // docs/MATH.md §10: T₁ = |Δq|/v, T₂ = v/a, T₃ = a/j, T₄ = j/s.
   std::array<double, 4> T{std::abs(options_.q1 - options_.q0) / l[0], l[0] / l[1], l[1] / l[2],
                           l[2] / l[3]};
   // Each limit is met exactly when T_k ≥ T_{k+1} + … + T₄; lengthen from the last one up.
@@ -125,7 +125,7 @@ void Trajectory::evaluate(double t, std::span<double> out) const {
   std::fill(out.begin(), out.end(), 0.0);
   if (out.empty()) return;
   const auto n = static_cast<int>(windows_.size());
-  // q = q₀ + Δq F₁ (F₁ the distribution function of f₁), q⁽ᵏ⁾ = Δq D^(k−1) f₁ (MATH.md §10).
+  // q = q₀ + Δq F₁ (F₁ the distribution function of f₁), q⁽ᵏ⁾ = Δq D^(k−1) f₁ (docs/MATH.md §10).
   if (t >= duration_) {
     out[0] = options_.q1;  // at rest, exactly
     return;

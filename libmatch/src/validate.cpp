@@ -13,7 +13,7 @@
 namespace match {
 namespace {
 
-constexpr double kUnstableFactor = 1e3;  // FORMATS.md §6
+constexpr double kUnstableFactor = 1e3;  // docs/FORMATS.md §6
 constexpr double kBoundFloor = 1e-9;     // of the largest nominal bound
 
 // Rows of frf::kChainOutputs.
@@ -29,7 +29,7 @@ struct SampledPlant {
 };
 
 /// The largest |x_i| of the sampled plant run open loop from rest under the held torques
-/// `tau`: a nominal run of FORMATS.md §6.
+/// `tau`: a nominal run of docs/FORMATS.md §6.
 Eigen::VectorXd open_loop_bound(const frf::DiscreteStateSpace& d, const std::vector<double>& tau) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(d.Phi.rows());
   Eigen::VectorXd next(x.size());
@@ -74,7 +74,7 @@ SampledPlant sample_plant(const frf::StateSpace& plant, const Trajectory& traj, 
   return out;
 }
 
-/// What a calibration run records for the fit (MATH.md §12).
+/// What a calibration run records for the fit (docs/MATH.md §12).
 struct Calibration {
   std::vector<double> c, delta, c_rate, delta_rate;
 };
@@ -270,7 +270,7 @@ ValidationResult validate_tracking(const frf::StateSpace& plant,
     return run_loop(sampled, traj, Feedforward(traj, model, ff_options), options, samples, false)
         .result;
   }
-  // MATH.md §12: calibrate without compensation, fit, run with it.
+  // docs/MATH.md §12: calibrate without compensation, fit, run with it.
   ValidationOptions quiet = options;
   quiet.record = false;
   const Run calibration =

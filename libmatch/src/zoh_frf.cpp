@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The zero-order-hold sampled-data FRF of a rational G(s) by partial fractions (MATH.md §6).
+// The zero-order-hold sampled-data FRF of a rational G(s) by partial fractions (docs/MATH.md §6).
 #include <cmath>
 #include <complex>
 #include <cstddef>

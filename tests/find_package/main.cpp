@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Prints the two-mass plant's DC gain 1/J_tot from the installed library (MATH.md §1).
+// Prints the two-mass plant's DC gain 1/J_tot from the installed library (docs/MATH.md §1).
 #include <cstdio>
 #include <vector>
 

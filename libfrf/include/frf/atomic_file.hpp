@@ -7,8 +7,8 @@
 
 namespace frf {
 
-/// Writes a file so that it appears complete or not at all (FORMATS.md, introduction: "a failed
-/// run never leaves a half-written file").
+/// Writes a file so that it appears complete or not at all (docs/FORMATS.md, introduction: "a
+/// failed run never leaves a half-written file").
 ///
 /// `write` fills a stream that goes to a new temporary file with a unique name in the folder of
 /// `path` (".NAME.<random>.tmp", created with O_EXCL). When `write` returns and the stream is

@@ -8,7 +8,7 @@
 namespace frf {
 
 /// The bending damping of the beam, acting on the deflection coordinates only, so that the
-/// rigid rotation stays undamped (MATH.md §5).
+/// rigid rotation stays undamped (docs/MATH.md §5).
 struct BeamDamping {
   enum class Type {
     modal,     ///< the ratio `zeta` on every mode of the beam with the hub locked
@@ -20,7 +20,7 @@ struct BeamDamping {
   double beta = 0.0;   ///< rayleigh: stiffness-proportional coefficient [s], ≥ 0
 };
 
-/// A finite-element flexible link (MATH.md §5, FORMATS.md §4 `beam_fem`): the motor J_m,
+/// A finite-element flexible link (docs/MATH.md §5, docs/FORMATS.md §4 `beam_fem`): the motor J_m,
 /// the gearbox spring and damper (motor side), then on the link side of a gear ratio N the
 /// hub J_hub and an Euler–Bernoulli beam clamped to it, n Hermite cubic elements with a
 /// consistent mass matrix, a point mass with rotary inertia at the tip, rotating in a
@@ -57,7 +57,7 @@ struct BeamFem {
 };
 
 /// The second-order model M q̈ + D q̇ + K q = e_0 τ_m in the motor-side coordinates of
-/// BeamFem (MATH.md §5 with the gearbox of §2), each (2 + 2n)². K and D annihilate the
+/// BeamFem (docs/MATH.md §5 with the gearbox of §2), each (2 + 2n)². K and D annihilate the
 /// rigid rotation r = [1, 1, 0, …]; rᵀ M q̇ = J_m φ̇_m + (first row of the link's M) N q̇_link
 /// / N² is the angular momentum about the motor axis.
 struct BeamFemMatrices {

@@ -9,7 +9,7 @@
 namespace frf {
 
 /// A free chain of inertias J_0 (the motor, driven and measured) … J_n joined by
-/// springs k_1…k_n and dampers d_1…d_n (MATH.md §4). SI, motor side.
+/// springs k_1…k_n and dampers d_1…d_n (docs/MATH.md §4). SI, motor side.
 struct Chain {
   std::vector<double> inertias;     ///< J_0 … J_n [kg·m²], all positive
   std::vector<double> stiffnesses;  ///< k_1 … k_n [N·m/rad], all positive
@@ -20,7 +20,7 @@ struct Chain {
   void check() const;
 };
 
-/// The lumped flexible link of MATH.md §4 (thesis §2.2.3, Eq. 2.7–2.9 cleaned).
+/// The lumped flexible link of docs/MATH.md §4 (thesis §2.2.3, Eq. 2.7–2.9 cleaned).
 struct LumpedLink {
   double J_m = 0.0, J_g = 0.0, k_g = 0.0, d_g = 0.0;  ///< motor and gearbox
   double J_l = 0.0, k_l = 0.0, d_l = 0.0;             ///< the link as a whole
@@ -28,19 +28,19 @@ struct LumpedLink {
   double J_tip = 0.0;                                 ///< optional tip inertia on the last element
 };
 
-/// Two-mass chain (MATH.md §2): J_m —(k_g, d_g)— J_g.
+/// Two-mass chain (docs/MATH.md §2): J_m —(k_g, d_g)— J_g.
 Chain two_mass_chain(double J_m, double J_g, double k_g, double d_g);
-/// Three-mass chain (MATH.md §3): J_m —(k_g, d_g)— J_g —(k_l, d_l)— J_l.
+/// Three-mass chain (docs/MATH.md §3): J_m —(k_g, d_g)— J_g —(k_l, d_l)— J_l.
 Chain three_mass_chain(double J_m, double J_g, double J_l, double k_g, double k_l, double d_g,
                        double d_l);
 /// Motor, gearbox, J_g, then n_e link elements with inertia J_l i²/Σj² and springs
-/// n_e k_l, dampers n_e d_l (MATH.md §4); J_tip adds to the last element.
+/// n_e k_l, dampers n_e d_l (docs/MATH.md §4); J_tip adds to the last element.
 Chain lumped_link_chain(const LumpedLink& link);
 
 /// The output rows of the chain state spaces: pos_m, vel_m, acc_m, pos_l (the last inertia).
 inline constexpr std::array<Signal, 4> kChainOutputs = kAllSignals;
 
-/// MATH.md §4 literally: x = [φ; φ̇], A = [0 I; −M⁻¹K −M⁻¹D], B = [0; M⁻¹e_0],
+/// docs/MATH.md §4 literally: x = [φ; φ̇], A = [0 I; −M⁻¹K −M⁻¹D], B = [0; M⁻¹e_0],
 /// rows pos_m, vel_m, acc_m (= row 0 of [−M⁻¹K −M⁻¹D], D = 1/J_0), pos_l.
 StateSpace physical_state_space(const Chain& chain);
 

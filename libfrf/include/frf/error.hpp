@@ -12,7 +12,7 @@ namespace frf {
 /// what() is a single line, "FILE:LINE: FIELD: REASON". The line is omitted
 /// when it is 0 (a whole-file or JSON-key error) and the file when it is empty
 /// (a command-line flag, where FIELD is the flag, e.g. "--f1"). Lines count
-/// from 1 at the top of the file, comments and header included (FORMATS.md §1).
+/// from 1 at the top of the file, comments and header included (docs/FORMATS.md §1).
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, std::size_t line, std::string field, std::string reason);
@@ -29,7 +29,7 @@ class InputError : public std::runtime_error {
   std::string reason_;
 };
 
-/// Shortest decimal text that reads back to exactly `value` (FORMATS.md: round-trip digits).
+/// Shortest decimal text that reads back to exactly `value` (docs/FORMATS.md: round-trip digits).
 std::string format_double(double value);
 
 }  // namespace frf

@@ -9,7 +9,8 @@
 
 namespace frf {
 
-/// How a chirp's instantaneous frequency moves from f0 to f1 (the `--sweep` flag, FORMATS.md §5).
+/// How a chirp's instantaneous frequency moves from f0 to f1 (the `--sweep` flag, docs/FORMATS.md
+/// §5).
 enum class Sweep {
   linear,  ///< f(t) = f0 + (f1 − f0) t/T
   log,     ///< f(t) = f0 (f1/f0)^(t/T), equal time per octave
@@ -20,7 +21,7 @@ std::string_view to_string(Sweep s);
 /// The sweep named `name`, or nothing for any other text.
 std::optional<Sweep> sweep_from_string(std::string_view name);
 
-/// A swept sine with raised-cosine fades, the thesis's chirp experiment (FORMATS.md §1, §5).
+/// A swept sine with raised-cosine fades, the thesis's chirp experiment (docs/FORMATS.md §1, §5).
 ///
 /// Sample k (t_k = k/fs, k = 0 … N−1, N = round(duration_s · fs)) is
 ///
@@ -50,7 +51,8 @@ struct ChirpOptions {
   void validate(double sample_rate_hz) const;
 };
 
-/// One period of a Schroeder-phased multisine (the `--excitation multisine` flag, FORMATS.md §5).
+/// One period of a Schroeder-phased multisine (the `--excitation multisine` flag, docs/FORMATS.md
+/// §5).
 ///
 /// With N = round(duration_s · fs) samples the lines are the DFT bins m with
 /// f0 ≤ m fs/N ≤ f1 and 0 < m < N/2 (a bin within 1e-9 of a bin spacing of a band edge counts as
@@ -82,7 +84,7 @@ std::vector<std::size_t> multisine_lines(const MultisineOptions& o, double sampl
 /// no trigonometry per sample. Validates first; throws InputError.
 std::vector<double> multisine(const MultisineOptions& o, double sample_rate_hz);
 
-/// The log's `excitation` metadata (FORMATS.md §1), numbers in shortest round-trip form:
+/// The log's `excitation` metadata (docs/FORMATS.md §1), numbers in shortest round-trip form:
 /// "chirp linear f0_hz=0.1 f1_hz=20 duration_s=60 amplitude_Nm=0.5 fade_s=1".
 std::string describe(const ChirpOptions& o);
 

@@ -11,7 +11,7 @@
 
 namespace frf {
 
-/// A plant that is another program, driven over the line protocol of FORMATS.md §9.
+/// A plant that is another program, driven over the line protocol of docs/FORMATS.md §9.
 ///
 /// The constructor runs `/bin/sh -c COMMAND` in a process group of its own, with its
 /// stdin and stdout connected to frfkit (stderr is inherited), writes the header line
@@ -20,7 +20,7 @@ namespace frf {
 /// twice. step() then writes `t_k tau_k` for each sample k (t_k = k / sample_rate_hz,
 /// shortest round-trip text as frf::format_double, one line per sample) and reads one
 /// line back per sample with one finite number per named output, in that order, with
-/// the alignment of FORMATS.md §1. The requests of a block are written ahead of the
+/// the alignment of docs/FORMATS.md §1. The requests of a block are written ahead of the
 /// answers as far as the pipes take them; a plant that reads one line and answers one
 /// line in lockstep is what the protocol asks for.
 ///

@@ -10,7 +10,7 @@
 
 namespace frf {
 
-/// What `extract_features` looks at (the `features` subcommand's flags, FORMATS.md §5).
+/// What `extract_features` looks at (the `features` subcommand's flags, docs/FORMATS.md §5).
 struct FeatureOptions {
   /// Band [Hz] (`--band LO:HI`); 0, 0 takes the whole FRF. Otherwise 0 ≤ LO < HI, and the band
   /// must lie within the FRF's first and last line (else extract_features throws InputError).
@@ -25,7 +25,7 @@ struct FeatureOptions {
   void validate() const;
 };
 
-/// One second-order section s²/ω_n² + 2ζ s/ω_n + 1 of the fitted product (MATH.md §7).
+/// One second-order section s²/ω_n² + 2ζ s/ω_n + 1 of the fitted product (docs/MATH.md §7).
 struct Section {
   double omega_rad_s;  ///< natural frequency |s| of the zero or pole [rad/s]
   double freq_hz;      ///< the same in Hz
@@ -59,7 +59,7 @@ std::string_view to_string(Features::Status s);
 /// The status named `name`, or nothing.
 std::optional<Features::Status> features_status_from_string(std::string_view name);
 
-/// Resonances and anti-resonances of `frf` in the band (MATH.md §7, §8).
+/// Resonances and anti-resonances of `frf` in the band (docs/MATH.md §7, §8).
 ///
 /// The FRF must be motor acceleration over torque of a collocated chain,
 ///
@@ -88,7 +88,7 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 /// FeatureOptions::validate. Cost: O(max_pairs · iterations · K · m²) for K lines.
 Features extract_features(const Frf& frf, const FeatureOptions& options);
 
-/// Writes FORMATS.md §3 atomically ("-" for stdout): format, band_hz, dc_gain, hf_gain,
+/// Writes docs/FORMATS.md §3 atomically ("-" for stdout): format, band_hz, dc_gain, hf_gain,
 /// anti_resonances and resonances (omega_rad_s, freq_hz, zeta, and peak_freq_hz where
 /// defined), warnings, plus "hold" (from `source`'s metadata, omitted when absent),
 /// "model_selection" and "status". Writes nothing when f.status is not ok (the caller reports).

@@ -11,7 +11,7 @@
 
 namespace frf {
 
-/// A frequency response, output over input, on strictly increasing lines (FORMATS.md §2).
+/// A frequency response, output over input, on strictly increasing lines (docs/FORMATS.md §2).
 struct Frf {
   Metadata metadata;  ///< "# key: value" lines, file order
   std::vector<double> freq_hz;
@@ -23,7 +23,7 @@ struct Frf {
   void set_meta(std::string key, std::string value);
 };
 
-/// Writes FORMATS.md §2: `# format: frfkit.frf/1`, the metadata, then freq_hz, re, im,
+/// Writes docs/FORMATS.md §2: `# format: frfkit.frf/1`, the metadata, then freq_hz, re, im,
 /// mag_db, phase_deg, coherence (1 when unknown) and std_re, std_im when present, with
 /// round-trip digits; atomically, "-" for stdout. Throws InputError when it cannot write.
 void write_frf(const std::string& path, const Frf& frf);
@@ -44,7 +44,8 @@ void check_band_option(double lo_hz, double hi_hz);
 /// "0.1:30 Hz is outside the FRF's 0.2–20 Hz"). Expects a checked, non-empty FRF.
 std::pair<double, double> resolve_band(const Frf& frf, double lo_hz, double hi_hz);
 
-/// Reads FORMATS.md §2 strictly, with the CSV rules of a time log (FORMATS.md §1: comments and
+/// Reads docs/FORMATS.md §2 strictly, with the CSV rules of a time log (docs/FORMATS.md §1:
+/// comments and
 /// "# key: value" metadata, any column order, CRLF, one finite number per column per row).
 ///
 /// Columns `freq_hz`, `re`, `im` are required and give freq_hz and G = re + i·im; optional

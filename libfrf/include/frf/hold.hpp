@@ -6,7 +6,7 @@
 
 namespace frf {
 
-/// How the torque behaves between samples (MATH.md §6; the log's `hold` metadata).
+/// How the torque behaves between samples (docs/MATH.md §6; the log's `hold` metadata).
 enum class Hold {
   zoh,  ///< held constant over [t_k, t_k+1), as a drive's current loop does
   foh,  ///< linear from tau_k to tau_k+1 (the triangle hold)

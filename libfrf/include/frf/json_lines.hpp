@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Lines of a JSON text for FILE:LINE: FIELD messages (FORMATS.md §4, §7): the model, plant and
+// Lines of a JSON text for FILE:LINE: FIELD messages (docs/FORMATS.md §4, §7): the model, plant and
 // trajectory readers find where a key sits in the text they parsed.
 #pragma once
 

@@ -7,7 +7,7 @@
 
 namespace frf {
 
-/// Options of the local polynomial method (MATH.md §6; Pintelon & Schoukens).
+/// Options of the local polynomial method (docs/MATH.md §6; Pintelon & Schoukens).
 struct LpmOptions {
   /// Degree R of the local polynomials of G and of the transient T around each line
   /// (`--lpm-order`); 0 … 4.
@@ -41,7 +41,7 @@ struct LpmOptions {
 };
 
 /// The FRF Y/U of one non-periodic record (single input u, single output y, both sampled at
-/// `sample_rate_hz`) by the local polynomial method (MATH.md §6).
+/// `sample_rate_hz`) by the local polynomial method (docs/MATH.md §6).
 ///
 /// With U(k), Y(k) the DFT of the (padded) record, around each line k the model
 ///

@@ -9,7 +9,7 @@
 
 namespace frf {
 
-/// A continuous LTI plant sampled exactly with a zero- or first-order hold (MATH.md §6).
+/// A continuous LTI plant sampled exactly with a zero- or first-order hold (docs/MATH.md §6).
 ///
 /// The system is split into the blocks its A matrix decouples into; a block whose
 /// eigenvectors are well conditioned is realised in modal form (one complex mode per
@@ -24,7 +24,7 @@ class LtiPlant final : public Plant {
  public:
   struct Options {
     double sample_rate_hz = 1000.0;  ///< [Hz], > 0
-    Hold hold = Hold::zoh;           ///< between-sample torque (MATH.md §6)
+    Hold hold = Hold::zoh;           ///< between-sample torque (docs/MATH.md §6)
     bool modal = true;               ///< false: one dense Φ for the whole system (O(n²))
   };
 
@@ -45,7 +45,7 @@ class LtiPlant final : public Plant {
   std::size_t dense_states() const { return dense_.n; }
 
  private:
-  // Per mode, z_k = λ z_{k−1} + h0 u_{k−1} + h1 u_k (h0 = Γ0 − Γ1, h1 = Γ1 of MATH.md §6
+  // Per mode, z_k = λ z_{k−1} + h0 u_{k−1} + h1 u_k (h0 = Γ0 − Γ1, h1 = Γ1 of docs/MATH.md §6
   // in modal coordinates); output row j adds Re(c_j z). Structure of arrays, row-major c.
   struct Modes {
     std::vector<double> lr, li, h0r, h0i, h1r, h1i, zr, zi;

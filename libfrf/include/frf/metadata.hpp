@@ -9,7 +9,8 @@
 
 namespace frf {
 
-/// The `# key: value` lines of a log or FRF file (FORMATS.md §1–§2), in file order, keys unique.
+/// The `# key: value` lines of a log or FRF file (docs/FORMATS.md §1–§2), in file order, keys
+/// unique.
 using Metadata = std::vector<std::pair<std::string, std::string>>;
 
 /// The value of `key`, or nothing.

@@ -22,7 +22,7 @@ struct OutputBlock {
 /// A plant driven by motor torque and sampled at a fixed rate: the in-process
 /// interface for model plants and for users' own plants.
 ///
-/// Sample k is the row alignment of FORMATS.md §1: the torque tau[k] is applied
+/// Sample k is the row alignment of docs/FORMATS.md §1: the torque tau[k] is applied
 /// from t_k on, and the outputs written for sample k are those at t_k, which include
 /// the direct response to tau[k] (acc_m[k] = C x(t_k) + D tau[k]). A new or reset
 /// plant is at rest at t_0 = 0.

@@ -8,7 +8,7 @@
 
 namespace frf {
 
-/// A plant read from a model file (FORMATS.md §4) and its continuous state space.
+/// A plant read from a model file (docs/FORMATS.md §4) and its continuous state space.
 struct PlantModel {
   std::string model;  ///< "two_mass", "three_mass", "multi_mass" or "beam_fem"
   Chain chain;        ///< the chain models, motor first, SI, motor side; empty for beam_fem
@@ -22,8 +22,8 @@ struct PlantModel {
 /// Reads a `frfkit.model/1` file as a plant. two_mass (J_m, J_g, k_g, d_g), three_mass
 /// (J_m, J_g, J_l, k_g, k_l, d_g, d_l) and multi_mass (`inertias`, `stiffnesses`, `dampings`
 /// arrays, motor first, or the lumped link J_m, J_g, k_g, d_g, J_l, k_l, d_l, elements,
-/// optional J_tip of MATH.md §4) are chains; beam_fem is the finite-element link of
-/// MATH.md §5 (J_m, k_g, d_g, optional gear_ratio, J_hub, length_m, EI, mass_per_length,
+/// optional J_tip of docs/MATH.md §4) are chains; beam_fem is the finite-element link of
+/// docs/MATH.md §5 (J_m, k_g, d_g, optional gear_ratio, J_hub, length_m, EI, mass_per_length,
 /// elements, tip_mass, tip_inertia, damping {type modal, zeta | type rayleigh, alpha, beta},
 /// optional modes; beam_fem.hpp). Keys it does not know are ignored.
 ///

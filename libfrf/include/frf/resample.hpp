@@ -15,7 +15,7 @@ struct ResampleReport {
 };
 
 /// The log with every column linearly interpolated onto t_k = t_0 + k·step, the mean
-/// step (FORMATS.md §1, `--resample`). Needs a strictly increasing `t` with ≥ 2 rows
+/// step (docs/FORMATS.md §1, `--resample`). Needs a strictly increasing `t` with ≥ 2 rows
 /// (as read_log checks); sample_rate_hz is set to 1/step.
 TimeLog resample_to_mean_step(const TimeLog& log, ResampleReport* report = nullptr);
 

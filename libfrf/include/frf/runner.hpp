@@ -34,7 +34,7 @@ struct RunOptions {
   double servo_kd = 0.0;  ///< [N·m·s/rad], ≥ 0
 
   /// Sensor models, applied to the logged channels (the servo sees the plant's own outputs).
-  /// SNR in dB as MATH.md §6 defines it; +inf means no noise.
+  /// SNR in dB as docs/MATH.md §6 defines it; +inf means no noise.
   double output_snr_db = std::numeric_limits<double>::infinity();  ///< every output channel
   double input_snr_db = std::numeric_limits<double>::infinity();   ///< the logged torque
   std::uint64_t seed = 1;  ///< noise seed; channel i uses seed + i
@@ -59,7 +59,7 @@ struct RunResult {
 };
 
 /// Runs `excitation` (one value per sample, at the plant's rate) through the plant and
-/// logs it as FORMATS.md §1: columns t, tau_m, then the plant's signals in the
+/// logs it as docs/FORMATS.md §1: columns t, tau_m, then the plant's signals in the
 /// order acc_m, pos_m, vel_m, pos_l (those it provides) and, in closed loop, `ref` (the
 /// excitation: the position reference, or the injected torque); metadata sample_rate_hz
 /// and, in closed loop, injection. The caller adds plant, excitation and hold.

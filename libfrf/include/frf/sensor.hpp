@@ -11,9 +11,9 @@ namespace frf {
 double rms(std::span<const double> x);
 
 /// Adds white Gaussian noise to the record `x` at `snr_db` [dB] (the `--noise-snr-db` and
-/// `--input-noise-snr-db` flags, FORMATS.md §5), in place.
+/// `--input-noise-snr-db` flags, docs/FORMATS.md §5), in place.
 ///
-/// The SNR is MATH.md §6's: after the call the noise n actually added satisfies
+/// The SNR is docs/MATH.md §6's: after the call the noise n actually added satisfies
 /// rms(x) / rms(n) = 10^(snr_db/20) over the whole record, to rounding (the generated noise is
 /// rescaled by its own rms, so this holds exactly, not only on average). The noise comes from
 /// std::mt19937_64 seeded with `seed` and the Marsaglia polar method, so the same seed gives the
@@ -22,7 +22,8 @@ double rms(std::span<const double> x);
 /// Throws InputError (field "snr_db") when snr_db is not finite. Cost O(N).
 void add_noise(std::span<double> x, double snr_db, std::uint64_t seed);
 
-/// What an incremental encoder reports (the `--encoder-counts` flag, FORMATS.md §5), motor side.
+/// What an incremental encoder reports (the `--encoder-counts` flag, docs/FORMATS.md §5), motor
+/// side.
 struct EncoderSignals {
   std::vector<double> pos;  ///< quantised angle [rad], a whole number of counts
   std::vector<double> vel;  ///< velocity from pos by differences [rad/s]

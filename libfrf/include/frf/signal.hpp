@@ -7,7 +7,7 @@
 
 namespace frf {
 
-/// The measured channels a plant produces (FORMATS.md §1 column names, motor side, SI).
+/// The measured channels a plant produces (docs/FORMATS.md §1 column names, motor side, SI).
 enum class Signal {
   pos_m,  ///< motor angle [rad]
   vel_m,  ///< motor velocity [rad/s]

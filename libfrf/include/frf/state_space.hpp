@@ -23,7 +23,7 @@ struct StateSpace {
   void check_dimensions() const;
 };
 
-/// The exact sampled-data system for period T and a hold (MATH.md §6):
+/// The exact sampled-data system for period T and a hold (docs/MATH.md §6):
 ///
 ///     x_{k+1} = Φ x_k + Γ0 u_k + Γ1 (u_{k+1} − u_k),   y_k = C x_k + D u_k,
 ///
@@ -52,7 +52,7 @@ DiscreteStateSpace discretise(const StateSpace& sys, double period_s, Hold hold)
 Eigen::MatrixXcd frequency_response(const StateSpace& sys, std::span<const double> omega_rad_s);
 
 /// The sampled-data FRF Y(z)/U(z) at z = e^{jωT}, the hold included:
-/// C (zI − Φ)⁻¹ (Γ0 + (z − 1) Γ1) + D. What a sampled log measures (MATH.md §6).
+/// C (zI − Φ)⁻¹ (Γ0 + (z − 1) Γ1) + D. What a sampled log measures (docs/MATH.md §6).
 Eigen::MatrixXcd frequency_response(const DiscreteStateSpace& sys,
                                     std::span<const double> omega_rad_s);
 

@@ -13,7 +13,7 @@
 
 namespace frf {
 
-/// A time log (FORMATS.md §1): metadata, then named columns of equal length, one value per
+/// A time log (docs/FORMATS.md §1): metadata, then named columns of equal length, one value per
 /// sample. Units are SI, motor side (`t` [s], `tau_m` [N·m], `acc_m` [rad/s²], …); columns with
 /// other names are kept as they are.
 ///
@@ -46,11 +46,11 @@ struct TimeLog {
 /// How strictly read_log checks the time column.
 struct ReadLogOptions {
   /// true: `t` must be evenly sampled, every step within 1e-6 (relative) of the mean step
-  /// (FORMATS.md §1). false: `t` need only increase strictly (for a later resampling).
+  /// (docs/FORMATS.md §1). false: `t` need only increase strictly (for a later resampling).
   bool require_even_time = true;
 };
 
-/// Reads a time log (FORMATS.md §1), streaming, in one pass through a large buffer.
+/// Reads a time log (docs/FORMATS.md §1), streaming, in one pass through a large buffer.
 ///
 /// Throws frf::InputError(file, line, field, reason) on anything that breaks §1: a missing
 /// file ("file", "cannot open: <strerror>"); no header or no data rows; an empty or duplicate
@@ -66,7 +66,7 @@ TimeLog read_log(const std::string& path, const ReadLogOptions& options = {});
 TimeLog read_log(std::istream& in, const std::string& name_for_errors,
                  const ReadLogOptions& options = {});
 
-/// Writes a log (FORMATS.md §1) atomically through write_file_atomically; "-" is stdout.
+/// Writes a log (docs/FORMATS.md §1) atomically through write_file_atomically; "-" is stdout.
 /// Throws as write_file_atomically and as the stream overload.
 void write_log(const std::string& path, const TimeLog& log);
 /// Writes "# format: frfkit.log/1", the other metadata, the header and the rows, every number

@@ -39,7 +39,7 @@ std::string_view to_string(Detrend d);
 /// The detrend of that name, or nothing for any other name.
 std::optional<Detrend> detrend_from_string(std::string_view name);
 
-/// How records are cut into Welch segments (MATH.md §6; FORMATS.md §5 `estimate` flags).
+/// How records are cut into Welch segments (docs/MATH.md §6; docs/FORMATS.md §5 `estimate` flags).
 struct WelchOptions {
   /// Samples per segment (the DFT length); the line spacing is fs / segment_samples.
   /// 0: the longest power of two within a quarter of the record.
@@ -128,7 +128,7 @@ class WelchSpectra {
   std::unique_ptr<Impl> impl_;
 };
 
-/// FRF estimators of MATH.md §6 from Welch spectra.
+/// FRF estimators of docs/MATH.md §6 from Welch spectra.
 enum class Estimator {
   h1,           ///< Suy / Suu: unbiased for output noise
   h2,           ///< Syy / Syu: unbiased for input noise
@@ -145,12 +145,12 @@ std::optional<Estimator> estimator_from_string(std::string_view name);
 ///
 /// coherence: γ² = |Suy|² / (Suu Syy) for h1, h2, hv; for closed_loop |Sry|² / (Srr Syy), the
 /// part of the output the reference explains (0 where a denominator is 0). std_re = std_im =
-/// √var with MATH.md §6's var ≈ (1 − γ²) / (2 n_avg γ²) |H|² (the complex error is taken as
+/// √var with docs/MATH.md §6's var ≈ (1 − γ²) / (2 n_avg γ²) |H|² (the complex error is taken as
 /// circular: each part carries the variance of |H|; +inf where γ² = 0); for closed_loop the
 /// same formula's instrumental-variable form var = Srr Svv / (2 n_avg |Sru|²) with the residual
 /// Svv = Syy − 2 Re(conj(H) Suy) + |H|² Suu (it reduces to the H1 formula when r = u).
 /// Metadata: estimator, window, segment_samples, overlap, averages, sample_rate_hz
-/// (FORMATS.md §2). Throws InputError (field "ref") for closed_loop without a reference, and
+/// (docs/FORMATS.md §2). Throws InputError (field "ref") for closed_loop without a reference, and
 /// std::logic_error when no record was added.
 Frf estimate_frf(const WelchSpectra& s, Estimator e);
 

@@ -10,14 +10,14 @@
 
 namespace match {
 
-/// The outcome of a match or fit (FORMATS.md §4–§5: anything but ok writes no model file and
+/// The outcome of a match or fit (docs/FORMATS.md §4–§5: anything but ok writes no model file and
 /// exits 1).
 enum class MatchStatus {
   ok,
   no_pair_in_band,       ///< the features hold fewer pairs than the model or strategy needs
   not_interlacing,       ///< the pairs do not satisfy ω_z1 < ω_p1 < ω_z2 < ω_p2
   no_positive_solution,  ///< the closed form gives a non-positive inertia or stiffness
-  diverged,              ///< Appendix E.1 diverges (J_g < J_m, MATH.md §8)
+  diverged,              ///< Appendix E.1 diverges (J_g < J_m, docs/MATH.md §8)
   not_converged,         ///< an iteration or fit stopped before converging
 };
 
@@ -53,15 +53,15 @@ struct ThreeMassMatch {
   double omega_z1 = 0.0, omega_z2 = 0.0, omega_p1 = 0.0, omega_p2 = 0.0;  ///< [rad/s]
 };
 
-/// MATH.md §8, two-mass: J_tot = 1/dc_gain, J_m = J_tot ω_z²/ω_p², J_g = J_tot − J_m,
-/// k_g = J_g ω_z², and d_g = 2 ζ_z √(J_g k_g) (MATH.md §2; 0 by default). Status
+/// docs/MATH.md §8, two-mass: J_tot = 1/dc_gain, J_m = J_tot ω_z²/ω_p², J_g = J_tot − J_m,
+/// k_g = J_g ω_z², and d_g = 2 ζ_z √(J_g k_g) (docs/MATH.md §2; 0 by default). Status
 /// not_interlacing unless 0 < ω_z < ω_p, no_positive_solution for a non-positive or
 /// non-finite dc_gain. Exact for the undamped frequencies; O(1) and allocation-free apart
 /// from the message.
 TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p,
                                   double zeta_z = 0.0);
 
-/// MATH.md §8, three-mass, with a₁ = ω_z1² + ω_z2², a₀ = ω_z1² ω_z2², b₁, b₀ likewise:
+/// docs/MATH.md §8, three-mass, with a₁ = ω_z1² + ω_z2², a₀ = ω_z1² ω_z2², b₁, b₀ likewise:
 /// J_m = J_tot a₀/b₀, k_g = J_m (b₁ − a₁), J_g = k_g / (a₁ − a₀ (J_tot − J_m)/k_g),
 /// J_l = J_tot − J_m − J_g, k_l = a₀ J_g J_l / k_g; d_g = d_l = 0. The solution is unique;
 /// status not_interlacing unless 0 < ω_z1 < ω_p1 < ω_z2 < ω_p2, no_positive_solution (naming
@@ -77,7 +77,7 @@ struct AppendixE1Options {
   double tolerance = 1e-12;  ///< stop when |ΔJ_m| ≤ tolerance · J_m
 };
 
-/// The thesis's Appendix E.1 (MATH.md §8): J_g = J_tot − J_m, k_g = J_g ω_z²,
+/// The thesis's Appendix E.1 (docs/MATH.md §8): J_g = J_tot − J_m, k_g = J_g ω_z²,
 /// J_m ← k_g/(ω_p² − k_g/J_g), repeated. That is J_m ← r (J_tot − J_m) with
 /// r = ω_z²/(ω_p² − ω_z²): it converges when ω_p² > 2ω_z² (J_g > J_m) and diverges
 /// otherwise. Status diverged (with r in the message) when r ≥ 1 or an iterate leaves

@@ -14,21 +14,21 @@
 
 namespace match {
 
-/// The parameters of an inverse model (FORMATS.md §4), two-mass or three-mass, for the
+/// The parameters of an inverse model (docs/FORMATS.md §4), two-mass or three-mass, for the
 /// feed-forward; model_file.hpp's InverseModel is the same read from a file.
 using InverseParams = std::variant<TwoMassParams, ThreeMassParams>;
 
-/// How the feed-forward is formed (FORMATS.md §6 `feedforward`).
+/// How the feed-forward is formed (docs/FORMATS.md §6 `feedforward`).
 enum class FeedforwardKind {
   none,    ///< no inverse model: motor reference = link reference, no torque (PID only)
-  exact,   ///< MATH.md §9: analytic derivatives, the lags F_g, F_l, F_g' realised exactly
-  thesis,  ///< MATH.md §11: every derivative of a model signal followed by Eq. 3.9's smoother
+  exact,   ///< docs/MATH.md §9: analytic derivatives, the lags F_g, F_l, F_g' realised exactly
+  thesis,  ///< docs/MATH.md §11: every derivative of a model signal followed by Eq. 3.9's smoother
 };
 
 std::string_view to_string(FeedforwardKind k);
 std::optional<FeedforwardKind> feedforward_kind_from_string(std::string_view name);
 
-/// The §3.6 correction of the inverse model's input (MATH.md §12), from a calibration run:
+/// The §3.6 correction of the inverse model's input (docs/MATH.md §12), from a calibration run:
 /// Δ̂(c) = angle_slope · c + angle_offset for the link angle and Δ̂'(c) = speed_slope · ċ for
 /// its derivatives, c = φ_l,ref − φ_m,ref the uncompensated model's compliance. The identity
 /// correction (all zero) is no compensation.
@@ -42,9 +42,9 @@ struct CompensationRelation {
 
 struct FeedforwardOptions {
   FeedforwardKind kind = FeedforwardKind::exact;  ///< which inverse (none: PID only)
-  /// Eq. 3.9's ω_c [rad/s] (thesis only): H(s) = (ω_c²/(s + ω_c²))², as printed (MATH.md §11).
+  /// Eq. 3.9's ω_c [rad/s] (thesis only): H(s) = (ω_c²/(s + ω_c²))², as printed (docs/MATH.md §11).
   double omega_c = 20.0;
-  CompensationRelation compensation{};  ///< MATH.md §12; identity = none
+  CompensationRelation compensation{};  ///< docs/MATH.md §12; identity = none
 
   /// Throws frf::InputError("", 0, "omega_c", …) unless ω_c is finite and positive, or
   /// ("", 0, "compensation", …) for a relation that is not finite or is not the identity with
@@ -62,13 +62,13 @@ struct MotorReference {
   double compliance_rate = 0.0;  ///< ċ [rad/s]
 };
 
-/// The inverse-dynamics feed-forward of a link reference (MATH.md §9, §11, §12).
+/// The inverse-dynamics feed-forward of a link reference (docs/MATH.md §9, §11, §12).
 ///
 /// Every variant is a cascade of stable first-order lags 1/(d s + k) driven by the reference's
 /// analytic derivatives (a lag with d = 0 is the static gain 1/k): exact uses F_g, F_l, F_g'
-/// of MATH.md §9; thesis differentiates φ_g and φ_m and passes each derivative through
+/// of docs/MATH.md §9; thesis differentiates φ_g and φ_m and passes each derivative through
 /// H(s) = (ω_c²/(s + ω_c²))² (thesis Eq. 3.7–3.9, the derivative itself taken exactly, the
-/// limit of its Simulink derivative block); a compensation relation (MATH.md §12) runs a
+/// limit of its Simulink derivative block); a compensation relation (docs/MATH.md §12) runs a
 /// second model on φ_l,ref − Δ̂ beside the uncompensated one that gives c (the thesis's "two
 /// parallel inverse models", §3.6: no algebraic loop, no sample lag). The cascade is a linear
 /// system ż = A z + B Φ(t), Φ = (φ_l, φ̇_l, …, φ_l⁽ⁿ⁾), and Φ is a polynomial between the
@@ -94,7 +94,7 @@ class Feedforward {
   /// The reference at t [s], exact; O(m³) for m filter states (a matrix exponential).
   MotorReference evaluate(double t) const;
   /// out[k] = evaluate(t0 + k · period) for a uniform grid, O(m²) per sample. A drive holding
-  /// the torque over [t_k, t_k + T) should take it at t_k + T/2 (MATH.md §9).
+  /// the torque over [t_k, t_k + T) should take it at t_k + T/2 (docs/MATH.md §9).
   void sample(double t0, double period, std::span<MotorReference> out) const;
 
   /// Number of filter states m.

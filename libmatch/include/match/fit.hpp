@@ -25,14 +25,14 @@ enum class FitMethod {
 std::string_view to_string(FitMethod m);
 std::optional<FitMethod> fit_method_from_string(std::string_view name);
 
-/// The full-FRF fit of MATH.md §8: minimise Σ_k w_k |log G_θ(jω_k) − log Ĝ_k|² over
+/// The full-FRF fit of docs/MATH.md §8: minimise Σ_k w_k |log G_θ(jω_k) − log Ĝ_k|² over
 /// log θ, w_k = γ_k²/(1 − min(γ_k², 0.999)) (1 without a coherence column).
 struct FitOptions {
   FitMethod method = FitMethod::ceres;
   /// Band [Hz]; 0, 0 takes every line of the FRF. Otherwise within the FRF's lines.
   double band_lo_hz = 0.0, band_hi_hz = 0.0;
   /// The model is evaluated as the sampled-data FRF of the plant discretised with this hold
-  /// at `sample_rate_hz` when it is zoh (MATH.md §6: a zoh log inflates apparent damping);
+  /// at `sample_rate_hz` when it is zoh (docs/MATH.md §6: a zoh log inflates apparent damping);
   /// continuous otherwise. Taken from the FRF's `hold` and `sample_rate_hz` metadata by
   /// options_for().
   frf::Hold hold = frf::Hold::foh;
@@ -42,7 +42,7 @@ struct FitOptions {
   bool fit_all = true;
   /// Extras a real drive needs (`--extras delay,friction`), off by default, both fitted ≥ 0:
   /// a dead time, G·e^{−jωT_d}; and viscous motor friction to ground d_m, which adds
-  /// −d_m φ̇_m to the motor's equation (MATH.md §2, §3) and feeds the receptance back:
+  /// −d_m φ̇_m to the motor's equation (docs/MATH.md §2, §3) and feeds the receptance back:
   /// G_f = G/(1 + d_m G/s) = sN/(sD + d_m N). With it the acceleration FRF no longer tends to
   /// 1/J_tot at low frequency but to s/d_m (0 at DC): velocity settles at τ/d_m, and J_tot is
   /// then seen only above the corner d_m/J_tot. With a zoh hold the delay multiplies the
@@ -60,19 +60,19 @@ struct FitOptions {
 /// The options a fit of `frf` should use: its hold and sample rate from the metadata.
 FitOptions options_for(const frf::Frf& frf, FitOptions base = {});
 
-/// The fit's outcome (FORMATS.md §4's `fit` and `std` objects).
+/// The fit's outcome (docs/FORMATS.md §4's `fit` and `std` objects).
 struct FitResult {
   MatchStatus status = MatchStatus::not_converged;
   std::string message;
   ModelType model = ModelType::two_mass;
   TwoMassParams two_mass;      ///< the result when model is two_mass
   ThreeMassParams three_mass;  ///< the result when model is three_mass
-  /// Standard deviation of each fitted parameter, in FORMATS.md §4's names and order (only the
+  /// Standard deviation of each fitted parameter, in docs/FORMATS.md §4's names and order (only the
   /// dampings with fit_all = false), then "delay_s" and "d_m" when those extras are fitted:
   /// the covariance (JᵀJ)⁻¹ of the weighted residuals at the solution in log θ (computed from
   /// the Jacobian, column-equilibrated, by an eigen-decomposition of JᵀJ), scaled by
   /// the residual variance s² = Σ r²/(2K − p) = 2·final_cost/(2K − p) (2K real residuals of
-  /// K lines, p fitted variables; MATH.md §8), σ_θ = θ σ_{log θ}. Empty (with a note in the
+  /// K lines, p fitted variables; docs/MATH.md §8), σ_θ = θ σ_{log θ}. Empty (with a note in the
   /// message; status unchanged) when the Jacobian is rank deficient at the solution (reciprocal
   /// condition of the equilibrated JᵀJ below 1e-14).
   std::vector<std::pair<std::string, double>> std;
@@ -90,12 +90,12 @@ struct FitResult {
   std::string start = "closed_form";          ///< what the fit started from
 };
 
-/// The motor-acceleration FRF of `p` sampled with a zero-order hold at `period_s` (MATH.md §6),
-/// at z = e^{jωT} for each ω [rad/s]: the model the fits use for hold zoh. By partial fractions,
-/// G(s)/s = 1/(J_tot s) + Σ_i r_i/(s − p_i) over the roots p_i of D (G is biproper, so G/s is
-/// strictly proper), G_zoh(z) = (1 − z⁻¹) Σ_i r_i/(1 − e^{p_i T} z⁻¹); the same as the acc_m row
-/// of frf::frequency_response(frf::discretise(physical_state_space(p.chain()), T, zoh), ω).
-/// NaN where the poles repeat (a critically damped mode).
+/// The motor-acceleration FRF of `p` sampled with a zero-order hold at `period_s` (docs/MATH.md
+/// §6), at z = e^{jωT} for each ω [rad/s]: the model the fits use for hold zoh. By partial
+/// fractions, G(s)/s = 1/(J_tot s) + Σ_i r_i/(s − p_i) over the roots p_i of D (G is biproper, so
+/// G/s is strictly proper), G_zoh(z) = (1 − z⁻¹) Σ_i r_i/(1 − e^{p_i T} z⁻¹); the same as the acc_m
+/// row of frf::frequency_response(frf::discretise(physical_state_space(p.chain()), T, zoh), ω). NaN
+/// where the poles repeat (a critically damped mode).
 std::vector<std::complex<double>> zoh_motor_frf(const TwoMassParams& p,
                                                 std::span<const double> omega_rad_s,
                                                 double period_s);
@@ -113,9 +113,9 @@ std::vector<std::complex<double>> zoh_motor_frf(const ThreeMassParams& p,
 /// FitMethod::nlopt, GN_DIRECT_L over a box of a factor 10 around the start in every θ (T_d ≤ half
 /// a period of the band's top line, d_m/J_tot ≤ 10 × its lowest ω) and LN_BOBYQA from the better of
 /// its best point and the start. A damping that starts at 0 starts at ζ = 0.02 instead (d = 2ζ√(J
-/// k), MATH.md §2). Status ok when the solver converged to a finite point; not_converged (message
-/// saying why) otherwise. Cost O(K) per evaluation, about 1.5 ms for a three-mass fit on 2000
-/// lines.
+/// k), docs/MATH.md §2). Status ok when the solver converged to a finite point; not_converged
+/// (message saying why) otherwise. Cost O(K) per evaluation, about 1.5 ms for a three-mass fit on
+/// 2000 lines.
 ///
 /// Throws frf::InputError for a malformed FRF ("frf": sizes that disagree, a non-positive
 /// frequency, a response that is not finite and non-zero, a coherence outside 0…1, fewer lines

@@ -9,7 +9,7 @@
 
 namespace match {
 
-/// An inverse model: a two- or three-mass model's parameters (FORMATS.md §4 `model`,
+/// An inverse model: a two- or three-mass model's parameters (docs/FORMATS.md §4 `model`,
 /// `parameters`).
 struct InverseModel {
   ModelType model = ModelType::two_mass;
@@ -27,7 +27,7 @@ InverseModel read_inverse_model(const std::string& path);
 /// The same from text; `name` stands for the file in error messages.
 InverseModel parse_inverse_model(const std::string& text, const std::string& name);
 
-/// Everything `match` and `identify` write (FORMATS.md §4).
+/// Everything `match` and `identify` write (docs/FORMATS.md §4).
 struct ModelFile {
   InverseModel model;
   /// `matched`: what the closed form was given. `strategy` is a two-mass Strategy's name, or
@@ -35,7 +35,7 @@ struct ModelFile {
   std::string strategy;
   std::vector<double> anti_resonances_rad_s, resonances_rad_s;  ///< the pairs used [rad/s]
   double dc_gain = 0.0;                                         ///< [(rad/s²)/(N·m)]
-  /// `std`: standard deviations in FORMATS.md §4's names; empty writes no `std` object.
+  /// `std`: standard deviations in docs/FORMATS.md §4's names; empty writes no `std` object.
   std::vector<std::pair<std::string, double>> std;
   /// `fit`: `method` is the `--method` used, `start` what it started from.
   std::string method, start;
@@ -52,14 +52,14 @@ struct ModelFile {
   std::string generator;
 };
 
-/// Writes `m` as FORMATS.md §4 atomically (frf::write_file_atomically; "-" for stdout): format,
-/// model, parameters, matched, std (when given), fit (status "ok": only results are written),
-/// source, generator. Numbers are written with the shortest text that reads back to the same
-/// double. Throws frf::InputError naming the parameter when the parameters do not validate
+/// Writes `m` as docs/FORMATS.md §4 atomically (frf::write_file_atomically; "-" for stdout):
+/// format, model, parameters, matched, std (when given), fit (status "ok": only results are
+/// written), source, generator. Numbers are written with the shortest text that reads back to the
+/// same double. Throws frf::InputError naming the parameter when the parameters do not validate
 /// (nothing is written) and when the file cannot be written.
 void write_model_file(const std::string& path, const ModelFile& m);
 
-/// The parameters as (name, value) in FORMATS.md §4's order: J_m, J_g, k_g, d_g, or J_m, J_g,
+/// The parameters as (name, value) in docs/FORMATS.md §4's order: J_m, J_g, k_g, d_g, or J_m, J_g,
 /// J_l, k_g, k_l, d_g, d_l.
 std::vector<std::pair<std::string, double>> named_parameters(const InverseModel& m);
 

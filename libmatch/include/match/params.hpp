@@ -10,7 +10,7 @@
 
 namespace match {
 
-/// The inverse-model types of FORMATS.md §4 (`model`).
+/// The inverse-model types of docs/FORMATS.md §4 (`model`).
 enum class ModelType { two_mass, three_mass };
 
 /// "two_mass" or "three_mass".
@@ -19,7 +19,7 @@ std::string_view to_string(ModelType m);
 /// models).
 std::optional<ModelType> model_type_from_string(std::string_view name);
 
-/// Two-mass model (MATH.md §2): motor J_m —(k_g, d_g)— load J_g. SI, motor side.
+/// Two-mass model (docs/MATH.md §2): motor J_m —(k_g, d_g)— load J_g. SI, motor side.
 struct TwoMassParams {
   double J_m = 0.0;  ///< motor inertia [kg·m²]
   double J_g = 0.0;  ///< load (gearbox output) inertia [kg·m²]
@@ -28,7 +28,7 @@ struct TwoMassParams {
 
   double total_inertia() const { return J_m + J_g; }
   /// Motor acceleration over torque, (J_g s² + d_g s + k_g) / (J_m J_g s² + J_tot d_g s +
-  /// J_tot k_g) (MATH.md §2).
+  /// J_tot k_g) (docs/MATH.md §2).
   std::complex<double> motor_frf(std::complex<double> s) const;
   /// Load acceleration over torque, (d_g s + k_g) / (same denominator).
   std::complex<double> link_frf(std::complex<double> s) const;
@@ -39,14 +39,14 @@ struct TwoMassParams {
   void validate() const;
 };
 
-/// Three-mass model (MATH.md §3): J_m —(k_g, d_g)— J_g —(k_l, d_l)— J_l. SI, motor side.
+/// Three-mass model (docs/MATH.md §3): J_m —(k_g, d_g)— J_g —(k_l, d_l)— J_l. SI, motor side.
 struct ThreeMassParams {
   double J_m = 0.0, J_g = 0.0, J_l = 0.0;  ///< inertias [kg·m²]
   double k_g = 0.0, k_l = 0.0;             ///< stiffnesses [N·m/rad]
   double d_g = 0.0, d_l = 0.0;             ///< dampings [N·m·s/rad]
 
   double total_inertia() const { return J_m + J_g + J_l; }
-  /// Motor acceleration over torque N(s)/D(s) with MATH.md §3's coefficients.
+  /// Motor acceleration over torque N(s)/D(s) with docs/MATH.md §3's coefficients.
   std::complex<double> motor_frf(std::complex<double> s) const;
   /// Link acceleration over torque (d_g s + k_g)(d_l s + k_l)/D(s).
   std::complex<double> link_frf(std::complex<double> s) const;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The matching `match` and `identify` run, as one library call (MATH.md §8): features → closed
+// The matching `match` and `identify` run, as one library call (docs/MATH.md §8): features → closed
 // form (or Appendix E) → full-FRF fit (Ceres or NLopt). No file I/O, no globals: thread safe.
 //
 // Strategy-aware two-mass fit: with a two_mass model and ≥ 2 pairs in the features, a
@@ -62,7 +62,8 @@ struct MatchOutcome {
   std::optional<FitResult> fit;     ///< with a fit method, when the closed form was ok
   bool strategy_fit = false;        ///< the fit held frequencies and inertias (see the header note)
 
-  /// The final parameters (fit, or closed form) and their quality, as FORMATS.md §4 writes them.
+  /// The final parameters (fit, or closed form) and their quality, as docs/FORMATS.md §4 writes
+  /// them.
   InverseModel model;
   std::vector<double> zeros_rad_s, poles_rad_s;  ///< the pair(s) matched
   double dc_gain = 0.0;

@@ -3,7 +3,7 @@
 
 namespace match {
 
-/// Gains of the P position loop around the PI velocity loop (MATH.md §11, thesis Fig. 3.6).
+/// Gains of the P position loop around the PI velocity loop (docs/MATH.md §11, thesis Fig. 3.6).
 struct ServoGains {
   double k_p = 0.75;  ///< position gain [1/s]
   double k_v = 1.5;   ///< velocity gain [N·m·s/rad]
@@ -25,7 +25,7 @@ struct ServoOptions {
   double period_s() const { return 1.0 / sample_rate_hz; }
 };
 
-/// The sampled servo of MATH.md §11 on the motor side:
+/// The sampled servo of docs/MATH.md §11 on the motor side:
 ///
 ///     e_v = k_p (φ_m,ref − φ_m) + φ̇_m,ref − φ̇_m,   τ = τ_ffw + k_v (e_v + I/T_i),
 ///

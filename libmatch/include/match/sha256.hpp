@@ -9,7 +9,7 @@
 
 namespace match {
 
-/// SHA-256 (FIPS 180-4), for the `source.sha256` of a model file (FORMATS.md §4): which log or
+/// SHA-256 (FIPS 180-4), for the `source.sha256` of a model file (docs/FORMATS.md §4): which log or
 /// FRF the parameters came from.
 ///
 ///     match::Sha256 h;

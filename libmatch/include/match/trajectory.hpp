@@ -7,7 +7,7 @@
 
 namespace match {
 
-/// A rest-to-rest move (FORMATS.md §7, MATH.md §10).
+/// A rest-to-rest move (docs/FORMATS.md §7, docs/MATH.md §10).
 struct TrajectoryOptions {
   double q0 = 0.0;  ///< start [rad]
   double q1 = 1.0;  ///< end [rad]
@@ -30,7 +30,7 @@ struct TrajectoryMaxima {
 
 /// The step Δq = q1 − q0 convolved with n rectangular windows of lengths
 /// T₁ = |Δq|/v_max, T₂ = v_max/a_max, T₃ = a_max/j_max, T₄ = j_max/s_max and extra_smoothing
-/// more of length T₄ (MATH.md §10). Where a window is shorter than the sum of the later ones
+/// more of length T₄ (docs/MATH.md §10). Where a window is shorter than the sum of the later ones
 /// of T₁…T₄ (short moves), it is lengthened to that sum, from the last one up, so every limit
 /// holds (windows only lower peaks). q is continuous up to its (n − 1)th derivative and every
 /// derivative is analytic:
@@ -74,7 +74,7 @@ class Trajectory {
   std::vector<double> windows_;
   double duration_ = 0.0;
   static constexpr int kMaxOrders = 16;
-  /// moments_[j][i] = E[X_jⁱ], X_j the sum of uniforms on [0, T_j] … [0, T_n] (MATH.md §10).
+  /// moments_[j][i] = E[X_jⁱ], X_j the sum of uniforms on [0, T_j] … [0, T_n] (docs/MATH.md §10).
   std::vector<std::vector<double>> moments_;
   std::vector<double> support_;  ///< L_j = T_j + … + T_n
 

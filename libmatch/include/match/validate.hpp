@@ -14,7 +14,7 @@
 
 namespace match {
 
-/// The §3.6 compensation of a validation run (MATH.md §12; FORMATS.md §6 `compensation`).
+/// The §3.6 compensation of a validation run (docs/MATH.md §12; docs/FORMATS.md §6 `compensation`).
 enum class CompensationMode {
   none,
   angle,  ///< Δ = φ_l,real − φ_l,ref fitted against c: Δ̂ = α c + β on the angle and α ċ
@@ -25,7 +25,7 @@ enum class CompensationMode {
 std::string_view to_string(CompensationMode m);
 std::optional<CompensationMode> compensation_mode_from_string(std::string_view name);
 
-/// FORMATS.md §6 `status`.
+/// docs/FORMATS.md §6 `status`.
 enum class ValidationStatus {
   ok,
   unstable,  ///< a state left 1e3 × its nominal bound or is not finite; see reason
@@ -34,14 +34,14 @@ enum class ValidationStatus {
 std::string_view to_string(ValidationStatus s);
 std::optional<ValidationStatus> validation_status_from_string(std::string_view name);
 
-/// What `frfkit validate` runs (FORMATS.md §5–§7).
+/// What `frfkit validate` runs (docs/FORMATS.md §5–§7).
 struct ValidationOptions {
-  /// none is PID only (no inverse model needed); exact and thesis need one (MATH.md §9, §11).
+  /// none is PID only (no inverse model needed); exact and thesis need one (docs/MATH.md §9, §11).
   FeedforwardKind feedforward = FeedforwardKind::exact;
   double omega_c = 20.0;  ///< the thesis variant's Eq. 3.9 smoother [rad/s]
-  CompensationMode compensation = CompensationMode::none;  ///< MATH.md §12
+  CompensationMode compensation = CompensationMode::none;  ///< docs/MATH.md §12
   ServoOptions servo{};            ///< gains and rate (default 1000 Hz, the 2-/3-mass set)
-  TrajectoryOptions trajectory{};  ///< default: the thesis's move, 6 s in all (FORMATS §7)
+  TrajectoryOptions trajectory{};  ///< default: the thesis's move, 6 s in all (docs/FORMATS.md §7)
   bool record = false;             ///< keep the time series in the result
 
   /// Throws frf::InputError naming the field (the servo's, the trajectory's, "omega_c",
@@ -49,7 +49,7 @@ struct ValidationOptions {
   void validate() const;
 };
 
-/// Max or rms of |link reference − measured link| (FORMATS.md §6).
+/// Max or rms of |link reference − measured link| (docs/FORMATS.md §6).
 struct TrackingErrors {
   double angle_rad = 0.0;
   double speed_rad_s = 0.0;
@@ -66,7 +66,7 @@ struct ValidationSeries {
   std::vector<double> tau_ff, tau_m;     ///< feed-forward and total torque [N·m]
 };
 
-/// FORMATS.md §6's fields.
+/// docs/FORMATS.md §6's fields.
 struct ValidationResult {
   ValidationStatus status = ValidationStatus::ok;
   std::string reason;                   ///< why the run was stopped (unstable), else empty
@@ -79,7 +79,7 @@ struct ValidationResult {
   ValidationSeries series;  ///< with options.record; up to the stop when unstable
 };
 
-/// A closed-loop tracking run (thesis Table 4.1 conditions; MATH.md §9, §11, §12).
+/// A closed-loop tracking run (thesis Table 4.1 conditions; docs/MATH.md §9, §11, §12).
 ///
 /// `plant` is a continuous LTI plant from the motor torque with output rows pos_m, vel_m,
 /// acc_m, pos_l first (frf::kChainOutputs, e.g. frf::decoupled_state_space(chain)); the link
@@ -87,7 +87,7 @@ struct ValidationResult {
 /// discretised exactly with a zoh at the servo rate. At each t_k = k T the servo measures φ_m,
 /// φ̇_m and its torque, feed-forward included, is held over [t_k, t_k + T); the feed-forward
 /// torque is the inverse model's at t_k + T/2 and the servo references φ_m,ref, φ̇_m,ref its
-/// values at t_k (MATH.md §9). Errors are taken at the samples.
+/// values at t_k (docs/MATH.md §9). Errors are taken at the samples.
 ///
 /// Stability: the nominal bound of each state is the larger of its largest magnitudes in two
 /// open-loop runs of the plant, one driven by the rigid-body torque J_m q̈(t) (J_m = 1/D of the
@@ -95,7 +95,7 @@ struct ValidationResult {
 /// torque; the run stops with status unstable as soon as a state exceeds 1e3 times its bound
 /// or is not finite.
 ///
-/// Compensation (MATH.md §12): a calibration run without it records Δ = φ_l − φ_l,ref and
+/// Compensation (docs/MATH.md §12): a calibration run without it records Δ = φ_l − φ_l,ref and
 /// c = φ_l,ref − φ_m,ref (and Δ̇, ċ) at the samples, fits Δ = α c + β (and Δ̇ = γ ċ for
 /// angle_speed; γ = α for angle) by least squares, and the reported run feeds the corrected
 /// reference into the inverse model (match::Feedforward, CompensationRelation).

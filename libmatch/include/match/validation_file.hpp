@@ -10,7 +10,7 @@
 
 namespace match {
 
-/// Reads a `frfkit.trajectory/1` file (FORMATS.md §7): format, q0, q1, limits (exactly four
+/// Reads a `frfkit.trajectory/1` file (docs/FORMATS.md §7): format, q0, q1, limits (exactly four
 /// numbers: velocity, acceleration, jerk, snap maxima), extra_smoothing (a whole number),
 /// settle_s. Every key is required; unknown keys are ignored. Throws frf::InputError naming
 /// the file, the line of the key and the key, e.g. "t.json:3: limits: needs 4 numbers
@@ -26,9 +26,9 @@ TrajectoryOptions parse_trajectory(const std::string& text, const std::string& n
 /// models refused with "p.json:3: model: multi_mass is a plant-only model, …").
 std::optional<InverseParams> read_validation_inverse(const std::string& path);
 
-/// The thesis's servo gains for a plant of model type `plant_model` (FORMATS.md §4 `model`):
+/// The thesis's servo gains for a plant of model type `plant_model` (docs/FORMATS.md §4 `model`):
 /// Eq. 4.1 (0.75, 1.5, 0.25) for two_mass and three_mass, Eq. 4.2 (0.3, 0.3, 3) for multi_mass
-/// and beam_fem (MATH.md §11).
+/// and beam_fem (docs/MATH.md §11).
 ServoGains thesis_gains(const std::string& plant_model);
 
 /// "two_mass", "three_mass", or "none" for no inverse.
@@ -36,13 +36,13 @@ std::string inverse_name(const std::optional<InverseParams>& inverse);
 
 /// What a validation result file records besides the run itself.
 struct ValidationReport {
-  std::string plant;          ///< the plant's model type (FORMATS.md §4 `model`)
+  std::string plant;          ///< the plant's model type (docs/FORMATS.md §4 `model`)
   std::string inverse;        ///< inverse_name()
   ValidationOptions options;  ///< what was run
   ValidationResult result;
 };
 
-/// FORMATS.md §6 as one JSON object's text: format frfkit.validation/1, plant, inverse,
+/// docs/FORMATS.md §6 as one JSON object's text: format frfkit.validation/1, plant, inverse,
 /// feedforward, compensation, gains {k_p, k_v, T_i}, sample_rate_hz, duration_s, then
 /// max_error and rms_error {angle_rad, speed_rad_s, acceleration_rad_s2} and status "ok", or
 /// status "unstable" and its reason without error figures. Shortest round-trip digits.

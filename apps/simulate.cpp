@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "simulate.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <numbers>
 #include <sstream>
+#include <system_error>
+#include <utility>
+#include <vector>
 
 #include "frf/chain.hpp"
 #include "frf/error.hpp"
@@ -24,6 +28,38 @@ constexpr double kServoDampingRatio = 0.7;
 
 std::string fmt(double v) { return frf::format_double(v); }
 
+/// `COLUMN=VALUE` items of `flag` as pairs; throws InputError naming the flag for an item that is
+/// not of that form.
+std::vector<std::pair<std::string, std::string>> assignments(const std::vector<std::string>& items,
+                                                             const char* flag) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& item : items) {
+    const std::size_t eq = item.find('=');
+    if (eq == 0 || eq == std::string::npos || eq + 1 == item.size()) {
+      throw frf::InputError("", 0, flag, "'" + item + "' is not COLUMN=VALUE");
+    }
+    out.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+  }
+  return out;
+}
+
+frf::WriteLogOptions layout(const SimulateFlags& flags) {
+  frf::WriteLogOptions o;
+  o.metadata = !flags.no_metadata;
+  o.columns = flags.columns;
+  o.rename = assignments(flags.rename, "--rename");
+  for (const auto& [name, text] : assignments(flags.scale, "--scale")) {
+    double factor = 0.0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), factor);
+    if (ec != std::errc() || end != text.data() + text.size()) {
+      throw frf::InputError("", 0, "--scale", name + ": '" + text + "' is not a number");
+    }
+    o.scale.emplace_back(name, factor);
+  }
+  o.digits = flags.digits;
+  return o;
+}
+
 }  // namespace
 
 Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
@@ -38,6 +74,7 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
                      "foh needs the next torque sample, so it is open loop only (use zoh with "
                      "--closed-loop)");
   }
+  const frf::WriteLogOptions written = layout(flags);
   const Excitation exc = make_excitation(flags.excitation);
   const double fs = exc.sample_rate_hz;
 
@@ -115,7 +152,7 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
     log.set_meta("seed", std::to_string(run.seed));
   }
   if (run.encoder_counts > 0) log.set_meta("encoder_counts", std::to_string(run.encoder_counts));
-  frf::write_log(flags.output, log);
+  frf::write_log(flags.output, log, written);
 
   std::ostringstream human;
   const double duration = static_cast<double>(log.rows()) / fs;
@@ -139,7 +176,7 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
     std::ostringstream csv;
     frf::TimeLog head = log;
     for (auto& col : head.columns) col.resize(std::min(col.size(), preview_rows));
-    frf::write_log(csv, head);
+    frf::write_log(csv, head, written);
     std::istringstream lines(csv.str());
     for (std::string line; std::getline(lines, line);) human << "    " << line << "\n";
   }
@@ -182,6 +219,18 @@ Command add_simulate(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--servo-kp", flags->servo_kp, "Closed loop: servo stiffness [N·m/rad]");
   app->add_option("--servo-kd", flags->servo_kd, "Closed loop: servo damping [N·m·s/rad]");
+  app->add_flag("--no-metadata", flags->no_metadata,
+                "Write no '# key: value' lines, as a drive's logger (docs/FORMATS.md §1)");
+  app->add_option("--columns", flags->columns, "The columns to write, in this order (t,tau_m,…)")
+      ->delimiter(',');
+  app->add_option("--rename", flags->rename, "Header names to write: COLUMN=NAME,…")
+      ->delimiter(',');
+  app->add_option("--scale", flags->scale,
+                  "Columns in other units: COLUMN=FACTOR,…, FACTOR in SI per logged unit "
+                  "(logged = SI / FACTOR)")
+      ->delimiter(',');
+  app->add_option("--digits", flags->digits,
+                  "Significant digits of the data, 1-17 (default: shortest round trip)");
   app->add_option("-o,--output", flags->output, "Output log (docs/FORMATS.md §1), - for stdout");
   auto json = add_json_flag(*app);
   return {app,

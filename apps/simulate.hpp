@@ -3,6 +3,7 @@
 
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "excitation_flags.hpp"
@@ -25,7 +26,13 @@ struct SimulateFlags {
   double servo_bandwidth_hz = 1.0;
   double servo_kp = 0.0;  // 0: from --servo-bandwidth and the plant's total inertia
   double servo_kd = -1.0;
-  std::string output;  // -o
+  // The layout of the log written (frf::WriteLogOptions, docs/FORMATS.md §1 "Logger-style files").
+  bool no_metadata = false;          // --no-metadata
+  std::vector<std::string> columns;  // --columns t,tau_m,pos_m
+  std::vector<std::string> rename;   // --rename tau_m=iq,pos_m=enc
+  std::vector<std::string> scale;    // --scale tau_m=0.5 (SI per logged unit)
+  int digits = 0;                    // --digits N (0: shortest round trip)
+  std::string output;                // -o
 };
 
 /// Runs it; with `preview_rows` > 0 the human summary also shows the log's first rows.

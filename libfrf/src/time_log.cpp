@@ -82,6 +82,18 @@ bool clean_text(std::string_view s) {
   return s.find_first_of("\n\r") == std::string_view::npos && trim(s) == s;
 }
 
+/// Whether a header field reads back as itself (the first one must not start a comment).
+bool readable_name(std::string_view name, bool first) {
+  return !name.empty() && clean_text(name) && name.find(',') == std::string_view::npos &&
+         !(first && name.front() == '#');
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text.append(text.empty() ? "" : ", ").append(name);
+  return text;
+}
+
 void check_writable(const TimeLog& log) {
   if (log.names.empty()) throw std::invalid_argument("write_log: the log has no columns");
   if (log.columns.size() != log.names.size()) {
@@ -91,8 +103,7 @@ void check_writable(const TimeLog& log) {
   std::unordered_set<std::string_view> seen;
   for (std::size_t i = 0; i < log.names.size(); ++i) {
     const std::string& name = log.names[i];
-    if (name.empty() || !clean_text(name) || name.find(',') != std::string::npos ||
-        (i == 0 && name.front() == '#') || !seen.insert(name).second) {
+    if (!readable_name(name, i == 0) || !seen.insert(name).second) {
       throw std::invalid_argument("write_log: column name '" + name + "' would not read back");
     }
     if (log.columns[i].size() != log.columns.front().size()) {
@@ -118,6 +129,51 @@ void check_writable(const TimeLog& log) {
   }
 }
 
+/// One column as write_log writes it (docs/FORMATS.md §1, "Logger-style files").
+struct WrittenColumn {
+  const std::vector<double>* values = nullptr;
+  std::string source;  // the log's name
+  std::string name;    // the header's
+  double factor = 1.0;
+  bool scaled = false;
+  int digits = 0;
+};
+
+std::string logged_number(double value, const WrittenColumn& c) {
+  const double x = c.scaled ? value / c.factor : value;
+  if (c.scaled && std::round(x) * c.factor == value) {
+    std::array<char, 320> buf{};  // room for any whole double in fixed notation
+    const auto res =
+        std::to_chars(buf.data(), buf.data() + buf.size(), std::round(x), std::chars_format::fixed);
+    return {buf.data(), res.ptr};
+  }
+  if (c.digits == 0) return format_double(x);
+  std::array<char, 32> buf{};
+  const auto res =
+      std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::general, c.digits);
+  return {buf.data(), res.ptr};
+}
+
+/// The columns `options` (already validated against `log`) ask for.
+std::vector<WrittenColumn> written_columns(const TimeLog& log, const WriteLogOptions& options) {
+  std::vector<WrittenColumn> out;
+  const std::vector<std::string>& names = options.columns.empty() ? log.names : options.columns;
+  for (const std::string& name : names) {
+    out.push_back({&log.column(name), name, name, 1.0, false, name == "t" ? 0 : options.digits});
+  }
+  auto find = [&out](const std::string& source) {
+    return std::find_if(out.begin(), out.end(),
+                        [&source](const WrittenColumn& c) { return c.source == source; });
+  };
+  for (const auto& [source, name] : options.rename) find(source)->name = name;
+  for (const auto& [source, factor] : options.scale) {
+    const auto it = find(source);
+    it->factor = factor;
+    it->scaled = true;
+  }
+  return out;
+}
+
 /// The log of a table read, after the checks of docs/FORMATS.md §1 that need the whole table.
 TimeLog log_from_table(detail::CsvTable table, const std::string& file,
                        const ReadLogOptions& options) {
@@ -134,6 +190,58 @@ TimeLog log_from_table(detail::CsvTable table, const std::string& file,
 }
 
 }  // namespace
+
+void WriteLogOptions::validate(const TimeLog& log) const {
+  auto fail = [](const char* flag, const std::string& reason) {
+    throw InputError("", 0, flag, reason);
+  };
+  const std::vector<std::string>& written = columns.empty() ? log.names : columns;
+  // The names one option lists: each in the log, written, and given once.
+  auto check_names = [&](const char* flag, const std::vector<std::string>& names) {
+    std::unordered_set<std::string_view> seen;
+    for (const std::string& name : names) {
+      if (!log.has(name)) {
+        fail(flag, "no column '" + name + "' in the log (it has " + joined(log.names) + ")");
+      }
+      if (std::find(written.begin(), written.end(), name) == written.end()) {
+        fail(flag,
+             "column '" + name + "' is not written (the written ones: " + joined(written) + ")");
+      }
+      if (!seen.insert(name).second) fail(flag, "column '" + name + "' is given twice");
+    }
+  };
+  auto firsts = [](const auto& pairs) {
+    std::vector<std::string> out;
+    for (const auto& pair : pairs) out.push_back(pair.first);
+    return out;
+  };
+  check_names("--columns", columns);
+  check_names("--rename", firsts(rename));
+  check_names("--scale", firsts(scale));
+  std::vector<std::string> header = written;
+  for (const auto& [from, to] : rename) {
+    *std::find(header.begin(), header.end(), from) = to;
+  }
+  std::unordered_set<std::string_view> seen;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (!readable_name(header[i], i == 0)) {
+      fail("--rename", "'" + header[i] + "' would not read back as a column name");
+    }
+    if (!seen.insert(header[i]).second) {
+      fail("--rename", "the header would name two columns '" + header[i] + "'");
+    }
+  }
+  for (const auto& [name, factor] : scale) {
+    if (!(std::isfinite(factor) && factor != 0.0)) {
+      fail("--scale",
+           name + ": the factor must be a non-zero number, got " + format_double(factor));
+    }
+  }
+  if (digits < 0 || digits > 17) {
+    fail("--digits",
+         "must be from 1 to 17 (0: shortest round trip), got " + std::to_string(digits));
+  }
+}
 
 std::size_t TimeLog::rows() const { return columns.empty() ? 0 : columns.front().size(); }
 
@@ -186,32 +294,38 @@ TimeLog read_log(const std::string& path, const ReadLogOptions& options) {
   return log_from_table(detail::read_csv_table_file(path, log_table_options()), path, options);
 }
 
-void write_log(std::ostream& out, const TimeLog& log) {
+void write_log(std::ostream& out, const TimeLog& log, const WriteLogOptions& options) {
   check_writable(log);
-  std::string text = "# format: " + std::string(kFormat) + "\n";
-  for (const auto& [key, value] : log.metadata) {
-    if (key != "format") text.append("# ").append(key).append(": ").append(value).append("\n");
+  options.validate(log);
+  const std::vector<WrittenColumn> columns = written_columns(log, options);
+  std::string text;
+  if (options.metadata) {
+    text = "# format: " + std::string(kFormat) + "\n";
+    for (const auto& [key, value] : log.metadata) {
+      if (key != "format") text.append("# ").append(key).append(": ").append(value).append("\n");
+    }
   }
-  for (std::size_t i = 0; i < log.names.size(); ++i) {
+  for (std::size_t i = 0; i < columns.size(); ++i) {
     if (i > 0) text += ',';
-    text += log.names[i];
+    text += columns[i].name;
   }
   text += '\n';
   out << text;
   const std::size_t n = log.rows();
   for (std::size_t r = 0; r < n; ++r) {
     text.clear();
-    for (std::size_t i = 0; i < log.columns.size(); ++i) {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
       if (i > 0) text += ',';
-      text += format_double(log.columns[i][r]);
+      text += logged_number((*columns[i].values)[r], columns[i]);
     }
     text += '\n';
     out << text;
   }
 }
 
-void write_log(const std::string& path, const TimeLog& log) {
-  write_file_atomically(path, [&log](std::ostream& out) { write_log(out, log); });
+void write_log(const std::string& path, const TimeLog& log, const WriteLogOptions& options) {
+  write_file_atomically(path,
+                        [&log, &options](std::ostream& out) { write_log(out, log, options); });
 }
 
 }  // namespace frf

@@ -66,15 +66,42 @@ TimeLog read_log(const std::string& path, const ReadLogOptions& options = {});
 TimeLog read_log(std::istream& in, const std::string& name_for_errors,
                  const ReadLogOptions& options = {});
 
+/// How write_log lays a log out: frfkit's own file by default, or the file a drive's logger
+/// writes (docs/FORMATS.md §1, "Logger-style files"; the `simulate` flags of §5 named below).
+/// Every option names the log's own (frfkit, SI) columns.
+struct WriteLogOptions {
+  /// false (--no-metadata): no "# key: value" lines, the header is the first line.
+  bool metadata = true;
+  /// (--columns) The columns to write, in this order; empty: all, in the log's order.
+  std::vector<std::string> columns;
+  /// (--rename) {column, name written in the header instead}.
+  std::vector<std::pair<std::string, std::string>> rename;
+  /// (--scale) {column, factor}: the column is written in other units, logged value = SI value /
+  /// factor, the factor in SI units per logged unit (the number `estimate --input-scale` and
+  /// `--output-scale` take back). A logged value whose nearest integer n gives back the SI value
+  /// exactly (n · factor == value) is written as n, so an encoder angle comes out in whole counts.
+  std::vector<std::pair<std::string, double>> scale;
+  /// (--digits) Significant digits of every column but `t` (which keeps its exact steps), 1–17;
+  /// 0: shortest round trip, so read_log gives back the same bits.
+  int digits = 0;
+
+  /// Throws InputError naming the flag when the options do not fit `log`: a column that is not
+  /// in the log or is given twice (--columns, --rename, --scale), an option for a column that is
+  /// not written, a written name that would not read back or repeats another (--rename), a
+  /// factor that is not a finite non-zero number (--scale), digits outside 0–17 (--digits).
+  void validate(const TimeLog& log) const;
+};
+
 /// Writes a log (docs/FORMATS.md §1) atomically through write_file_atomically; "-" is stdout.
 /// Throws as write_file_atomically and as the stream overload.
-void write_log(const std::string& path, const TimeLog& log);
-/// Writes "# format: frfkit.log/1", the other metadata, the header and the rows, every number
-/// in shortest round-trip form (frf::format_double), so read_log gives back the same bits.
-/// Throws std::invalid_argument, before writing anything, for a log that could not be read back:
-/// no columns, columns of unequal length, a non-finite value, a column name that is empty,
-/// repeated, has surrounding blanks or contains ',', '\n' or '\r', or a metadata key or value
-/// that would not read back as itself.
-void write_log(std::ostream& out, const TimeLog& log);
+void write_log(const std::string& path, const TimeLog& log, const WriteLogOptions& options = {});
+/// Writes "# format: frfkit.log/1", the other metadata, the header and the rows, by default every
+/// number in shortest round-trip form (frf::format_double), so read_log gives back the same bits;
+/// `options` change the layout as WriteLogOptions says.
+/// Throws InputError as WriteLogOptions::validate, and std::invalid_argument, both before writing
+/// anything, for a log that could not be read back: no columns, columns of unequal length, a
+/// non-finite value, a column name that is empty, repeated, has surrounding blanks or contains
+/// ',', '\n' or '\r', or a metadata key or value that would not read back as itself.
+void write_log(std::ostream& out, const TimeLog& log, const WriteLogOptions& options = {});
 
 }  // namespace frf

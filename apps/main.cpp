@@ -34,5 +34,7 @@ int main(int argc, char** argv) {
   for (const Command& c : commands) {
     if (c.app->parsed()) return execute(c);
   }
-  return execute(commands.front());  // no subcommand: the demo
+  // No subcommand: the usage, and where to start (docs/FORMATS.md §5).
+  std::cout << root.help() << "\nStart with `frfkit demo`: the main job on bundled data.\n";
+  return kExitOk;
 }

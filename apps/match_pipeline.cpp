@@ -121,27 +121,7 @@ Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const Matc
   if (r.status != match::MatchStatus::ok) return failure(source, c, flags, r.status, r.message);
   const frf::Features& feat = r.features;
 
-  match::ModelFile file;
-  file.model = r.model;
-  file.strategy = r.strategy;
-  file.anti_resonances_rad_s = r.zeros_rad_s;
-  file.resonances_rad_s = r.poles_rad_s;
-  file.dc_gain = r.dc_gain;
-  file.method = flags.method;
-  file.std = r.std;
-  file.start = r.start;
-  file.rms_log_error = r.rms_log_error;
-  file.rms_db = r.rms_db;
-  file.rms_deg = r.rms_deg;
-  file.iterations = r.iterations;
-  file.band_lo_hz = r.band_lo_hz;
-  file.band_hi_hz = r.band_hi_hz;
-  if (c.is_fit()) {
-    file.has_delay = c.delay;
-    file.delay_s = r.delay_s;
-    file.has_friction = c.friction;
-    file.friction = r.friction;
-  }
+  match::ModelFile file = match::model_file(r, c);
   const std::string& fit_message = r.fit_message;
   file.source_file = source.file;
   file.source_sha256 = match::sha256_file(source.file);

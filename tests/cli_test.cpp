@@ -216,8 +216,9 @@ TEST_F(Cli, ResponseWritesTheExactFrfOfTheTwoMassPlant) {
   EXPECT_NEAR(im, G.imag(), 1e-12 * std::abs(G));
 }
 
-TEST_F(Cli, DemoSimulatesTheBundledThesisPlant) {
-  const CliRun r = run("demo --json -o " + path("demo.csv").string());
+TEST_F(Cli, SimulateOfTheBundledTwoMassPlantStartsAsTheFormatsExample) {
+  const CliRun r = run("simulate --plant " + std::string(FRFKIT_DATASETS) +
+                       "/plants/thesis_fig_2_7.json --json -o " + path("demo.csv").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["plant"], "thesis_fig_2_7 two_mass");

@@ -229,4 +229,29 @@ MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
   return out;
 }
 
+ModelFile model_file(const MatchOutcome& outcome, const MatchOptions& options) {
+  ModelFile file;
+  file.model = outcome.model;
+  file.strategy = outcome.strategy;
+  file.anti_resonances_rad_s = outcome.zeros_rad_s;
+  file.resonances_rad_s = outcome.poles_rad_s;
+  file.dc_gain = outcome.dc_gain;
+  file.method = to_string(options.method);
+  file.std = outcome.std;
+  file.start = outcome.start;
+  file.rms_log_error = outcome.rms_log_error;
+  file.rms_db = outcome.rms_db;
+  file.rms_deg = outcome.rms_deg;
+  file.iterations = outcome.iterations;
+  file.band_lo_hz = outcome.band_lo_hz;
+  file.band_hi_hz = outcome.band_hi_hz;
+  if (options.is_fit()) {
+    file.has_delay = options.delay;
+    file.delay_s = outcome.delay_s;
+    file.has_friction = options.friction;
+    file.friction = outcome.friction;
+  }
+  return file;
+}
+
 }  // namespace match

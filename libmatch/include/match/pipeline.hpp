@@ -81,4 +81,10 @@ struct MatchOutcome {
 /// options.validate(), frf::extract_features and the fits). Thread safe, no file I/O.
 MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options);
 
+/// What `match` and `identify` write for an ok `outcome` of match_frf(…, options)
+/// (docs/FORMATS.md §4): the parameters, the pairs matched, the std, the fit's method, start,
+/// band and quality, and the extras that were fitted. The source and generator are the
+/// caller's to fill.
+ModelFile model_file(const MatchOutcome& outcome, const MatchOptions& options);
+
 }  // namespace match

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -98,37 +97,6 @@ TEST_F(Demo, WritesTheFilesItNames) {
   EXPECT_EQ(v["max_error"]["angle_rad"], s["tracking"][3]["max_angle_rad"]);
 }
 
-// The numbers of a line and the text around them.
-struct Tokens {
-  std::string text;  // the line with every number replaced by '#'
-  std::vector<std::string> numbers;
-};
-
-Tokens tokens(const std::string& line) {
-  static const std::regex number(R"([-+]?\d+(\.\d+)?(e[-+]?\d+)?)");
-  Tokens t;
-  std::sregex_iterator it(line.begin(), line.end(), number), end;
-  std::size_t from = 0;
-  for (; it != end; ++it) {
-    t.text += line.substr(from, static_cast<std::size_t>(it->position()) - from) + "#";
-    t.numbers.push_back(it->str());
-    from = static_cast<std::size_t>(it->position() + it->length());
-  }
-  t.text += line.substr(from);
-  return t;
-}
-
-// One unit in the last printed place of a number's text ("1.2340" → 1e-4, "3.1e-05" → 1e-6).
-double last_place(const std::string& n) {
-  const std::size_t e = n.find('e');
-  const std::string mantissa = n.substr(0, e);
-  const std::size_t dot = mantissa.find('.');
-  const double unit = dot == std::string::npos
-                          ? 1.0
-                          : std::pow(10.0, -static_cast<double>(mantissa.size() - dot - 1));
-  return e == std::string::npos ? unit : unit * std::pow(10.0, std::stod(n.substr(e + 1)));
-}
-
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
@@ -158,17 +126,8 @@ TEST_F(Demo, TheReadmeShowsTheSummaryAsItPrintsToday) {
   const std::vector<std::string> now = lines_of(printed);
   ASSERT_EQ(shown.size(), now.size()) << printed;
   for (std::size_t i = 0; i < now.size(); ++i) {
-    const Tokens s = tokens(shown[i]), n = tokens(now[i]);
-    ASSERT_EQ(s.text, n.text) << "README line " << i + 1 << " of the block:\n"
-                              << shown[i] << "\nprints now:\n"
-                              << now[i];
-    ASSERT_EQ(s.numbers.size(), n.numbers.size());
-    for (std::size_t k = 0; k < n.numbers.size(); ++k) {
-      // Equal to the printed precision: a value on a rounding edge may flip its last digit.
-      const double tol = last_place(s.numbers[k]);
-      EXPECT_NEAR(std::stod(s.numbers[k]), std::stod(n.numbers[k]), tol * 1.000001)
-          << "README: " << shown[i] << "\nnow:    " << now[i];
-    }
+    // Text and numbers as printed (the same rounding of the same values).
+    EXPECT_EQ(shown[i], now[i]) << "README line " << i + 2 << " of the demo block";
   }
 }
 

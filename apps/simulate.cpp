@@ -52,7 +52,9 @@ frf::WriteLogOptions layout(const SimulateFlags& flags) {
     double factor = 0.0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), factor);
     if (ec != std::errc() || end != text.data() + text.size()) {
-      throw frf::InputError("", 0, "--scale", name + ": '" + text + "' is not a number");
+      std::string reason = name;
+      reason.append(": '").append(text).append("' is not a number");
+      throw frf::InputError("", 0, "--scale", reason);
     }
     o.scale.emplace_back(name, factor);
   }

@@ -142,9 +142,10 @@ struct WrittenColumn {
 std::string logged_number(double value, const WrittenColumn& c) {
   const double x = c.scaled ? value / c.factor : value;
   if (c.scaled && std::round(x) * c.factor == value) {
-    std::array<char, 320> buf{};  // room for any whole double in fixed notation
+    std::array<char, 320> buf{};               // room for any whole double in fixed notation
+    const double whole = std::round(x) + 0.0;  // a count of −0 is written 0
     const auto res =
-        std::to_chars(buf.data(), buf.data() + buf.size(), std::round(x), std::chars_format::fixed);
+        std::to_chars(buf.data(), buf.data() + buf.size(), whole, std::chars_format::fixed);
     return {buf.data(), res.ptr};
   }
   if (c.digits == 0) return format_double(x);
@@ -158,6 +159,7 @@ std::string logged_number(double value, const WrittenColumn& c) {
 std::vector<WrittenColumn> written_columns(const TimeLog& log, const WriteLogOptions& options) {
   std::vector<WrittenColumn> out;
   const std::vector<std::string>& names = options.columns.empty() ? log.names : options.columns;
+  out.reserve(names.size());
   for (const std::string& name : names) {
     out.push_back({&log.column(name), name, name, 1.0, false, name == "t" ? 0 : options.digits});
   }
@@ -212,6 +214,7 @@ void WriteLogOptions::validate(const TimeLog& log) const {
   };
   auto firsts = [](const auto& pairs) {
     std::vector<std::string> out;
+    out.reserve(pairs.size());
     for (const auto& pair : pairs) out.push_back(pair.first);
     return out;
   };

@@ -79,7 +79,8 @@ struct WriteLogOptions {
   /// (--scale) {column, factor}: the column is written in other units, logged value = SI value /
   /// factor, the factor in SI units per logged unit (the number `estimate --input-scale` and
   /// `--output-scale` take back). A logged value whose nearest integer n gives back the SI value
-  /// exactly (n · factor == value) is written as n, so an encoder angle comes out in whole counts.
+  /// exactly (n · factor == value) is written as n (−0 as 0), so an encoder angle comes out in
+  /// whole counts.
   std::vector<std::pair<std::string, double>> scale;
   /// (--digits) Significant digits of every column but `t` (which keeps its exact steps), 1–17;
   /// 0: shortest round trip, so read_log gives back the same bits.

@@ -3,11 +3,14 @@
 // naming file, line and field, and no output file after bad input.
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -177,6 +180,65 @@ TEST_F(Cli, ClosedLoopSimulationLogsTheReference) {
   EXPECT_NEAR(peak_ref, 0.01, 1e-6);
   EXPECT_GT(peak_pos, 0.0);
   EXPECT_LT(peak_pos, 2.0 * peak_ref);
+}
+
+TEST_F(Cli, SimulateWritesADriveLoggerFileAsTheLibraryLaysItOut) {
+  const std::string p = plant_file(kTwoMass);
+  ASSERT_EQ(run("simulate --plant " + p +
+                " --duration 2 --encoder-counts 4096 --no-metadata --columns t,tau_m,pos_m"
+                " --rename t=time,tau_m=iq,pos_m=enc"
+                " --scale tau_m=0.5,pos_m=1.5339807878856412e-03 --digits 6 -o " +
+                path("log.csv").string())
+                .status,
+            0);
+  frf::ChirpOptions chirp;
+  chirp.duration_s = 2;
+  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(0.006, 0.03, 5.0, 0.03)),
+                      frf::kChainOutputs, {1000.0, frf::Hold::zoh, true});
+  frf::RunOptions run_options;
+  run_options.encoder_counts = 4096;
+  const frf::RunResult expected =
+      frf::run_experiment(plant, frf::chirp(chirp, 1000.0), run_options);
+  ASSERT_EQ(expected.status, frf::RunResult::Status::ok);
+  const std::string text = slurp(path("log.csv"));
+  std::istringstream lines(text);
+  std::string line;
+  ASSERT_TRUE(std::getline(lines, line));
+  EXPECT_EQ(line, "time,iq,enc");
+  const double q = 2.0 * std::numbers::pi / 4096.0;
+  const std::vector<double>& tau = expected.log.column("tau_m");
+  const std::vector<double>& pos = expected.log.column("pos_m");
+  std::size_t k = 0;
+  for (; std::getline(lines, line); ++k) {
+    ASSERT_LT(k, pos.size());
+    const std::size_t c1 = line.find(','), c2 = line.rfind(',');
+    const std::string iq = line.substr(c1 + 1, c2 - c1 - 1), enc = line.substr(c2 + 1);
+    // iq = tau_m / 0.5 to 6 digits; enc the whole count, written as an integer.
+    EXPECT_NEAR(std::stod(iq), tau[k] / 0.5, 5e-6 * std::abs(tau[k] / 0.5)) << line;
+    EXPECT_EQ(enc, std::to_string(std::lround(pos[k] / q))) << line;
+  }
+  EXPECT_EQ(k, pos.size());
+  EXPECT_GT(std::lround(pos.back() / q), 50);  // the angle moved by many counts (69 at the end)
+}
+
+TEST_F(Cli, SimulateRejectsBadLayoutFlagsNamingTheFlag) {
+  const std::string p = plant_file(kTwoMass);
+  const std::string sim = "simulate --duration 2 --plant " + p;
+  expect_bad_input(sim + " --digits 18",
+                   "frfkit simulate: --digits: must be from 1 to 17 (0: shortest round trip), "
+                   "got 18");
+  expect_bad_input(sim + " --scale pos_m=abc",
+                   "frfkit simulate: --scale: pos_m: 'abc' is not a number");
+  expect_bad_input(sim + " --scale pos_m=0",
+                   "frfkit simulate: --scale: pos_m: the factor must be a non-zero number, got 0");
+  expect_bad_input(sim + " --rename tau_m",
+                   "frfkit simulate: --rename: 'tau_m' is not COLUMN=VALUE");
+  expect_bad_input(sim + " --rename =iq", "frfkit simulate: --rename: '=iq' is not COLUMN=VALUE");
+  expect_bad_input(sim + " --rename pos_m=enc --rename pos_m=angle",
+                   "frfkit simulate: --rename: column 'pos_m' is given twice");
+  expect_bad_input(sim + " --columns t,enc",
+                   "frfkit simulate: --columns: no column 'enc' in the log (it has t, tau_m, "
+                   "acc_m, pos_m, vel_m, pos_l)");
 }
 
 TEST_F(Cli, ExciteWritesTimeAndTorqueOnly) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -511,6 +512,119 @@ TEST(TimeLogWrite, RoundTripThroughAFileLeavesOnlyThatFile) {
   frf::write_log(dir.file("log.csv"), log);
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"log.csv"}));
   expect_bit_exact(log, frf::read_log(dir.file("log.csv")), seed);
+}
+
+// ---------------------------------------------------------------- logger-style layouts
+
+std::string write_to_string(const frf::TimeLog& log, const frf::WriteLogOptions& options) {
+  std::ostringstream out;
+  frf::write_log(out, log, options);
+  return out.str();
+}
+
+/// A log of the runner's column names, with an encoder angle in whole counts of q = 2π/4096.
+frf::TimeLog drive_log() {
+  const double q = 2.0 * std::numbers::pi / 4096.0;
+  frf::TimeLog log;
+  log.set_meta("sample_rate_hz", "1000");
+  log.add_column("t", {0.0, 0.001, 0.002});
+  log.add_column("tau_m", {0.0, 0.25, -0.123456789});
+  log.add_column("acc_m", {1.0 / 3.0, 2e-9, -12345.678});
+  log.add_column("pos_m", {0.0, 3.0 * q, -70000.0 * q});
+  return log;
+}
+
+TEST(TimeLogWriteLayout, DriveLoggerFileHasNoMetadataRenamedScaledColumnsAndWholeCounts) {
+  frf::WriteLogOptions o;
+  o.metadata = false;
+  o.columns = {"t", "tau_m", "pos_m"};
+  o.rename = {{"t", "time"}, {"tau_m", "iq"}, {"pos_m", "enc"}};
+  o.scale = {{"tau_m", 0.5}, {"pos_m", 1.5339807878856412e-03}};  // 0.5 N·m/A, 2π/4096 rad
+  o.digits = 4;
+  EXPECT_EQ(write_to_string(drive_log(), o),
+            "time,iq,enc\n"
+            "0,0,0\n"
+            "0.001,0.5,3\n"
+            "0.002,-0.2469,-70000\n");
+}
+
+TEST(TimeLogWriteLayout, DigitsRoundTheDataButNotTime) {
+  frf::TimeLog log;
+  log.add_column("t", {123.456, 123.457});
+  log.add_column("acc_m", {1.0 / 3.0, -12345.678});
+  frf::WriteLogOptions o;
+  o.digits = 3;
+  EXPECT_EQ(write_to_string(log, o),
+            "# format: frfkit.log/1\n"
+            "t,acc_m\n"
+            "123.456,0.333\n"
+            "123.457,-1.23e+04\n");
+}
+
+TEST(TimeLogWriteLayout, ColumnsInTheGivenOrderKeepTheMetadata) {
+  frf::WriteLogOptions o;
+  o.columns = {"pos_m", "t"};
+  EXPECT_EQ(write_to_string(drive_log(), o),
+            "# format: frfkit.log/1\n"
+            "# sample_rate_hz: 1000\n"
+            "pos_m,t\n"
+            "0,0\n"
+            "0.0046019423636569235,0.001\n"
+            "-107.37865515199488,0.002\n");
+}
+
+TEST(TimeLogWriteLayout, AScaledValueThatIsNoWholeNumberKeepsItsDigitsAndMinusZeroIsZero) {
+  frf::TimeLog log;
+  log.add_column("t", {0.0, 0.001, 0.002});
+  log.add_column("pos_m", {0.1, 2.5 * (2.0 * std::numbers::pi / 4096.0), -0.0});
+  frf::WriteLogOptions o;
+  o.scale = {{"pos_m", 2.0 * std::numbers::pi / 4096.0}};
+  o.metadata = false;
+  // 0.1 rad = 65.19…; 2.5 counts (to rounding) is not a whole count; −0 is the count 0.
+  EXPECT_EQ(write_to_string(log, o), "t,pos_m\n0,65.18986469044033\n0.001,2.5\n0.002,0\n");
+}
+
+/// what() of the InputError that writing `log` with `options` throws; nothing is written.
+std::string layout_error(const frf::WriteLogOptions& options) {
+  std::ostringstream out;
+  try {
+    frf::write_log(out, drive_log(), options);
+  } catch (const frf::InputError& e) {
+    EXPECT_EQ(out.str(), "") << "written before the error";
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(TimeLogWriteLayout, BadOptionsAreOneLineErrorsNamingTheFlag) {
+  frf::WriteLogOptions o;
+  o.columns = {"t", "iq"};
+  EXPECT_EQ(layout_error(o),
+            "--columns: no column 'iq' in the log (it has t, tau_m, acc_m, pos_m)");
+  o.columns = {"t", "tau_m", "t"};
+  EXPECT_EQ(layout_error(o), "--columns: column 't' is given twice");
+  o.columns = {"t", "tau_m"};
+  o.rename = {{"acc_m", "a"}};
+  EXPECT_EQ(layout_error(o),
+            "--rename: column 'acc_m' is not written (the written ones: t, tau_m)");
+  o.rename = {{"t", "tau_m"}};
+  EXPECT_EQ(layout_error(o), "--rename: the header would name two columns 'tau_m'");
+  o.rename = {{"tau_m", "i,q"}};
+  EXPECT_EQ(layout_error(o), "--rename: 'i,q' would not read back as a column name");
+  o.rename = {{"t", "#time"}};
+  EXPECT_EQ(layout_error(o), "--rename: '#time' would not read back as a column name");
+  o.rename = {};
+  o.scale = {{"tau_m", 0.0}};
+  EXPECT_EQ(layout_error(o), "--scale: tau_m: the factor must be a non-zero number, got 0");
+  o.scale = {{"tau_m", std::numeric_limits<double>::infinity()}};
+  EXPECT_EQ(layout_error(o), "--scale: tau_m: the factor must be a non-zero number, got inf");
+  o.scale = {{"pos_m", 2.0}};
+  EXPECT_EQ(layout_error(o), "--scale: column 'pos_m' is not written (the written ones: t, tau_m)");
+  o.scale = {};
+  o.digits = 18;
+  EXPECT_EQ(layout_error(o), "--digits: must be from 1 to 17 (0: shortest round trip), got 18");
+  o.digits = -1;
+  EXPECT_EQ(layout_error(o), "--digits: must be from 1 to 17 (0: shortest round trip), got -1");
 }
 
 // ---------------------------------------------------------------- atomic writes

@@ -11,8 +11,9 @@
 # nothing. OUTDIR (default: this repository's datasets/) receives logs/LOG.csv and SHA256SUMS.
 # Given LOG names (as in logs/, without .csv), only those logs are written and SHA256SUMS is
 # left alone. --list prints every log's name, one a line.
+# shellcheck disable=SC2086  # the flag lists ($acc, $drive, args[]) are split on blanks on purpose
 set -euo pipefail
-set -f  # the arguments below are split on blanks, never globbed
+set -f  # ... and never globbed
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 plants=$repo/datasets/plants
@@ -75,7 +76,6 @@ done
 
 mkdir -p "$out/logs"
 for name in "${wanted[@]}"; do
-  # shellcheck disable=SC2086  # args[] holds blank-separated flags
   if ! err=$("$frfkit" simulate --plant "$plants/${plant[$name]}.json" ${args[$name]} \
     -o "$out/logs/$name.csv" 2>&1 >/dev/null); then
     echo "make_datasets.sh: $name: $err" >&2

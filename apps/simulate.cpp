@@ -1,16 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "simulate.hpp"
-
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <sstream>
+#include <string>
 #include <system_error>
 #include <utility>
 #include <vector>
 
+#include "cli.hpp"
+#include "excitation_flags.hpp"
 #include "frf/chain.hpp"
 #include "frf/error.hpp"
 #include "frf/external_plant.hpp"
@@ -22,6 +24,31 @@
 
 namespace frfkit::cli {
 namespace {
+
+/// `frfkit simulate`: a chirp runner on a model or external plant (docs/FORMATS.md §5).
+struct SimulateFlags {
+  std::string plant;          // --plant P.json
+  std::string plant_command;  // --plant-command CMD
+  double plant_timeout_s = 10.0;
+  ExcitationFlags excitation;
+  std::string hold = "zoh";
+  double noise_snr_db = std::numeric_limits<double>::infinity();
+  double input_noise_snr_db = std::numeric_limits<double>::infinity();
+  std::uint64_t seed = 1;
+  long encoder_counts = 0;
+  bool closed_loop = false;
+  std::string inject = "torque";
+  double servo_bandwidth_hz = 1.0;
+  double servo_kp = 0.0;  // 0: from --servo-bandwidth and the plant's total inertia
+  double servo_kd = -1.0;
+  // The layout of the log written (frf::WriteLogOptions, docs/FORMATS.md §1 "Logger-style files").
+  bool no_metadata = false;          // --no-metadata
+  std::vector<std::string> columns;  // --columns t,tau_m,pos_m
+  std::vector<std::string> rename;   // --rename tau_m=iq,pos_m=enc
+  std::vector<std::string> scale;    // --scale tau_m=0.5 (SI per logged unit)
+  int digits = 0;                    // --digits N (0: shortest round trip)
+  std::string output;                // -o
+};
 
 // The damping ratio of the default weak PD servo around the rigid body.
 constexpr double kServoDampingRatio = 0.7;
@@ -62,9 +89,7 @@ frf::WriteLogOptions layout(const SimulateFlags& flags) {
   return o;
 }
 
-}  // namespace
-
-Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
+Outcome simulate(const SimulateFlags& flags) {
   using frf::InputError;
   if (flags.plant.empty() == flags.plant_command.empty()) {
     throw InputError("", 0, "--plant", "give exactly one of --plant and --plant-command");
@@ -173,15 +198,6 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
       human << "  " << log.names[c] << ": rms " << fmt(r) << ", peak " << fmt(peak) << "\n";
     }
   }
-  if (preview_rows > 0) {
-    human << "  first rows:\n";
-    std::ostringstream csv;
-    frf::TimeLog head = log;
-    for (auto& col : head.columns) col.resize(std::min(col.size(), preview_rows));
-    frf::write_log(csv, head, written);
-    std::istringstream lines(csv.str());
-    for (std::string line; std::getline(lines, line);) human << "    " << line << "\n";
-  }
   out.summary["samples"] = log.rows();
   out.summary["duration_s"] = duration;
   out.summary["output"] = flags.output;
@@ -190,6 +206,8 @@ Outcome simulate(const SimulateFlags& flags, std::size_t preview_rows) {
   out.human = human.str();
   return out;
 }
+
+}  // namespace
 
 Command add_simulate(CLI::App& root) {
   auto flags = std::make_shared<SimulateFlags>();

@@ -22,7 +22,8 @@ namespace {
 
 using Flags = EstimateFlags;
 
-// One record: input and output in SI, the output as logged (pos_m, vel_m or acc_m).
+// One record: input and output in SI, the output the quantity logged (angle, speed or
+// acceleration).
 struct Record {
   std::vector<double> u, y, r;
   double fs = 0.0;
@@ -44,6 +45,8 @@ Record load(const std::string& path, const Flags& f, std::string& output_name,
             std::string& summary_note) {
   frf::ReadLogOptions opts;
   opts.require_even_time = !f.resample;
+  opts.time_column = f.time;
+  opts.sample_rate_known = f.sample_rate_hz.has_value();
   frf::TimeLog log = frf::read_log(path, opts);
   if (f.resample && log.has("t")) {
     frf::ResampleReport rep;
@@ -55,25 +58,26 @@ Record load(const std::string& path, const Flags& f, std::string& output_name,
     summary_note += s.str();
   }
   Record rec;
+  const auto rate = log.meta("sample_rate_hz");
   if (log.has("t")) {
     const auto& t = log.column("t");
     rec.fs = static_cast<double>(t.size() - 1) / (t.back() - t.front());
-    if (const auto rate = log.meta("sample_rate_hz")) {
+    if (rate) {
       const double stated = std::stod(*rate);
       if (std::abs(stated - rec.fs) <= 1e-6 * stated) rec.fs = stated;
     }
-  } else if (const auto rate = log.meta("sample_rate_hz")) {
+  } else if (rate) {
     rec.fs = std::stod(*rate);
   }
-  if (f.sample_rate_hz > 0.0) {
-    if (log.has("t") && std::abs(f.sample_rate_hz - rec.fs) > 1e-6 * rec.fs) {
+  // --fs gives the rate of a log that states none; one that does must agree (docs/FORMATS.md §1).
+  if (f.sample_rate_hz) {
+    if ((log.has("t") || rate) && std::abs(*f.sample_rate_hz - rec.fs) > 1e-6 * rec.fs) {
       throw frf::InputError("", 0, "--fs",
-                            frf::format_double(f.sample_rate_hz) +
-                                " Hz disagrees with the t "
-                                "column of " +
-                                path + " (" + frf::format_double(rec.fs) + " Hz)");
+                            frf::format_double(*f.sample_rate_hz) + " Hz disagrees with the " +
+                                (log.has("t") ? "time column" : "sample_rate_hz") + " of " + path +
+                                " (" + frf::format_double(rec.fs) + " Hz)");
     }
-    rec.fs = f.sample_rate_hz;
+    rec.fs = *f.sample_rate_hz;
   }
   auto column = [&](const std::string& name, const char* flag) -> const std::vector<double>& {
     if (!log.has(name)) {
@@ -118,6 +122,27 @@ Record load(const std::string& path, const Flags& f, std::string& output_name,
     if (f0 && f1) rec.sweep_hz = std::make_pair(*f0, *f1);
   }
   return rec;
+}
+
+// How often the output must be differentiated to be the acceleration (docs/FORMATS.md §5,
+// --output-quantity): 0, 1 or 2. acc_m, vel_m and pos_m say their quantity; any other column
+// needs --output-quantity, which must not contradict them.
+int derivatives_to_acceleration(const std::string& column, const std::string& quantity) {
+  static const std::vector<std::pair<std::string, std::string>> named = {
+      {"acc_m", "acceleration"}, {"vel_m", "velocity"}, {"pos_m", "position"}};
+  const auto it = std::find_if(named.begin(), named.end(),
+                               [&column](const auto& entry) { return entry.first == column; });
+  if (it == named.end() && quantity.empty()) {
+    throw frf::InputError("", 0, "--output-quantity",
+                          "needed for column '" + column +
+                              "' (not acc_m, vel_m or pos_m): acceleration, velocity or position");
+  }
+  if (it != named.end() && !quantity.empty() && quantity != it->second) {
+    throw frf::InputError("", 0, "--output-quantity",
+                          quantity + " contradicts column '" + column + "', a " + it->second);
+  }
+  const std::string& q = quantity.empty() ? it->second : quantity;
+  return q == "position" ? 2 : q == "velocity" ? 1 : 0;
 }
 
 // Averages FRFs of several records on the same lines: inverse-variance weights where the
@@ -174,14 +199,19 @@ void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
       ->check(CLI::IsMember({"none", "mean", "linear"}))
       ->capture_default_str();
   app.add_option("--input", flags.input, "Input column")->capture_default_str();
-  app.add_option("--output", flags.output,
-                 "Output column (default acc_m, else vel_m, else pos_m; vel_m and pos_m "
-                 "are converted to the acceleration FRF by jω and (jω)²)");
+  app.add_option("--output", flags.output, "Output column (default acc_m, else vel_m, else pos_m)");
+  app.add_option("--output-quantity", flags.output_quantity,
+                 "What the output column is (required unless it is acc_m, vel_m or pos_m); a "
+                 "velocity or position is converted to the acceleration FRF by jω or (jω)²")
+      ->check(CLI::IsMember({"acceleration", "velocity", "position"}));
   app.add_option("--input-scale", flags.input_scale, "Factor to SI (N·m per logged unit)")
       ->capture_default_str();
   app.add_option("--output-scale", flags.output_scale, "Factor to SI (rad… per logged unit)")
       ->capture_default_str();
-  app.add_option("--fs", flags.sample_rate_hz, "Sample rate [Hz] for a log without t");
+  app.add_option("--time", flags.time, "Time column [s] (default t, if there)");
+  app.add_option("--fs", flags.sample_rate_hz,
+                 "Sample rate [Hz] of a log without a time column or sample_rate_hz; checked "
+                 "against them otherwise");
   app.add_flag("--resample", flags.resample,
                "Interpolate a jittery t onto its mean step instead of refusing the log");
 }
@@ -193,11 +223,16 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
   if (!(f.output_scale != 0.0 && std::isfinite(f.output_scale))) {
     throw frf::InputError("", 0, "--output-scale", "must be a non-zero number");
   }
+  if (f.sample_rate_hz && !(*f.sample_rate_hz > 0.0 && std::isfinite(*f.sample_rate_hz))) {
+    throw frf::InputError(
+        "", 0, "--fs", "must be positive and finite, got " + frf::format_double(*f.sample_rate_hz));
+  }
   std::string output_name;
   std::string notes;
   std::vector<Record> records;
   records.reserve(logs.size());
   for (const std::string& path : logs) records.push_back(load(path, f, output_name, notes));
+  const int order = derivatives_to_acceleration(output_name, f.output_quantity);
   const double fs = records.front().fs;
   for (std::size_t i = 1; i < records.size(); ++i) {
     if (std::abs(records[i].fs - fs) > 1e-9 * fs || records[i].hold != records[0].hold) {
@@ -211,19 +246,22 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
     std::vector<frf::Frf> parts;
     for (std::size_t i = 0; i < records.size(); ++i) {
       const Record& rec = records[i];
-      const auto band = rec.sweep_hz.value_or(std::make_pair(0.0, fs / 2));
       if (f.estimator == "dft") {
         if (!rec.sweep_hz) {
           throw frf::InputError(logs[i], 0, "excitation",
                                 "--estimator dft needs the swept band: the log has no "
                                 "excitation metadata with f0_hz and f1_hz");
         }
-        parts.push_back(naming_the_log(
-            logs[i], [&] { return frf::dft_frf(rec.u, rec.y, fs, band.first, band.second); }));
+        parts.push_back(naming_the_log(logs[i], [&] {
+          return frf::dft_frf(rec.u, rec.y, fs, rec.sweep_hz->first, rec.sweep_hz->second);
+        }));
       } else {
+        // The swept band if the log states it, else every line below fs/2 (frf::LpmOptions).
         frf::LpmOptions o;
-        o.f0_hz = band.first;
-        o.f1_hz = std::min(band.second, fs / 2);
+        if (rec.sweep_hz) {
+          o.f0_hz = rec.sweep_hz->first;
+          o.f1_hz = std::min(rec.sweep_hz->second, fs / 2);
+        }
         parts.push_back(naming_the_log(logs[i], [&] { return frf::lpm(rec.u, rec.y, fs, o); }));
       }
     }
@@ -254,8 +292,8 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
     if (records.size() > 1) result.set_meta("records", std::to_string(records.size()));
   }
 
-  // vel_m and pos_m are converted to the acceleration FRF exactly: ×jω, ×(jω)² (docs/MATH.md §6).
-  const int order = output_name == "pos_m" ? 2 : output_name == "vel_m" ? 1 : 0;
+  // A velocity or position is converted to the acceleration FRF exactly: ×jω, ×(jω)²
+  // (docs/MATH.md §6).
   if (order > 0) {
     for (std::size_t i = 0; i < result.G.size(); ++i) {
       const std::complex<double> jw(0.0, 2.0 * std::numbers::pi * result.freq_hz[i]);
@@ -266,10 +304,10 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
         result.std_im[i] *= std::abs(factor);
       }
     }
-    result.set_meta("measured_output", output_name);
   }
+  if (output_name != "acc_m") result.set_meta("measured_output", output_name);
   result.set_meta("input", f.input);
-  result.set_meta("output", order > 0 ? "acc_m" : output_name);
+  result.set_meta("output", "acc_m");
   result.set_meta("sample_rate_hz", frf::format_double(fs));
   result.set_meta("hold", records.front().hold);
   return {std::move(result), output_name, order > 0, fs, records.front().hold, notes};

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,12 @@ struct EstimateFlags {
   std::string window = "hann";
   std::string detrend = "mean";
   std::string input = "tau_m";
-  std::string output;  // default acc_m, else vel_m, else pos_m
+  std::string output;           // default acc_m, else vel_m, else pos_m
+  std::string output_quantity;  // acceleration, velocity, position; default from the output's name
   double input_scale = 1.0;
   double output_scale = 1.0;
-  double sample_rate_hz = 0.0;
+  std::string time;  // the time column; default t
+  std::optional<double> sample_rate_hz;
   bool resample = false;
 };
 
@@ -33,8 +36,8 @@ void add_estimate_options(CLI::App& app, EstimateFlags& flags);
 /// An FRF estimated from logs, with what the summaries report.
 struct EstimatedFrf {
   frf::Frf frf;             ///< acceleration over torque, metadata input/output/sample_rate_hz/hold
-  std::string output_name;  ///< the column used (acc_m, vel_m or pos_m)
-  bool converted = false;   ///< vel_m or pos_m converted to acc_m
+  std::string output_name;  ///< the output column used
+  bool converted = false;   ///< a velocity or position converted to the acceleration
   double sample_rate_hz = 0.0;
   std::string hold;
   std::string notes;  ///< extra summary lines (resampling), each "  …\n"

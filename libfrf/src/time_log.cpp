@@ -36,16 +36,26 @@ std::string time_increases(double t, const double* previous) {
   return "time does not increase (" + format_double(t) + " after " + format_double(*previous) + ")";
 }
 
-const detail::CsvTableOptions& log_table_options() {
-  static const detail::CsvTableOptions options{
-      .format = kFormat, .required = {}, .checks = {{"t", &time_increases}}};
-  return options;
+/// The name of the time column in the file (docs/FORMATS.md §1): `t` unless `options` name one.
+std::string_view time_name(const ReadLogOptions& options) {
+  return options.time_column.empty() ? std::string_view("t") : options.time_column;
 }
 
-void check_sample_rate(const detail::CsvTable& table, const std::string& file) {
+/// The table rules of a log: a time column that increases, and is there if `options` name it.
+detail::CsvTableOptions log_table_options(const ReadLogOptions& options) {
+  detail::CsvTableOptions table{
+      .format = kFormat, .required = {}, .checks = {{time_name(options), &time_increases}}};
+  if (!options.time_column.empty()) table.required.emplace_back(options.time_column);
+  return table;
+}
+
+void check_sample_rate(const detail::CsvTable& table, const std::string& file,
+                       const ReadLogOptions& options) {
   const std::optional<std::string> rate = find_meta(table.metadata, "sample_rate_hz");
   if (!rate) {
-    if (table.find("t") != detail::CsvTable::npos) return;
+    if (table.find(time_name(options)) != detail::CsvTable::npos || options.sample_rate_known) {
+      return;
+    }
     throw InputError(file, 0, "sample_rate_hz",
                      "missing: a log without a 't' column needs '# sample_rate_hz: <Hz>'");
   }
@@ -58,8 +68,8 @@ void check_sample_rate(const detail::CsvTable& table, const std::string& file) {
   }
 }
 
-void check_even_time(const detail::CsvTable& table, const std::vector<double>& t,
-                     const std::string& file) {
+void check_even_time(const detail::CsvTable& table, std::size_t column, const std::string& file) {
+  const std::vector<double>& t = table.columns[column];
   if (t.size() < 3) return;
   const double mean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   double worst = 0.0;
@@ -72,7 +82,7 @@ void check_even_time(const detail::CsvTable& table, const std::vector<double>& t
     }
   }
   if (worst > kMaxJitter) {
-    throw InputError(file, 0, "t",
+    throw InputError(file, 0, table.names[column],
                      "uneven sampling: step at line " + std::to_string(table.line(worst_row)) +
                          " deviates by " + short_number(worst) + " of the mean step (limit 1e-6)");
   }
@@ -179,10 +189,15 @@ std::vector<WrittenColumn> written_columns(const TimeLog& log, const WriteLogOpt
 /// The log of a table read, after the checks of docs/FORMATS.md §1 that need the whole table.
 TimeLog log_from_table(detail::CsvTable table, const std::string& file,
                        const ReadLogOptions& options) {
-  check_sample_rate(table, file);
-  const std::size_t t = table.find("t");
-  if (t != detail::CsvTable::npos && options.require_even_time) {
-    check_even_time(table, table.columns[t], file);
+  check_sample_rate(table, file, options);
+  const std::size_t t = table.find(time_name(options));
+  if (t != detail::CsvTable::npos && options.require_even_time) check_even_time(table, t, file);
+  if (t != detail::CsvTable::npos && table.names[t] != "t") {
+    if (table.find("t") != detail::CsvTable::npos) {
+      throw InputError(file, table.header_line, "header",
+                       "column 't' beside the time column '" + table.names[t] + "'");
+    }
+    table.names[t] = "t";
   }
   TimeLog log;
   log.metadata = std::move(table.metadata);
@@ -289,12 +304,13 @@ void TimeLog::set_meta(std::string key, std::string value) {
 
 TimeLog read_log(std::istream& in, const std::string& name_for_errors,
                  const ReadLogOptions& options) {
-  return log_from_table(detail::read_csv_table(in, name_for_errors, log_table_options()),
+  return log_from_table(detail::read_csv_table(in, name_for_errors, log_table_options(options)),
                         name_for_errors, options);
 }
 
 TimeLog read_log(const std::string& path, const ReadLogOptions& options) {
-  return log_from_table(detail::read_csv_table_file(path, log_table_options()), path, options);
+  return log_from_table(detail::read_csv_table_file(path, log_table_options(options)), path,
+                        options);
 }
 
 void write_log(std::ostream& out, const TimeLog& log, const WriteLogOptions& options) {

@@ -43,11 +43,19 @@ struct TimeLog {
   void set_meta(std::string key, std::string value);
 };
 
-/// How strictly read_log checks the time column.
+/// Which column read_log takes for the time, how strictly it checks it, and whether the caller
+/// knows the sample rate (docs/FORMATS.md §1).
 struct ReadLogOptions {
   /// true: `t` must be evenly sampled, every step within 1e-6 (relative) of the mean step
   /// (docs/FORMATS.md §1). false: `t` need only increase strictly (for a later resampling).
   bool require_even_time = true;
+  /// (`--time`) The column that holds the sample times [s]; empty: `t`, if the log has one. A
+  /// column named here must be in the log, is checked as `t` is, and is returned as `t` (the log
+  /// must not have another column `t`).
+  std::string time_column;
+  /// (`--fs`) The caller knows the sample rate: a log with neither a time column nor
+  /// `sample_rate_hz` metadata is read too (whether the rates agree is the caller's to check).
+  bool sample_rate_known = false;
 };
 
 /// Reads a time log (docs/FORMATS.md §1), streaming, in one pass through a large buffer.
@@ -57,10 +65,11 @@ struct ReadLogOptions {
 /// column name ("header"); a `format` other than "frfkit.log/1"; an empty line before the end
 /// of the file; a row with the wrong number of fields ("row"); an empty field, text, a partly
 /// numeric field ("1.0abc"), nan, inf or a value out of double range (field = column name); a
-/// `t` that does not increase strictly, or (with require_even_time) is unevenly sampled
-/// (line 0, the reason names the worst line); no `t` and no positive `sample_rate_hz`
-/// metadata. Lines count from 1 at the top of the file, comments and header included.
-/// Later duplicates of a metadata key replace the earlier value.
+/// time column that does not increase strictly, or (with require_even_time) is unevenly sampled
+/// (line 0, the reason names the worst line); a ReadLogOptions::time_column that is not in the
+/// header, or beside a column `t` ("header"); no time column, no positive `sample_rate_hz`
+/// metadata and no ReadLogOptions::sample_rate_known. Lines count from 1 at the top of the file,
+/// comments and header included. Later duplicates of a metadata key replace the earlier value.
 TimeLog read_log(const std::string& path, const ReadLogOptions& options = {});
 /// As above, from a stream; `name_for_errors` is the file named in errors.
 TimeLog read_log(std::istream& in, const std::string& name_for_errors,

@@ -29,7 +29,7 @@ class IdentifyLoggerCli : public frfkit::test::CliTest {
   fs::path logger_log(const std::string& layout =
                           "--no-metadata --columns t,tau_m,pos_m "
                           "--rename t=time,tau_m=iq,pos_m=enc") const {
-    const fs::path log = path("logger.csv");
+    fs::path log = path("logger.csv");
     EXPECT_EQ(run("simulate --plant " + kPlant + " --duration 30 --encoder-counts 4096 " + layout +
                   " --scale tau_m=0.5,pos_m=1.5339807878856412e-03 -o " + log.string())
                   .status,

@@ -52,7 +52,7 @@ struct ReadLogOptions {
   /// (`--time`) The column that holds the sample times [s]; empty: `t`, if the log has one. A
   /// column named here must be in the log, is checked as `t` is, and is returned as `t` (the log
   /// must not have another column `t`).
-  std::string time_column;
+  std::string time_column = {};
   /// (`--fs`) The caller knows the sample rate: a log with neither a time column nor
   /// `sample_rate_hz` metadata is read too (whether the rates agree is the caller's to check).
   bool sample_rate_known = false;

@@ -12,6 +12,18 @@ endif()
 option(FRFKIT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FRFKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs (when benchmark is found)" ON)
 option(FRFKIT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(FRFKIT_CCACHE "Compile through ccache when it is found" ON)
+
+# ccache with paths under the source tree hashed relative to it (CCACHE_BASEDIR), so that another
+# clone of the repository reuses the cache. Set before any target: it initialises their
+# CXX_COMPILER_LAUNCHER. A launcher given on the command line wins.
+if(FRFKIT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(FRFKIT_CCACHE_PROGRAM ccache)
+  if(FRFKIT_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER
+      "${CMAKE_COMMAND}" -E env "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}" "${FRFKIT_CCACHE_PROGRAM}")
+  endif()
+endif()
 
 include(GNUInstallDirs)
 

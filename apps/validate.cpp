@@ -28,8 +28,6 @@ struct ValidateFlags {
   std::string series, out_file;
 };
 
-std::string fmt(double v) { return frf::format_double(v); }
-
 // The library's option names as the flags that set them.
 std::string flag_of(const std::string& field) {
   static const std::map<std::string, std::string> flags{{"k_p", "--kp"},
@@ -42,8 +40,9 @@ std::string flag_of(const std::string& field) {
 }
 
 std::string errors_line(const char* what, const match::TrackingErrors& e) {
-  return std::string("  ") + what + ": angle " + fmt(e.angle_rad) + " rad, speed " +
-         fmt(e.speed_rad_s) + " rad/s, acceleration " + fmt(e.acceleration_rad_s2) + " rad/s²\n";
+  return std::string("  ") + what + ": angle " + frf::format_double(e.angle_rad) + " rad, speed " +
+         frf::format_double(e.speed_rad_s) + " rad/s, acceleration " +
+         frf::format_double(e.acceleration_rad_s2) + " rad/s²\n";
 }
 
 Outcome validate(const ValidateFlags& f, bool json) {
@@ -96,8 +95,9 @@ Outcome validate(const ValidateFlags& f, bool json) {
                           " feed-forward, compensation " +
                           std::string(to_string(options.compensation)) + ")"
                     : std::string("PID only"))
-        << ", gains k_p " << fmt(g.k_p) << " k_v " << fmt(g.k_v) << " T_i " << fmt(g.T_i) << ", "
-        << fmt(r.sample_rate_hz) << " Hz, " << fmt(r.duration_s) << " s\n";
+        << ", gains k_p " << frf::format_double(g.k_p) << " k_v " << frf::format_double(g.k_v)
+        << " T_i " << frf::format_double(g.T_i) << ", " << frf::format_double(r.sample_rate_hz)
+        << " Hz, " << frf::format_double(r.duration_s) << " s\n";
   if (r.status == match::ValidationStatus::ok) {
     human << errors_line("max error", r.max_error) << errors_line("rms error", r.rms_error);
   } else {

@@ -1,8 +1,23 @@
 file(GLOB FRFKIT_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-add_executable(frfkit ${FRFKIT_APP_SOURCES})
-target_link_libraries(frfkit PRIVATE frfkit::frf frfkit::match nlohmann_json::nlohmann_json CLI11::CLI11 frfkit_warnings)
-target_compile_definitions(frfkit PRIVATE
+
+# How the subcommand files compile, for both targets below.
+add_library(frfkit_app_settings INTERFACE)
+target_link_libraries(frfkit_app_settings INTERFACE frfkit::frf frfkit::match
+  nlohmann_json::nlohmann_json CLI11::CLI11 frfkit_warnings)
+target_compile_definitions(frfkit_app_settings INTERFACE
   FRFKIT_VERSION="${PROJECT_VERSION}"
   FRFKIT_SOURCE_DATASETS="${FRFKIT_SOURCE_DATASETS}"
   FRFKIT_INSTALL_DATASETS="${FRFKIT_INSTALL_DATASETS}")
+
+# The command line, compiled as one translation unit per batch of files: CLI11 is header only
+# (Debian's 2.1 has no precompiled mode), so every file that includes it otherwise compiles all of
+# CLI::App at -O3 again. Two batches, for two cores.
+add_executable(frfkit ${FRFKIT_APP_SOURCES})
+target_link_libraries(frfkit PRIVATE frfkit_app_settings)
+set_target_properties(frfkit PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
 install(TARGETS frfkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The same files one by one, never built by default: their entries in compile_commands.json, for
+# clang-tidy and editors (the batches above stand in their place there).
+add_library(frfkit_app_files OBJECT EXCLUDE_FROM_ALL ${FRFKIT_APP_SOURCES})
+target_link_libraries(frfkit_app_files PRIVATE frfkit_app_settings)

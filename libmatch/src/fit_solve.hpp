@@ -1,0 +1,267 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The solve of the full-FRF fit (docs/MATH.md §8) on prepared lines, per model and extras: Ceres'
+// Levenberg–Marquardt or the NLopt search, then the error figures and the standard deviations.
+// fit.cpp calls it; each model's two instantiations (half a minute each at -O3) are compiled once,
+// in fit_solve_two_mass.cpp and fit_solve_three_mass.cpp, side by side. Private to libmatch.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <Eigen/Core>
+
+#include "fit_model.hpp"
+#include "frf/error.hpp"
+#include "match/fit.hpp"
+
+namespace match::detail {
+
+inline constexpr double kSearchFactor = 10.0;  // NLopt box: each θ within a factor 10 of the start
+
+/// The parameter structs as arrays in docs/FORMATS.md §4's order, and the (inertia, stiffness)
+/// each damping's ζ = 0.02 start is scaled by: d = 2ζ √(J k) (docs/MATH.md §2).
+template <ModelType M>
+struct Api;
+
+template <>
+struct Api<ModelType::two_mass> {
+  using Params = TwoMassParams;
+  static constexpr std::array<std::array<int, 2>, 1> kDampingScale{{{1, 2}}};
+  static std::array<double, 4> values(const Params& p) { return {p.J_m, p.J_g, p.k_g, p.d_g}; }
+  static void store(const double* v, FitResult& r) {
+    r.model = ModelType::two_mass;
+    r.two_mass = {v[0], v[1], v[2], v[3]};
+  }
+};
+
+template <>
+struct Api<ModelType::three_mass> {
+  using Params = ThreeMassParams;
+  static constexpr std::array<std::array<int, 2>, 2> kDampingScale{{{1, 3}, {2, 4}}};
+  static std::array<double, 7> values(const Params& p) {
+    return {p.J_m, p.J_g, p.J_l, p.k_g, p.k_l, p.d_g, p.d_l};
+  }
+  static void store(const double* v, FitResult& r) {
+    r.model = ModelType::three_mass;
+    r.three_mass = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
+  }
+};
+
+/// The start θ of a model, in docs/FORMATS.md §4's order.
+template <ModelType M>
+using Theta = std::array<double, Model<M>::kParams>;
+
+/// ½ Σ r² at x over the cost's residuals (r is scratch), or +∞ when the model cannot be
+/// evaluated.
+double cost_at(const ceres::CostFunction& cost, const double* x, std::vector<double>& r);
+
+/// The cost function Ceres and NLopt minimise, and the 2K weighted line residuals at x (real
+/// parts, then imaginary parts) for the error figures.
+struct Cost {
+  ceres::CostFunction* function;  // owned by the ceres::Problem it is added to
+  std::function<bool(const double*, double*)> line_residuals;
+};
+
+template <ModelType M, bool kExtras>
+Cost make_cost(const FitLines& lines) {
+  using L = Layout<M, kExtras>;
+  const int residuals = 2 * static_cast<int>(lines.size());
+  if (lines.period_s > 0.0) {
+    using F = ZohResiduals<M, kExtras>;
+    return {new ceres::NumericDiffCostFunction<F, ceres::CENTRAL, ceres::DYNAMIC, L::kSize>(
+                new F{&lines}, ceres::TAKE_OWNERSHIP, residuals),
+            F{&lines}};
+  }
+  auto* cost = new ContinuousCost<M, kExtras>(&lines);
+  return {cost, [cost](const double* x, double* r) { return cost->line_residuals(x, r); }};
+}
+
+/// (JᵀJ)⁻¹ over the free columns of the Jacobian of `cost` at x (p × p, in free_index's
+/// order), by the eigen-decomposition of the column-equilibrated JᵀJ; false when it cannot be
+/// evaluated or is rank deficient (reciprocal condition of the equilibrated JᵀJ below 1e-14,
+/// Ceres' DENSE_SVD default).
+bool inverse_normal_matrix(const ceres::CostFunction& cost, const double* x, int size,
+                           const std::vector<int>& free_index, Eigen::MatrixXd& out);
+
+/// The solve on prepared lines from the start θ (dampings already positive).
+template <ModelType M, bool kExtras>
+void solve(const FitLines& lines, const Theta<M>& theta, double total_inertia,
+           const FitOptions& options, FitResult& result) {
+  using L = Layout<M, kExtras>;
+  using Model = Model<M>;
+  std::vector<double> x(L::kSize, 0.0);
+  for (int i = 0; i < L::kParams; ++i) x[i] = std::log(theta[static_cast<std::size_t>(i)]);
+
+  // The held variables: all but the dampings for fit_all = false, and the extras not asked for.
+  std::vector<bool> is_free(L::kSize, options.fit_all);
+  for (const int i : Model::kDampings) is_free[static_cast<std::size_t>(i)] = true;
+  if constexpr (kExtras) {
+    is_free[L::kDelay] = options.delay;
+    is_free[L::kFriction] = options.friction;
+  }
+  std::vector<int> held;
+  std::vector<int> free_index;
+  for (int i = 0; i < L::kSize; ++i)
+    (is_free[static_cast<std::size_t>(i)] ? free_index : held).push_back(i);
+
+  ceres::Problem problem;
+  const Cost made = make_cost<M, kExtras>(lines);
+  ceres::CostFunction* cost = made.function;
+  problem.AddResidualBlock(cost, nullptr, x.data());
+  if constexpr (kExtras) {
+    problem.SetParameterLowerBound(x.data(), L::kDelay, 0.0);
+    problem.SetParameterLowerBound(x.data(), L::kFriction, 0.0);
+  }
+  if (!held.empty()) problem.SetManifold(x.data(), new ceres::SubsetManifold(L::kSize, held));
+
+  std::vector<double> r;
+  result.initial_cost = cost_at(*cost, x.data(), r);
+  if (!std::isfinite(result.initial_cost)) {
+    result.status = MatchStatus::not_converged;
+    result.message = "the model cannot be evaluated at the start (repeated poles?)";
+    return;
+  }
+  std::string how;
+  if (options.method == FitMethod::ceres) {
+    ceres::Solver::Options so;
+    so.minimizer_type = ceres::TRUST_REGION;
+    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = options.max_iterations;
+    so.function_tolerance = 1e-12;
+    so.gradient_tolerance = 1e-14;
+    so.parameter_tolerance = 1e-12;
+    so.num_threads = 1;
+    so.jacobi_scaling = false;  // log θ columns are alike; LM scales by diag(JᵀJ) anyway
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+    result.converged = summary.termination_type == ceres::CONVERGENCE;
+    how = "ceres Levenberg–Marquardt, " + std::to_string(result.iterations) +
+          " iterations: " + summary.message;
+  } else {
+    // The box: each θ within a factor 10 of the start; T_d ≤ half a period of the band's top
+    // line; d_m/J_tot ≤ 10 × the band's lowest ω.
+    std::vector<double> lower;
+    std::vector<double> upper;
+    std::vector<double> z;
+    for (const int i : free_index) {
+      const double v = x[static_cast<std::size_t>(i)];
+      z.push_back(v);
+      if (i < L::kParams) {
+        lower.push_back(v - std::log(kSearchFactor));
+        upper.push_back(v + std::log(kSearchFactor));
+      } else {
+        lower.push_back(0.0);
+        upper.push_back(i == L::kDelay ? std::numbers::pi / lines.omega.back()
+                                       : 10.0 * total_inertia * lines.omega.front());
+      }
+    }
+    std::vector<double> trial = x;
+    const std::function<double(const double*)> objective = [&](const double* v) {
+      for (std::size_t j = 0; j < free_index.size(); ++j) {
+        trial[static_cast<std::size_t>(free_index[j])] = v[j];
+      }
+      return cost_at(*cost, trial.data(), r);
+    };
+    const SearchResult s = global_search(objective, z, lower, upper);
+    for (std::size_t j = 0; j < free_index.size(); ++j) {
+      x[static_cast<std::size_t>(free_index[j])] = z[j];
+    }
+    result.iterations = s.evaluations;
+    result.converged = s.converged;
+    how = s.message;
+  }
+
+  result.final_cost = cost_at(*cost, x.data(), r);
+  std::array<double, L::kParams> p{};
+  for (int i = 0; i < L::kParams; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    p[j] = is_free[j] ? std::exp(x[j]) : theta[j];  // held values exactly as given
+  }
+  Api<M>::store(p.data(), result);
+  if constexpr (kExtras) {
+    result.delay_s = x[L::kDelay];
+    result.friction = x[L::kFriction];
+  }
+  const bool finite = std::isfinite(result.final_cost) &&
+                      std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
+  if (!finite) {
+    result.status = MatchStatus::not_converged;
+    result.converged = false;
+    result.message = how + "; the solution is not finite";
+    return;
+  }
+
+  // Errors on the lines, unweighted (docs/MATH.md §8's log error: real part ln-magnitude, imaginary
+  // part phase).
+  const std::size_t k = lines.size();
+  r.resize(2 * k);
+  made.line_residuals(x.data(), r.data());
+  double sum_re = 0.0;
+  double sum_im = 0.0;
+  for (std::size_t i = 0; i < k; ++i) {
+    const double re = r[i] / lines.sqrt_w[i];
+    const double im = r[i + k] / lines.sqrt_w[i];
+    sum_re += re * re;
+    sum_im += im * im;
+  }
+  const auto kd = static_cast<double>(k);
+  result.rms_log_error = std::sqrt((sum_re + sum_im) / kd);
+  result.rms_db = 20.0 / std::numbers::ln10 * std::sqrt(sum_re / kd);
+  result.rms_deg = 180.0 / std::numbers::pi * std::sqrt(sum_im / kd);
+
+  if (!result.converged) {
+    result.status = MatchStatus::not_converged;
+    result.message = how;
+    return;
+  }
+  result.status = MatchStatus::ok;
+  result.message = how + "; rms log error " + frf::format_double(result.rms_log_error);
+
+  // Standard deviations: the covariance (J^T J)^{-1} of the weighted residuals at the
+  // solution, scaled by the residual variance s² = 2·cost/(2K − p) = Σ r²/(n − p) over the
+  // n = 2K real residuals and p free variables (docs/MATH.md §8), then σ_θ = θ σ_{log θ}.
+  const double dof = 2.0 * kd - static_cast<double>(free_index.size());
+  Eigen::MatrixXd c;
+  if (dof <= 0.0 || !inverse_normal_matrix(*cost, x.data(), L::kSize, free_index, c)) {
+    result.message += "; no standard deviations: the Jacobian is rank deficient at the solution";
+    return;
+  }
+  const double variance = 2.0 * result.final_cost / dof;
+  for (std::size_t f = 0; f < free_index.size(); ++f) {
+    const int i = free_index[f];
+    const auto e = static_cast<Eigen::Index>(f);
+    const double sd = std::sqrt(variance * c(e, e));
+    if (i < L::kParams) {
+      result.std.emplace_back(Model::kNames[static_cast<std::size_t>(i)],
+                              p[static_cast<std::size_t>(i)] * sd);
+    } else {
+      result.std.emplace_back(i == L::kDelay ? "delay_s" : "d_m", sd);
+    }
+  }
+}
+
+extern template void solve<ModelType::two_mass, false>(const FitLines&,
+                                                       const Theta<ModelType::two_mass>&, double,
+                                                       const FitOptions&, FitResult&);
+extern template void solve<ModelType::two_mass, true>(const FitLines&,
+                                                      const Theta<ModelType::two_mass>&, double,
+                                                      const FitOptions&, FitResult&);
+extern template void solve<ModelType::three_mass, false>(const FitLines&,
+                                                         const Theta<ModelType::three_mass>&,
+                                                         double, const FitOptions&, FitResult&);
+extern template void solve<ModelType::three_mass, true>(const FitLines&,
+                                                        const Theta<ModelType::three_mass>&, double,
+                                                        const FitOptions&, FitResult&);
+
+}  // namespace match::detail

@@ -14,9 +14,11 @@ else
 fi
 # Relative paths that leave the checkout for the folders beside it.
 patterns=('\.\./+(shared|reference|\.library)(/|\b)')
-# The checkout's own absolute path and its parent, plus any given on the command line.
+# The checkout's own absolute path and the folder it sits in (where the machine keeps its
+# projects), plus any given on the command line. A generic temporary folder is not the machine's
+# own: a clone there may still show `/tmp/…` in an example.
 for dir in "$src" "$(dirname "$src")" "$@"; do
-  [ "$dir" = "/" ] && continue
+  case "$dir" in /|/tmp|/var/tmp) continue ;; esac
   patterns+=("$(printf '%s' "$dir/" | sed 's/[][\.*^$+?(){}|]/\\&/g')")
 done
 status=0

@@ -202,6 +202,9 @@ Outcome run_demo(const std::string& out_dir) {
 
   const std::vector<frf::Mode> zeros = frf::zeros(plant.system, kAccMRow);
   const std::vector<frf::Mode> poles = frf::poles(plant.system);
+  if (zeros.empty() || poles.empty()) {
+    throw frf::InputError(data + "/" + kPlant, 0, "model", "has no resonance to identify");
+  }
   // The two-mass truth: the closed form of the plant's lowest pair (docs/FORMATS.md §8); a
   // reduced model's damping has no true value.
   const match::TwoMassParams lowest =

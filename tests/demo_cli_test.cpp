@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `frfkit demo` end to end on the bundled Fig 2.10 log: the figures against the plant's truth
 // (the targets: pairs ≤ 0.5 %, three-mass parameters ≤ 3 % at 40 dB, the matched
-// three-mass inverse ≥ 100× less tracking error than PID only), the files it writes, the
-// README's copy of its summary, and `frfkit` alone pointing to it.
+// three-mass inverse ≥ 100× less tracking error than PID only), the files it writes, and
+// `frfkit` alone pointing to it (tests/shown_output_test.cpp checks the README's copy of its
+// summary).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -95,40 +95,6 @@ TEST_F(Demo, WritesTheFilesItNames) {
   EXPECT_GT(frf::read_frf(path("out/frf.csv").string()).freq_hz.size(), 100U);
   const json v = json::parse(frfkit::test::slurp(path("out/validation_three_mass.json")));
   EXPECT_EQ(v["max_error"]["angle_rad"], s["tracking"][3]["max_angle_rad"]);
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
-TEST_F(Demo, TheReadmeShowsTheSummaryAsItPrintsToday) {
-  const frfkit::test::CliRun r = run("demo --out " + path("frfkit-demo").string());
-  ASSERT_EQ(r.status, 0) << r.err;
-  const std::string readme =
-      frfkit::test::slurp(std::filesystem::path(FRFKIT_DATASETS) / ".." / "README.md");
-  const std::string begin = "<!-- demo-output -->\n```text\n";
-  const std::size_t a = readme.find(begin);
-  ASSERT_NE(a, std::string::npos) << "README.md lacks the demo's output block";
-  const std::size_t b = readme.find("```\n", a + begin.size());
-  ASSERT_NE(b, std::string::npos);
-  std::vector<std::string> shown = lines_of(readme.substr(a + begin.size(), b - a - begin.size()));
-  ASSERT_FALSE(shown.empty());
-  ASSERT_EQ(shown.front(), "$ build/apps/frfkit demo");  // the command, then what it prints
-  shown.erase(shown.begin());
-  // The README shows the default --out; the test wrote elsewhere.
-  std::string printed = r.err;
-  for (std::size_t at; (at = printed.find(path("frfkit-demo").string())) != std::string::npos;) {
-    printed.replace(at, path("frfkit-demo").string().size(), "frfkit-demo");
-  }
-  const std::vector<std::string> now = lines_of(printed);
-  ASSERT_EQ(shown.size(), now.size()) << printed;
-  for (std::size_t i = 0; i < now.size(); ++i) {
-    // Text and numbers as printed (the same rounding of the same values).
-    EXPECT_EQ(shown[i], now[i]) << "README line " << i + 2 << " of the demo block";
-  }
 }
 
 TEST_F(Demo, FrfkitAlonePrintsTheUsageAndPointsToTheDemo) {

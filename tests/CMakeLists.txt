@@ -29,3 +29,18 @@ add_test(NAME self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/self_conta
   ${PROJECT_SOURCE_DIR})
 add_test(NAME self_contained_detects COMMAND bash
   ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_detects.sh)
+
+# The examples of the public headers and the README (```cpp blocks) compile against today's API:
+# scripts/extract_examples.py makes one function of each, and the test suite's build builds them.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+file(GLOB FRFKIT_PUBLIC_HEADERS CONFIGURE_DEPENDS
+  "${PROJECT_SOURCE_DIR}/libfrf/include/frf/*.hpp" "${PROJECT_SOURCE_DIR}/libmatch/include/match/*.hpp")
+add_custom_command(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/examples.cpp"
+  COMMAND Python3::Interpreter "${PROJECT_SOURCE_DIR}/scripts/extract_examples.py"
+    "${CMAKE_CURRENT_BINARY_DIR}/examples.cpp" "${PROJECT_SOURCE_DIR}/README.md" ${FRFKIT_PUBLIC_HEADERS}
+  DEPENDS "${PROJECT_SOURCE_DIR}/scripts/extract_examples.py" "${PROJECT_SOURCE_DIR}/README.md"
+    ${FRFKIT_PUBLIC_HEADERS}
+  COMMENT "Collecting the header and README examples")
+add_executable(frfkit_examples "${CMAKE_CURRENT_BINARY_DIR}/examples.cpp")
+target_link_libraries(frfkit_examples PRIVATE frfkit::frf frfkit::match frfkit_warnings)
+add_test(NAME examples_compile COMMAND frfkit_examples)

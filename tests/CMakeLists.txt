@@ -12,6 +12,7 @@ target_compile_definitions(frfkit_tests PRIVATE
   FRFKIT_CLI="$<TARGET_FILE:frfkit>"
   FRFKIT_TEST_PLANT="$<TARGET_FILE:test_plant_program>"
   FRFKIT_DATASETS="${FRFKIT_SOURCE_DATASETS}")
+target_include_directories(frfkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/libfrf/src)
 add_dependencies(frfkit_tests frfkit test_plant_program)
 gtest_discover_tests(frfkit_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The chunked reader of large files (read_csv_table_file) against the sequential one
 // (read_csv_table): the same table, or the same first error, on every input.
-#include "../libfrf/src/csv_table.hpp"
+#include "io/csv_table.hpp"
 
 #include <gtest/gtest.h>
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "frf/atomic_file.hpp"
+#include "common/atomic_file.hpp"
 #include "frf/error.hpp"
 #include "frf/time_log.hpp"
 #include "temp_dir.hpp"

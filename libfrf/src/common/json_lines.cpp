@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "frf/json_lines.hpp"
+#include "common/json_lines.hpp"
 
 #include <algorithm>
 #include <iterator>

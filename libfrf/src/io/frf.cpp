@@ -8,8 +8,8 @@
 #include <ostream>
 #include <string>
 
+#include "common/atomic_file.hpp"
 #include "csv_table.hpp"
-#include "frf/atomic_file.hpp"
 #include "frf/error.hpp"
 
 namespace frf {

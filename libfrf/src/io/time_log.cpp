@@ -12,8 +12,8 @@
 #include <system_error>
 #include <unordered_set>
 
+#include "common/atomic_file.hpp"
 #include "csv_table.hpp"
-#include "frf/atomic_file.hpp"
 #include "frf/error.hpp"
 
 namespace frf {

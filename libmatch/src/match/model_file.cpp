@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "frf/atomic_file.hpp"
+#include "common/atomic_file.hpp"
+#include "common/json_lines.hpp"
 #include "frf/error.hpp"
-#include "frf/json_lines.hpp"
 #include "frf/plant_model.hpp"
 
 namespace match {

@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/json_lines.hpp"
 #include "frf/beam_fem.hpp"
 #include "frf/error.hpp"
-#include "frf/json_lines.hpp"
 
 namespace frf {
 namespace {

@@ -11,9 +11,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "frf/atomic_file.hpp"
+#include "common/atomic_file.hpp"
+#include "common/json_lines.hpp"
 #include "frf/error.hpp"
-#include "frf/json_lines.hpp"
 #include "match/model_file.hpp"
 
 namespace match {

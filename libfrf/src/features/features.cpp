@@ -18,7 +18,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "frf/atomic_file.hpp"
+#include "common/atomic_file.hpp"
 #include "frf/error.hpp"
 #include "frf/metadata.hpp"
 

@@ -37,7 +37,41 @@ constexpr double kZetaMin = 1e-7;        // ζ kept in [kZetaMin, kZetaMax] duri
 constexpr double kZetaMax = 10.0;
 constexpr double kZetaDefault = 0.05;  // start when the half-power width is not found
 constexpr int kMaxIterations = 200;
-constexpr std::size_t kMinLines = 6;  // fewer gated lines in band: nothing to pick
+constexpr std::size_t kMinLines = 6;     // fewer gated lines in band: nothing to pick
+constexpr std::size_t kMinFrfLines = 3;  // check_frf: fewer lines is not an FRF to look at
+// docs/MATH.md §8: the weight γ²/(1 − min(γ², kMaxWeightCoherence)) stays finite at γ² = 1.
+constexpr double kMaxWeightCoherence = 0.999;
+// Half-power ζ (docs/MATH.md §7): the crossing is looked for within this factor in ω of the
+// extremum, and the ζ found is kept in [kHalfPowerZetaMin, kHalfPowerZetaMax] (a start value:
+// a crossing next to the extremum, or none within reach, must not start the fit at ζ ≈ 0 or ≫ 1).
+constexpr double kHalfPowerReach = 2.0;
+constexpr double kHalfPowerZetaMin = 1e-4;
+constexpr double kHalfPowerZetaMax = 0.7;
+// Levenberg–Marquardt: λ starts at kLambdaStart, is divided by kLambdaFactor after an accepted
+// step (not below kLambdaMin) and multiplied by it after a rejected one; no step is found once
+// λ reaches kLambdaMax. kScaleFloor keeps Marquardt's diagonal scaling positive for a parameter
+// the lines do not see; kConverged is the relative cost gain and the step size (in θ) below
+// which the fit has converged.
+constexpr double kLambdaStart = 1e-3;
+constexpr double kLambdaMin = 1e-15;
+constexpr double kLambdaMax = 1e16;
+constexpr double kLambdaFactor = 4.0;
+constexpr double kScaleFloor = 1e-24;
+constexpr double kConverged = 1e-12;
+// A section that moved more than this factor in ω below the first or above the last line used
+// is not something the lines measure: the fit is rejected.
+constexpr double kBandReach = 2.0;
+// The correlation length is at most K / kCorrelationCapDivisor for K lines.
+constexpr double kCorrelationCapDivisor = 10.0;
+// A fit with RSS ≤ kExactFitFactor · n · kRmsFloor² (rms log error ≤ 10 kRmsFloor) is exact:
+// no more pairs are tried beyond it.
+constexpr double kExactFitFactor = 100.0;
+// With coherence the weights are inverse variances, and the dispersion ĉ is at least this.
+constexpr double kMinWeightedDispersion = 1.0;
+// Coherence warnings look at the lines within max(kNearZetas · ζ, kNearMin) · f of a section's
+// frequency f: twice its half-power half-width, at least 2 %.
+constexpr double kNearZetas = 2.0;
+constexpr double kNearMin = 0.02;
 
 [[noreturn]] void fail(const std::string& field, const std::string& reason) {
   throw InputError("", 0, field, reason);
@@ -132,14 +166,15 @@ double half_power_zeta(const std::vector<Line>& lines, const std::vector<double>
   };
   double lo = std::numeric_limits<double>::quiet_NaN();
   double hi = lo;
-  for (std::size_t i = x.index; i > 0 && lines[i - 1].omega > w0 / 2.0; --i) {
+  for (std::size_t i = x.index; i > 0 && lines[i - 1].omega > w0 / kHalfPowerReach; --i) {
     if (beyond(i - 1)) break;
     if (crossed(i - 1)) {
       lo = crossing(i, i - 1);
       break;
     }
   }
-  for (std::size_t i = x.index; i + 1 < lines.size() && lines[i + 1].omega < 2.0 * w0; ++i) {
+  for (std::size_t i = x.index; i + 1 < lines.size() && lines[i + 1].omega < kHalfPowerReach * w0;
+       ++i) {
     if (beyond(i + 1)) break;
     if (crossed(i + 1)) {
       hi = crossing(i, i + 1);
@@ -154,7 +189,7 @@ double half_power_zeta(const std::vector<Line>& lines, const std::vector<double>
   } else if (std::isfinite(hi)) {
     zeta = (hi - w0) / w0;
   }
-  return std::clamp(zeta, 1e-4, 0.7);
+  return std::clamp(zeta, kHalfPowerZetaMin, kHalfPowerZetaMax);
 }
 
 /// The product model's sections: θ = [log J_tot, (log ω_z, ζ_z, log ω_p, ζ_p) per pair].
@@ -238,17 +273,17 @@ std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& li
   Eigen::MatrixXd jac;
   residuals(m, lines, r, &jac);
   double cost = r.squaredNorm();
-  double lambda = 1e-3;
+  double lambda = kLambdaStart;
   int iter = 0;
   for (; iter < kMaxIterations; ++iter) {
     Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(jac.cols(), jac.cols());
     normal.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
     normal.triangularView<Eigen::StrictlyUpper>() = normal.transpose();
     const Eigen::VectorXd gradient = jac.transpose() * r;
-    const Eigen::VectorXd scale = normal.diagonal().cwiseMax(1e-24);
+    const Eigen::VectorXd scale = normal.diagonal().cwiseMax(kScaleFloor);
     bool accepted = false;
     Eigen::VectorXd step;
-    while (lambda < 1e16) {
+    while (lambda < kLambdaMax) {
       Eigen::MatrixXd damped = normal;
       damped.diagonal() += lambda * scale;
       step = -damped.ldlt().solve(gradient);
@@ -262,15 +297,15 @@ std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& li
         m = std::move(trial);
         const double gain = cost - c;
         cost = c;
-        lambda = std::max(lambda / 4.0, 1e-15);
+        lambda = std::max(lambda / kLambdaFactor, kLambdaMin);
         accepted = true;
         // Converged: the step is negligible, or the cost no longer falls (a noisy minimum).
-        if (gain <= 1e-12 * (cost + gain) || step.lpNorm<Eigen::Infinity>() < 1e-12) {
+        if (gain <= kConverged * (cost + gain) || step.lpNorm<Eigen::Infinity>() < kConverged) {
           return {cost, iter + 1};
         }
         break;
       }
-      lambda *= 4.0;
+      lambda *= kLambdaFactor;
     }
     if (!accepted) break;
     residuals(m, lines, r, &jac);
@@ -389,7 +424,7 @@ double correlation_length(const Model& m, const std::vector<Line>& lines) {
   const auto k = static_cast<Eigen::Index>(lines.size());
   const double r0 = r.squaredNorm();
   if (!(r0 > 0.0)) return 1.0;
-  const double cap = std::max(1.0, static_cast<double>(k) / 10.0);
+  const double cap = std::max(1.0, static_cast<double>(k) / kCorrelationCapDivisor);
   double length = 1.0;
   for (Eigen::Index d = 1; d < k && length < cap; ++d) {
     const double rho =
@@ -436,7 +471,7 @@ std::string why_rejected(const Model& m, double omega_lo, double omega_hi) {
   }
   for (int i = 0; i < m.pairs(); ++i) {
     for (const double w : {m.omega_z(i), m.omega_p(i)}) {
-      if (w < omega_lo / 2.0 || w > 2.0 * omega_hi) {
+      if (w < omega_lo / kBandReach || w > kBandReach * omega_hi) {
         return "a section moved out of the band, to " + num(hz(w)) + " Hz";
       }
     }
@@ -456,6 +491,293 @@ std::string why_rejected(const Model& m, double omega_lo, double omega_hi) {
 }
 
 std::string band_text(double lo, double hi) { return num(lo) + "–" + num(hi) + " Hz"; }
+
+/// The band's limits with kBandTolerance slack: the lines extract_features looks at.
+struct Band {
+  double lo;
+  double hi;
+  bool contains(double f) const { return !(f < lo || f > hi); }
+};
+
+/// The coherence-gated lines of a band, and how many lines the band has.
+struct GatedLines {
+  std::vector<Line> lines;
+  std::size_t in_band = 0;
+};
+
+/// Step 1a: the band's lines with coherence ≥ min_coherence, weighted (docs/MATH.md §8).
+GatedLines gate_lines(const Frf& frf, const Band& band, double min_coherence) {
+  GatedLines out;
+  for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
+    const double f = frf.freq_hz[i];
+    if (!band.contains(f)) continue;
+    ++out.in_band;
+    double w = 1.0;
+    if (!frf.coherence.empty()) {
+      const double c = frf.coherence[i];
+      if (c < min_coherence) continue;
+      w = c / (1.0 - std::min(c, kMaxWeightCoherence));
+    }
+    out.lines.push_back({kTwoPi * f, frf.G[i], w});
+  }
+  return out;
+}
+
+/// The lines the fits use, log|Ĝ| on them and the first and last line's ω.
+struct FitLines {
+  std::vector<Line> lines;
+  std::vector<double> y;
+  double omega_lo = 0.0;
+  double omega_hi = 0.0;
+
+  explicit FitLines(std::vector<Line> gated)
+      : lines(std::move(gated)),
+        y(lines.size()),
+        omega_lo(lines.front().omega),
+        omega_hi(lines.back().omega) {
+    for (std::size_t i = 0; i < lines.size(); ++i) y[i] = std::log(std::abs(lines[i].g));
+  }
+  /// n, the number of real log residuals (a real and an imaginary part per line).
+  double n_res() const { return 2.0 * static_cast<double>(lines.size()); }
+};
+
+/// Fits a candidate from its start model and records why it is rejected, if it is.
+void fit(Candidate& c, const FitLines& d) {
+  const auto [rss, iterations] = levenberg_marquardt(c.model, d.lines);
+  c.rss = rss;
+  c.iterations = iterations;
+  c.rejected = why_rejected(c.model, d.omega_lo, d.omega_hi);
+}
+
+/// Steps 1b–2: the m most persistent extremum pairs for m = 1 … max_pairs (as far as |G| has
+/// them), one fit from each. A pick can be a noise wiggle while a true extremum was gated out:
+/// each count is also started from the previous fit plus one pair where it misses most, and
+/// the better fit kept.
+std::vector<Candidate> fit_picked_counts(const FitLines& d, int max_pairs) {
+  const std::vector<std::vector<Extremum>> by_count = simplify(d.y, turning_points(d.y));
+  const int available = static_cast<int>(by_count.size()) - 1;
+  std::vector<Candidate> candidates;
+  for (int m = 1; m <= std::min(max_pairs, available); ++m) {
+    Candidate c;
+    c.pairs = m;
+    c.picks = make_pairs(by_count[static_cast<std::size_t>(m)], d.lines);
+    c.model = start_model(c.picks, d.lines, d.y);
+    fit(c, d);
+    if (!candidates.empty() && candidates.back().rejected.empty()) {
+      Candidate e;
+      e.pairs = m;
+      e.picks = c.picks;
+      e.extended = true;
+      e.model = extend(candidates.back().model, d.lines);
+      fit(e, d);
+      if (e.rejected.empty() && (!c.rejected.empty() || e.rss < c.rss)) c = std::move(e);
+    }
+    candidates.push_back(std::move(c));
+  }
+  return candidates;
+}
+
+/// The scale of the quasi-likelihood BIC: the residuals' correlation length L and the
+/// dispersion ĉ (see criterion_scale); 1 and 1 when no fit is left to measure them on.
+struct CriterionScale {
+  double corr_length = 1.0;
+  double dispersion = 1.0;
+};
+
+/// Estimates on neighbouring lines share data (LPM windows, Welch leakage, smoothing), so their
+/// errors are correlated; counting each line as independent lets a spurious pair fit a
+/// correlated wiggle. L and ĉ come from the residual of the best fit that is not rejected: the
+/// most flexible one, unless a fit with more pairs failed to converge (its RSS is then larger,
+/// and its residual, the misfit, would make every line look correlated). ĉ is that fit's
+/// residual variance: with coherence (`weighted`) the weights are inverse variances and ĉ is at
+/// least 1 (no estimate is believed better than its coherence says); without, the weights are
+/// 1 and ĉ is the variance itself.
+CriterionScale criterion_scale(const std::vector<Candidate>& candidates, const FitLines& d,
+                               bool weighted) {
+  const Candidate* flexible = nullptr;
+  for (const Candidate& c : candidates) {
+    if (c.rejected.empty() && (flexible == nullptr || c.rss <= flexible->rss)) flexible = &c;
+  }
+  CriterionScale s;
+  if (flexible == nullptr) return s;
+  s.corr_length = correlation_length(flexible->model, d.lines);
+  const double floor = weighted ? kMinWeightedDispersion : kRmsFloor * kRmsFloor;
+  s.dispersion = std::max(floor, flexible->rss / (d.n_res() - 1.0 - 4.0 * flexible->pairs));
+  return s;
+}
+
+/// The quasi-likelihood BIC RSS / (ĉ L) + p ln(n / L), p = 1 + 4m: n / L of the n residuals
+/// are independent.
+double bic(const Candidate& c, const CriterionScale& s, double n_res) {
+  return c.rss / (s.dispersion * s.corr_length) +
+         (1.0 + 4.0 * c.pairs) * std::log(n_res / s.corr_length);
+}
+
+/// Step 2, continued: pairs that leave no extremum in |G| (a zero and pole close together,
+/// well damped). One more pair at a time, started where the last fit misses most, while the
+/// BIC improves and the last fit is neither rejected nor exact.
+void add_pairs_beyond_picks(std::vector<Candidate>& candidates, const FitLines& d,
+                            const CriterionScale& s, int max_pairs) {
+  const double n_res = d.n_res();
+  while (!candidates.empty() && candidates.back().pairs < max_pairs) {
+    const Candidate& last = candidates.back();
+    const Candidate* before = candidates.size() < 2 ? nullptr : &candidates[candidates.size() - 2];
+    const bool improving = before == nullptr || !before->rejected.empty() || last.bic < before->bic;
+    const bool exact = last.rss <= kExactFitFactor * n_res * kRmsFloor * kRmsFloor;
+    if (!last.rejected.empty() || !improving || exact) break;
+    Candidate c;
+    c.pairs = last.pairs + 1;
+    c.picks = last.picks;
+    c.extended = true;
+    c.beyond_picks = true;
+    c.model = extend(last.model, d.lines);
+    fit(c, d);
+    c.bic = bic(c, s, n_res);
+    candidates.push_back(std::move(c));
+  }
+}
+
+/// The chosen fit (nullptr when every fit was rejected) and the account of the choice.
+struct Selection {
+  const Candidate* best = nullptr;
+  std::string text;
+};
+
+/// Step 3: the count by BIC among the fits that are not rejected; a collocated chain
+/// interlaces, so an interlacing fit is preferred to any that does not.
+Selection select_count(const std::vector<Candidate>& candidates, const CriterionScale& s,
+                       const FitLines& d) {
+  const double n_res = d.n_res();
+  std::ostringstream sel;
+  sel << "BIC = RSS/(c L) + p ln(n/L) over n = " << 2 * d.lines.size() << " real log residuals of "
+      << d.lines.size() << " lines, correlation length L = " << num(s.corr_length)
+      << ", dispersion c = " << num(s.dispersion) << ", p = 1 + 4m; interlacing fits first:";
+  const Candidate* best = nullptr;
+  const Candidate* best_interlaced = nullptr;
+  for (const Candidate& c : candidates) {
+    sel << " m=" << c.pairs << (c.extended ? " (one pair more, started from the residual)" : "")
+        << ": ";
+    if (!c.rejected.empty()) {
+      sel << "rejected (" << c.rejected << ");";
+      continue;
+    }
+    const auto [z, p] = sorted_sections(c.model);
+    const bool ordered = interlaced(z, p);
+    sel << "BIC " << num(c.bic) << ", rms log error " << num(std::sqrt(c.rss / n_res)) << ", "
+        << c.iterations << " iterations" << (ordered ? "" : ", not interlacing") << ";";
+    if (best == nullptr || c.bic < best->bic) best = &c;
+    if (ordered && (best_interlaced == nullptr || c.bic < best_interlaced->bic)) {
+      best_interlaced = &c;
+    }
+  }
+  if (best_interlaced != nullptr) best = best_interlaced;
+  if (best != nullptr) sel << " chosen m=" << best->pairs;
+  return {best, sel.str()};
+}
+
+using Sections = std::vector<std::pair<double, double>>;  // (ω, ζ) of zeros or of poles
+
+/// The warning for fitted sections that do not interlace.
+std::string interlacing_warning(const Sections& zeros, const Sections& poles) {
+  std::ostringstream w;
+  w << "not interlacing (a collocated chain has z1 < p1 < z2 < …): anti-resonances";
+  for (const auto& z : zeros) w << ' ' << num(hz(z.first));
+  w << " Hz, resonances";
+  for (const auto& p : poles) w << ' ' << num(hz(p.first));
+  w << " Hz";
+  return w.str();
+}
+
+/// Neighbouring sections closer than kCloseSections (a weakly coupled mode, or two modes
+/// close by).
+void add_close_pair_warnings(const Sections& zeros, const Sections& poles,
+                             std::vector<std::string>& warnings) {
+  std::vector<std::pair<double, bool>> all;  // (ω, is a pole)
+  all.reserve(zeros.size() + poles.size());
+  for (const auto& z : zeros) all.emplace_back(z.first, false);
+  for (const auto& p : poles) all.emplace_back(p.first, true);
+  std::sort(all.begin(), all.end());
+  for (std::size_t i = 0; i + 1 < all.size(); ++i) {
+    const double gap = (all[i + 1].first - all[i].first) / all[i + 1].first;
+    if (gap < kCloseSections) {
+      warnings.push_back(std::string("close pair: the ") +
+                         (all[i].second ? "resonance" : "anti-resonance") + " at " +
+                         num(hz(all[i].first)) + " Hz and the " +
+                         (all[i + 1].second ? "resonance" : "anti-resonance") + " at " +
+                         num(hz(all[i + 1].first)) + " Hz are " + num(100.0 * gap) + " % apart");
+    }
+  }
+}
+
+/// Fewer pairs chosen than picked, and the picked counts whose fit was rejected.
+void add_count_warnings(const Candidate& best, const std::vector<Candidate>& candidates,
+                        std::vector<std::string>& warnings) {
+  int picked = 0;
+  for (const Candidate& c : candidates) {
+    if (!c.beyond_picks) picked = c.pairs;
+  }
+  if (best.pairs < picked) {
+    warnings.push_back("pair count chosen by BIC: " + std::to_string(best.pairs) + " of " +
+                       std::to_string(picked) + " candidate pairs kept (see model_selection)");
+  }
+  for (const Candidate& c : candidates) {
+    if (!c.rejected.empty() && !c.beyond_picks) {
+      warnings.push_back("the fit with " + std::to_string(c.pairs) +
+                         " pairs was rejected: " + c.rejected);
+    }
+  }
+}
+
+/// Step 4: the chosen fit's sections, gains and error, and the warnings about it.
+void report(const Candidate& best, const std::vector<Candidate>& candidates, double n_res,
+            Features& out) {
+  const Model& m = best.model;
+  const auto [zeros, poles] = sorted_sections(m);
+  double ratio = 1.0;
+  for (int p = 0; p < m.pairs(); ++p) {
+    ratio *= (m.omega_p(p) * m.omega_p(p)) / (m.omega_z(p) * m.omega_z(p));
+  }
+  for (const auto& [w, z] : zeros) out.anti_resonances.push_back(make_section(w, z));
+  for (const auto& [w, z] : poles) out.resonances.push_back(make_section(w, z));
+  const double j_tot = std::exp(m.theta(0));
+  out.dc_gain = 1.0 / j_tot;
+  out.hf_gain = ratio / j_tot;
+  out.rms_log_error = std::sqrt(best.rss / n_res);
+  out.status = Features::Status::ok;
+
+  for (const std::string& note : best.picks.notes) out.warnings.push_back(note);
+  if (best.picks.pole_first) {
+    out.warnings.emplace_back(
+        "the lowest extremum in the band is a maximum: the band starts above an "
+        "anti-resonance, or the plant is not collocated");
+  }
+  if (!interlaced(zeros, poles)) out.warnings.push_back(interlacing_warning(zeros, poles));
+  add_close_pair_warnings(zeros, poles, out.warnings);
+  add_count_warnings(best, candidates, out.warnings);
+}
+
+/// Lines gated out by coherence around a section: what it reports there is less certain.
+void add_coherence_warnings(const Frf& frf, const Band& band, double min_coherence, Features& out) {
+  auto check = [&](const Section& s, const char* what) {
+    const double width = std::max(kNearZetas * s.zeta, kNearMin);
+    std::size_t near = 0;
+    std::size_t low = 0;
+    for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
+      const double f = frf.freq_hz[i];
+      if (!band.contains(f) || std::abs(f - s.freq_hz) > width * s.freq_hz) continue;
+      ++near;
+      if (frf.coherence[i] < min_coherence) ++low;
+    }
+    if (low > 0) {
+      out.warnings.push_back("low coherence around the " + std::string(what) + " at " +
+                             num(s.freq_hz) + " Hz: " + std::to_string(low) + " of " +
+                             std::to_string(near) + " lines below " + num(min_coherence) +
+                             " were not used");
+    }
+  };
+  for (const Section& s : out.anti_resonances) check(s, "anti-resonance");
+  for (const Section& s : out.resonances) check(s, "resonance");
+}
 
 }  // namespace
 
@@ -482,242 +804,45 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 
 Features extract_features(const Frf& frf, const FeatureOptions& options) {
   options.validate();
-  check_frf(frf, 3);
+  check_frf(frf, kMinFrfLines);
   Features out;
   out.status = Features::Status::no_pair_in_band;
   std::tie(out.band_lo_hz, out.band_hi_hz) =
       resolve_band(frf, options.band_lo_hz, options.band_hi_hz);
-  const double lo = out.band_lo_hz * (1.0 - kBandTolerance);
-  const double hi = out.band_hi_hz * (1.0 + kBandTolerance);
+  const Band band{out.band_lo_hz * (1.0 - kBandTolerance), out.band_hi_hz * (1.0 + kBandTolerance)};
+  const std::string band_name = band_text(out.band_lo_hz, out.band_hi_hz);
+  const std::string none = "no anti-resonance/resonance pair in " + band_name + ": ";
 
-  // (a) The coherence-gated lines in the band, and log|G| on them.
-  std::vector<Line> lines;
-  std::size_t in_band = 0;
-  for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
-    const double f = frf.freq_hz[i];
-    if (f < lo || f > hi) continue;
-    ++in_band;
-    double w = 1.0;
-    if (!frf.coherence.empty()) {
-      const double c = frf.coherence[i];
-      if (c < options.min_coherence) continue;
-      w = c / (1.0 - std::min(c, 0.999));  // docs/MATH.md §8: γ²/(1 − min(γ², 0.999))
-    }
-    lines.push_back({kTwoPi * f, frf.G[i], w});
-  }
-  const std::string band = band_text(out.band_lo_hz, out.band_hi_hz);
-  if (lines.size() < kMinLines) {
-    out.message = "no anti-resonance/resonance pair in " + band + ": only " +
-                  std::to_string(lines.size()) + " of its " + std::to_string(in_band) +
+  GatedLines gated = gate_lines(frf, band, options.min_coherence);
+  if (gated.lines.size() < kMinLines) {
+    out.message = none + "only " + std::to_string(gated.lines.size()) + " of its " +
+                  std::to_string(gated.in_band) +
                   " lines have coherence >= " + num(options.min_coherence);
     return out;
   }
-  std::vector<double> y(lines.size());
-  for (std::size_t i = 0; i < lines.size(); ++i) y[i] = std::log(std::abs(lines[i].g));
-  const std::vector<std::vector<Extremum>> by_count = simplify(y, turning_points(y));
-
-  // (b) One fit per candidate count.
-  const double omega_lo = lines.front().omega;
-  const double omega_hi = lines.back().omega;
-  std::vector<Candidate> candidates;
-  const int available = static_cast<int>(by_count.size()) - 1;
-  const double n_res = 2.0 * static_cast<double>(lines.size());
-  // A quasi-likelihood BIC (set below, once the pick-started fits are known):
-  // RSS / (ĉ L) + p ln(n / L) with L the residuals' correlation length (neighbouring lines
-  // share data, so n / L residuals are independent) and ĉ the dispersion, the residual
-  // variance of the best fit (below). With coherence the weights are inverse variances and
-  // ĉ is at least 1 (no estimate is believed better than its coherence says); without, the
-  // weights are 1 and ĉ is the variance itself.
-  double corr_length = 1.0;
-  double dispersion = 1.0;
-  auto bic = [&](const Candidate& c) {
-    return c.rss / (dispersion * corr_length) +
-           (1.0 + 4.0 * c.pairs) * std::log(n_res / corr_length);
-  };
-  auto finish = [&](Candidate& c) {
-    const auto [rss, iterations] = levenberg_marquardt(c.model, lines);
-    c.rss = rss;
-    c.iterations = iterations;
-    c.rejected = why_rejected(c.model, omega_lo, omega_hi);
-    c.bic = bic(c);
-  };
-  for (int m = 1; m <= std::min(options.max_pairs, available); ++m) {
-    Candidate c;
-    c.pairs = m;
-    c.picks = make_pairs(by_count[static_cast<std::size_t>(m)], lines);
-    c.model = start_model(c.picks, lines, y);
-    finish(c);
-    // A pick can be a noise wiggle while a true extremum was gated out: also start from the
-    // previous fit plus one pair where it misses most, and keep the better fit.
-    if (!candidates.empty() && candidates.back().rejected.empty()) {
-      Candidate e;
-      e.pairs = m;
-      e.picks = c.picks;
-      e.extended = true;
-      e.model = extend(candidates.back().model, lines);
-      finish(e);
-      if (e.rejected.empty() && (!c.rejected.empty() || e.rss < c.rss)) c = std::move(e);
-    }
-    candidates.push_back(std::move(c));
-  }
-  // Estimates on neighbouring lines share data (LPM windows, Welch leakage, smoothing), so
-  // their errors are correlated; counting each line as independent lets a spurious pair fit
-  // a correlated wiggle. L from the residual of the best fit that is not rejected: the most
-  // flexible one, unless a fit with more pairs failed to converge (its RSS is then larger, and
-  // its residual, the misfit, would make every line look correlated).
-  const Candidate* flexible = nullptr;
-  for (const Candidate& c : candidates) {
-    if (c.rejected.empty() && (flexible == nullptr || c.rss <= flexible->rss)) flexible = &c;
-  }
-  if (flexible != nullptr) {
-    corr_length = correlation_length(flexible->model, lines);
-    const double floor = frf.coherence.empty() ? kRmsFloor * kRmsFloor : 1.0;
-    dispersion = std::max(floor, flexible->rss / (n_res - 1.0 - 4.0 * flexible->pairs));
-  }
-  for (Candidate& c : candidates) c.bic = bic(c);
-  // Pairs that leave no extremum in |G| (a zero and pole close together, well damped): one
-  // more pair at a time, started where the last fit misses most, while the BIC improves.
-  while (!candidates.empty() && candidates.back().pairs < options.max_pairs) {
-    const Candidate& last = candidates.back();
-    const Candidate* before = candidates.size() < 2 ? nullptr : &candidates[candidates.size() - 2];
-    const bool improving = before == nullptr || !before->rejected.empty() || last.bic < before->bic;
-    if (!last.rejected.empty() || !improving || last.rss <= 100.0 * n_res * kRmsFloor * kRmsFloor) {
-      break;
-    }
-    Candidate c;
-    c.pairs = last.pairs + 1;
-    c.picks = last.picks;
-    c.extended = true;
-    c.beyond_picks = true;
-    c.model = extend(last.model, lines);
-    finish(c);
-    candidates.push_back(std::move(c));
-  }
+  const FitLines d(std::move(gated.lines));
+  std::vector<Candidate> candidates = fit_picked_counts(d, options.max_pairs);
+  // The criterion's scale from the pick-started fits, then their BIC and the fits beyond them.
+  const CriterionScale scale = criterion_scale(candidates, d, !frf.coherence.empty());
+  for (Candidate& c : candidates) c.bic = bic(c, scale, d.n_res());
+  add_pairs_beyond_picks(candidates, d, scale, options.max_pairs);
   if (candidates.empty()) {
-    out.message = "no anti-resonance/resonance pair in " + band +
-                  ": |G| has no local minimum and maximum on the " + std::to_string(lines.size()) +
-                  " lines used";
+    out.message = none + "|G| has no local minimum and maximum on the " +
+                  std::to_string(d.lines.size()) + " lines used";
     return out;
   }
 
-  // (c) The count by BIC among the fits that are not rejected.
-  std::ostringstream sel;
-  sel << "BIC = RSS/(c L) + p ln(n/L) over n = " << 2 * lines.size() << " real log residuals of "
-      << lines.size() << " lines, correlation length L = " << num(corr_length)
-      << ", dispersion c = " << num(dispersion) << ", p = 1 + 4m; interlacing fits first:";
-  const Candidate* best = nullptr;
-  const Candidate* best_interlaced = nullptr;
-  for (const Candidate& c : candidates) {
-    sel << " m=" << c.pairs << (c.extended ? " (one pair more, started from the residual)" : "")
-        << ": ";
-    if (!c.rejected.empty()) {
-      sel << "rejected (" << c.rejected << ");";
-      continue;
-    }
-    const auto [z, p] = sorted_sections(c.model);
-    const bool ordered = interlaced(z, p);
-    sel << "BIC " << num(c.bic) << ", rms log error " << num(std::sqrt(c.rss / n_res)) << ", "
-        << c.iterations << " iterations" << (ordered ? "" : ", not interlacing") << ";";
-    if (best == nullptr || c.bic < best->bic) best = &c;
-    if (ordered && (best_interlaced == nullptr || c.bic < best_interlaced->bic)) {
-      best_interlaced = &c;
-    }
-  }
-  // A collocated chain interlaces: an interlacing fit is preferred to any that does not.
-  if (best_interlaced != nullptr) best = best_interlaced;
-  if (best == nullptr) {
-    out.model_selection = sel.str();
-    out.message = "no anti-resonance/resonance pair in " + band +
-                  ": every fit was rejected as spurious (" + candidates.back().rejected + ")";
+  Selection selection = select_count(candidates, scale, d);
+  out.model_selection = std::move(selection.text);
+  if (selection.best == nullptr) {
+    out.message = none + "every fit was rejected as spurious (" + candidates.back().rejected + ")";
     return out;
   }
-  sel << " chosen m=" << best->pairs;
-  out.model_selection = sel.str();
-
-  // (d) The result.
-  const Model& m = best->model;
-  const auto [zeros, poles] = sorted_sections(m);
-  double ratio = 1.0;
-  for (int p = 0; p < m.pairs(); ++p) {
-    ratio *= (m.omega_p(p) * m.omega_p(p)) / (m.omega_z(p) * m.omega_z(p));
-  }
-  for (const auto& [w, z] : zeros) out.anti_resonances.push_back(make_section(w, z));
-  for (const auto& [w, z] : poles) out.resonances.push_back(make_section(w, z));
-  const double j_tot = std::exp(m.theta(0));
-  out.dc_gain = 1.0 / j_tot;
-  out.hf_gain = ratio / j_tot;
-  out.rms_log_error = std::sqrt(best->rss / n_res);
-  out.status = Features::Status::ok;
-
-  for (const std::string& note : best->picks.notes) out.warnings.push_back(note);
-  if (best->picks.pole_first) {
-    out.warnings.emplace_back(
-        "the lowest extremum in the band is a maximum: the band starts above an "
-        "anti-resonance, or the plant is not collocated");
-  }
-  if (!interlaced(zeros, poles)) {
-    std::ostringstream w;
-    w << "not interlacing (a collocated chain has z1 < p1 < z2 < …): anti-resonances";
-    for (const auto& z : zeros) w << ' ' << num(hz(z.first));
-    w << " Hz, resonances";
-    for (const auto& p : poles) w << ' ' << num(hz(p.first));
-    w << " Hz";
-    out.warnings.push_back(w.str());
-  }
-  // Neighbouring sections close together (a weakly coupled mode, or two modes close by).
-  std::vector<std::pair<double, bool>> all;
-  all.reserve(zeros.size() + poles.size());
-  for (const auto& z : zeros) all.emplace_back(z.first, false);
-  for (const auto& p : poles) all.emplace_back(p.first, true);
-  std::sort(all.begin(), all.end());
-  for (std::size_t i = 0; i + 1 < all.size(); ++i) {
-    const double gap = (all[i + 1].first - all[i].first) / all[i + 1].first;
-    if (gap < kCloseSections) {
-      out.warnings.push_back(
-          std::string("close pair: the ") + (all[i].second ? "resonance" : "anti-resonance") +
-          " at " + num(hz(all[i].first)) + " Hz and the " +
-          (all[i + 1].second ? "resonance" : "anti-resonance") + " at " +
-          num(hz(all[i + 1].first)) + " Hz are " + num(100.0 * gap) + " % apart");
-    }
-  }
-  int picked = 0;
-  for (const Candidate& c : candidates) {
-    if (!c.beyond_picks) picked = c.pairs;
-  }
-  if (best->pairs < picked) {
-    out.warnings.push_back("pair count chosen by BIC: " + std::to_string(best->pairs) + " of " +
-                           std::to_string(picked) + " candidate pairs kept (see model_selection)");
-  }
-  for (const Candidate& c : candidates) {
-    if (!c.rejected.empty() && !c.beyond_picks) {
-      out.warnings.push_back("the fit with " + std::to_string(c.pairs) +
-                             " pairs was rejected: " + c.rejected);
-    }
-  }
-  // Lines gated out by coherence around a section: what it reports there is less certain.
-  if (!frf.coherence.empty()) {
-    auto check = [&](const Section& s, const char* what) {
-      const double width = std::max(2.0 * s.zeta, 0.02);
-      std::size_t near = 0;
-      std::size_t low = 0;
-      for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
-        const double f = frf.freq_hz[i];
-        if (f < lo || f > hi || std::abs(f - s.freq_hz) > width * s.freq_hz) continue;
-        ++near;
-        if (frf.coherence[i] < options.min_coherence) ++low;
-      }
-      if (low > 0) {
-        out.warnings.push_back("low coherence around the " + std::string(what) + " at " +
-                               num(s.freq_hz) + " Hz: " + std::to_string(low) + " of " +
-                               std::to_string(near) + " lines below " + num(options.min_coherence) +
-                               " were not used");
-      }
-    };
-    for (const Section& s : out.anti_resonances) check(s, "anti-resonance");
-    for (const Section& s : out.resonances) check(s, "resonance");
-  }
-  out.message = std::to_string(best->pairs) + (best->pairs == 1 ? " pair" : " pairs") + " in " +
-                band + " (chosen by BIC), rms log error " + num(out.rms_log_error);
+  const Candidate& best = *selection.best;
+  report(best, candidates, d.n_res(), out);
+  if (!frf.coherence.empty()) add_coherence_warnings(frf, band, options.min_coherence, out);
+  out.message = std::to_string(best.pairs) + (best.pairs == 1 ? " pair" : " pairs") + " in " +
+                band_name + " (chosen by BIC), rms log error " + num(out.rms_log_error);
   return out;
 }
 

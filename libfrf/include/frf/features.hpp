@@ -17,10 +17,13 @@ struct FeatureOptions {
   double band_lo_hz = 0.0, band_hi_hz = 0.0;
   /// Lines with coherence below this (0…1) are not used for picking or fitting (`--min-coherence`).
   double min_coherence = 0.5;
-  /// The largest number of zero/pole pairs tried (`--max-pairs`), 1…10.
+  /// The largest number of zero/pole pairs tried, 1…10. Set by library callers only: no frfkit
+  /// command has a flag for it (every command uses 6), though validate() names it `--max-pairs`
+  /// in its message.
   int max_pairs = 6;
 
   /// Throws InputError("", 0, FLAG, REASON) naming the flag and the rule, e.g.
+  /// "--min-coherence: must be between 0 and 1, got 2" or, for max_pairs,
   /// "--max-pairs: must be between 1 and 10, got 0".
   void validate() const;
 };

@@ -27,8 +27,11 @@ struct OutputBlock {
 /// the direct response to tau[k] (acc_m[k] = C x(t_k) + D tau[k]). A new or reset
 /// plant is at rest at t_0 = 0.
 ///
-///     frf::LtiPlant plant(chain.system, chain.outputs, {.sample_rate_hz = 1000});
-///     std::vector<double> tau = frf::chirp(opts), acc(tau.size());
+///     const frf::Chain chain = frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3);
+///     frf::LtiPlant plant(frf::decoupled_state_space(chain), frf::kChainOutputs,
+///                         {.sample_rate_hz = 1000.0});
+///     const std::vector<double> tau = frf::chirp(frf::ChirpOptions{}, plant.sample_rate_hz());
+///     std::vector<double> acc(tau.size());
 ///     plant.step(tau, {.acc_m = acc});
 class Plant {
  public:

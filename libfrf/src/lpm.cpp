@@ -7,7 +7,9 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,6 +32,10 @@ constexpr int kMinDof = 4;
 constexpr double kRestFraction = 0.05;
 /// Zeros put in front of a record at rest, as a fraction of its length.
 constexpr std::size_t kPadDivisor = 4;
+/// A record must hold at least this many windows of 2n + 1 lines in (0, fs/2).
+constexpr std::size_t kMinWindowsPerRecord = 4;
+/// A band edge within this fraction of a line spacing of a line takes the line in.
+constexpr double kLineSlack = 1e-9;
 
 constexpr int kMaxRows = 2 * kMaxHalfWidth + 1;
 constexpr int kMaxCols = 2 * (kMaxOrder + 1);
@@ -107,6 +113,138 @@ std::vector<cd> real_dft(const std::vector<double>& x) {
   return {out.get(), out.get() + lines};
 }
 
+/// Throws InputError unless the record and the sample rate suit `options` (already valid).
+void check_inputs(std::span<const double> u, std::span<const double> y, double sample_rate_hz,
+                  const LpmOptions& options) {
+  if (!std::isfinite(sample_rate_hz) || !(sample_rate_hz > 0.0)) {
+    fail("--fs", "must be finite and positive, got " + format_double(sample_rate_hz));
+  }
+  const bool whole = options.f0_hz == 0.0 && options.f1_hz == 0.0;
+  if (!whole && !(options.f1_hz < sample_rate_hz / 2.0)) {
+    fail("--f1", "must be below the Nyquist frequency " + format_double(sample_rate_hz / 2.0) +
+                     " Hz, got " + format_double(options.f1_hz));
+  }
+  if (y.size() != u.size()) {
+    fail("y", "has " + std::to_string(y.size()) + " samples but u has " + std::to_string(u.size()) +
+                  "; the record needs one output sample per input");
+  }
+  check_record("u", u);
+  check_record("y", y);
+  const int n = options.effective_half_width();
+  const std::size_t N = u.size();
+  const std::size_t min_lines = kMinWindowsPerRecord * static_cast<std::size_t>(2 * n + 1);
+  const std::size_t record_lines = N == 0 ? 0 : (N - 1) / 2;
+  if (record_lines < min_lines) {
+    fail("u", "the record has " + std::to_string(record_lines) +
+                  " DFT lines in (0, fs/2), fewer than 4 (2n + 1) = " + std::to_string(min_lines) +
+                  " at --lpm-half-width " + std::to_string(n) + "; use a longer record");
+  }
+  if (std::all_of(u.begin(), u.end(), [&](double v) { return v == u[0]; })) {
+    fail("u", "is constant (" + format_double(u[0]) + "); the input must excite the system");
+  }
+}
+
+/// The DFTs of u and y, each with `pad` zeros in front (M = N + pad samples).
+struct Spectra {
+  std::vector<cd> U;
+  std::vector<cd> Y;
+  std::size_t M = 0;
+};
+
+Spectra padded_spectra(std::span<const double> u, std::span<const double> y, std::size_t pad) {
+  Spectra out;
+  out.M = u.size() + pad;
+  std::vector<double> record(out.M, 0.0);
+  std::copy(u.begin(), u.end(), record.begin() + static_cast<std::ptrdiff_t>(pad));
+  out.U = real_dft(record);
+  std::fill(record.begin(), record.end(), 0.0);
+  std::copy(y.begin(), y.end(), record.begin() + static_cast<std::ptrdiff_t>(pad));
+  out.Y = real_dft(record);
+  return out;
+}
+
+/// The lines k_lo … k_hi of [f0, f1] (all of 1 … k_max for 0, 0) at line spacing df [Hz].
+std::pair<int, int> line_range(const LpmOptions& options, double df, int k_max) {
+  if (options.f0_hz == 0.0 && options.f1_hz == 0.0) return {1, k_max};
+  const int k_lo = std::max(1, static_cast<int>(std::ceil(options.f0_hz / df - kLineSlack)));
+  const int k_hi = std::min(k_max, static_cast<int>(std::floor(options.f1_hz / df + kLineSlack)));
+  if (k_lo > k_hi) {
+    fail("--f1", "no DFT line lies in [--f0, --f1] = [" + format_double(options.f0_hz) + ", " +
+                     format_double(options.f1_hz) + "] Hz (line spacing " + format_double(df) +
+                     " Hz); widen the band");
+  }
+  return {k_lo, k_hi};
+}
+
+/// The local polynomial fit at each line (docs/MATH.md §6): the window of 2n + 1 lines around
+/// it, Y = G(x) U + T(x) with G and T polynomials of order R in the scaled offset x; the
+/// regressor and the solvers are allocated once and reused for every line.
+class LocalModel {
+ public:
+  LocalModel(const LpmOptions& options, const Spectra& s, int k_max)
+      : s_(s),
+        n_(options.effective_half_width()),
+        window_(2 * n_ + 1),
+        p_(options.order + 1),
+        k_max_(k_max),
+        choose_transient_(options.choose_transient),
+        K_(window_, 2 * p_),
+        Yw_(window_),
+        with_transient_(window_),
+        without_transient_(window_) {}
+
+  /// Ĝ, its standard deviations and the coherence at line k, into entry j of `out`.
+  void estimate(int k, std::size_t j, Frf& out) {
+    const int start = std::clamp(k - n_, 1, k_max_ - 2 * n_);
+    const auto first = static_cast<std::size_t>(start);
+    double u_power = 0.0;
+    for (int i = 0; i < window_; ++i) {
+      u_power += std::norm(s_.U[first + static_cast<std::size_t>(i)]);
+    }
+    const double u_scale = std::sqrt(u_power / window_);
+    if (!(u_scale > 0.0)) {
+      out.G[j] = 0.0;
+      out.std_re[j] = out.std_im[j] = std::numeric_limits<double>::infinity();
+      out.coherence[j] = 0.0;
+      return;
+    }
+    for (int i = 0; i < window_; ++i) {
+      const std::size_t line = first + static_cast<std::size_t>(i);
+      const double x = static_cast<double>(start + i - k) / n_;
+      const cd u_i = s_.U[line] / u_scale;
+      double power = 1.0;
+      for (int c = 0; c < p_; ++c) {
+        K_(i, c) = u_i * power;
+        K_(i, p_ + c) = power;
+        power *= x;
+      }
+      Yw_(i) = s_.Y[line];
+    }
+    const LocalFit a = with_transient_.fit(K_, 2 * p_, Yw_, u_scale);
+    LocalFit best = a;
+    if (choose_transient_) {
+      const LocalFit b = without_transient_.fit(K_, p_, Yw_, u_scale);
+      if (b.var_g < a.var_g) best = b;
+    }
+    out.G[j] = best.g;
+    out.std_re[j] = out.std_im[j] = std::sqrt(best.var_g / 2.0);
+    const double signal = std::norm(best.g) * std::norm(s_.U[static_cast<std::size_t>(k)]);
+    out.coherence[j] = signal + best.noise_var > 0.0 ? signal / (signal + best.noise_var) : 1.0;
+  }
+
+ private:
+  const Spectra& s_;
+  int n_;       // half width
+  int window_;  // 2n + 1 lines
+  int p_;       // R + 1 coefficients per polynomial
+  int k_max_;
+  bool choose_transient_;
+  Regressor K_;
+  Column Yw_;
+  LocalSolver with_transient_;
+  LocalSolver without_transient_;
+};
+
 }  // namespace
 
 int LpmOptions::effective_half_width() const { return half_width == 0 ? order + 3 : half_width; }
@@ -140,64 +278,17 @@ void LpmOptions::validate() const {
 Frf lpm(std::span<const double> u, std::span<const double> y, double sample_rate_hz,
         const LpmOptions& options) {
   options.validate();
-  if (!std::isfinite(sample_rate_hz) || !(sample_rate_hz > 0.0)) {
-    fail("--fs", "must be finite and positive, got " + format_double(sample_rate_hz));
-  }
-  const bool whole = options.f0_hz == 0.0 && options.f1_hz == 0.0;
-  if (!whole && !(options.f1_hz < sample_rate_hz / 2.0)) {
-    fail("--f1", "must be below the Nyquist frequency " + format_double(sample_rate_hz / 2.0) +
-                     " Hz, got " + format_double(options.f1_hz));
-  }
-  if (y.size() != u.size()) {
-    fail("y", "has " + std::to_string(y.size()) + " samples but u has " + std::to_string(u.size()) +
-                  "; the record needs one output sample per input");
-  }
-  check_record("u", u);
-  check_record("y", y);
-  const int n = options.effective_half_width();
-  const int window = 2 * n + 1;
-  const std::size_t N = u.size();
-  const std::size_t min_lines = 4 * static_cast<std::size_t>(window);
-  const std::size_t record_lines = N == 0 ? 0 : (N - 1) / 2;
-  if (record_lines < min_lines) {
-    fail("u", "the record has " + std::to_string(record_lines) +
-                  " DFT lines in (0, fs/2), fewer than 4 (2n + 1) = " + std::to_string(min_lines) +
-                  " at --lpm-half-width " + std::to_string(n) + "; use a longer record");
-  }
-  if (std::all_of(u.begin(), u.end(), [&](double v) { return v == u[0]; })) {
-    fail("u", "is constant (" + format_double(u[0]) + "); the input must excite the system");
-  }
-
+  check_inputs(u, y, sample_rate_hz, options);
   const bool at_rest =
       std::abs(u[0]) <= kRestFraction * rms(u) && std::abs(y[0]) <= kRestFraction * rms(y);
   const bool pad = options.pad_front && at_rest;
-  const std::size_t P = pad ? N / kPadDivisor : 0;
-  const std::size_t M = N + P;
-
-  std::vector<double> record(M, 0.0);
-  std::copy(u.begin(), u.end(), record.begin() + static_cast<std::ptrdiff_t>(P));
-  const std::vector<cd> U = real_dft(record);
-  std::fill(record.begin(), record.end(), 0.0);
-  std::copy(y.begin(), y.end(), record.begin() + static_cast<std::ptrdiff_t>(P));
-  const std::vector<cd> Y = real_dft(record);
+  const Spectra spectra = padded_spectra(u, y, pad ? u.size() / kPadDivisor : 0);
 
   // Lines strictly inside (0, fs/2): 1 … k_max.
-  const auto k_max = static_cast<int>((M - 1) / 2);
-  const double df = sample_rate_hz / static_cast<double>(M);
-  int k_lo = 1;
-  int k_hi = k_max;
-  if (!whole) {
-    k_lo = std::max(1, static_cast<int>(std::ceil(options.f0_hz / df - 1e-9)));
-    k_hi = std::min(k_max, static_cast<int>(std::floor(options.f1_hz / df + 1e-9)));
-  }
-  if (k_lo > k_hi) {
-    fail("--f1", "no DFT line lies in [--f0, --f1] = [" + format_double(options.f0_hz) + ", " +
-                     format_double(options.f1_hz) + "] Hz (line spacing " + format_double(df) +
-                     " Hz); widen the band");
-  }
+  const auto k_max = static_cast<int>((spectra.M - 1) / 2);
+  const double df = sample_rate_hz / static_cast<double>(spectra.M);
+  const auto [k_lo, k_hi] = line_range(options, df, k_max);
 
-  const int R = options.order;
-  const int p = R + 1;
   Frf out;
   const auto lines = static_cast<std::size_t>(k_hi) - static_cast<std::size_t>(k_lo) + 1;
   out.freq_hz.resize(lines);
@@ -205,52 +296,16 @@ Frf lpm(std::span<const double> u, std::span<const double> y, double sample_rate
   out.coherence.resize(lines);
   out.std_re.resize(lines);
   out.std_im.resize(lines);
-
-  Regressor K(window, 2 * p);
-  Column Yw(window);
-  LocalSolver with_transient(window);
-  LocalSolver without_transient(window);
+  LocalModel model(options, spectra, k_max);
   for (int k = k_lo; k <= k_hi; ++k) {
-    const int start = std::clamp(k - n, 1, k_max - 2 * n);
-    double u_power = 0.0;
-    const auto first = static_cast<std::size_t>(start);
-    for (int i = 0; i < window; ++i) u_power += std::norm(U[first + static_cast<std::size_t>(i)]);
-    const double u_scale = std::sqrt(u_power / window);
     const std::size_t j = static_cast<std::size_t>(k) - static_cast<std::size_t>(k_lo);
     out.freq_hz[j] = k * df;
-    if (!(u_scale > 0.0)) {
-      out.G[j] = 0.0;
-      out.std_re[j] = out.std_im[j] = std::numeric_limits<double>::infinity();
-      out.coherence[j] = 0.0;
-      continue;
-    }
-    for (int i = 0; i < window; ++i) {
-      const std::size_t line = first + static_cast<std::size_t>(i);
-      const double x = static_cast<double>(start + i - k) / n;
-      const cd u_i = U[line] / u_scale;
-      double power = 1.0;
-      for (int s = 0; s < p; ++s) {
-        K(i, s) = u_i * power;
-        K(i, p + s) = power;
-        power *= x;
-      }
-      Yw(i) = Y[line];
-    }
-    const LocalFit a = with_transient.fit(K, 2 * p, Yw, u_scale);
-    LocalFit best = a;
-    if (options.choose_transient) {
-      const LocalFit b = without_transient.fit(K, p, Yw, u_scale);
-      if (b.var_g < a.var_g) best = b;
-    }
-    out.G[j] = best.g;
-    out.std_re[j] = out.std_im[j] = std::sqrt(best.var_g / 2.0);
-    const double signal = std::norm(best.g) * std::norm(U[static_cast<std::size_t>(k)]);
-    out.coherence[j] = signal + best.noise_var > 0.0 ? signal / (signal + best.noise_var) : 1.0;
+    model.estimate(k, j, out);
   }
 
   out.set_meta("estimator", "lpm");
-  out.set_meta("lpm_order", std::to_string(R));
-  out.set_meta("lpm_half_width", std::to_string(n));
+  out.set_meta("lpm_order", std::to_string(options.order));
+  out.set_meta("lpm_half_width", std::to_string(options.effective_half_width()));
   out.set_meta("sample_rate_hz", format_double(sample_rate_hz));
   out.set_meta("lpm_pad_front", pad ? "true" : "false");
   return out;

@@ -383,6 +383,69 @@ struct WelchSpectra::Impl {
     }
   }
 
+  /// Zeroes the current record's sums (those of r only `with_r`).
+  void clear_record(bool with_r) {
+    std::fill(rec_suu.begin(), rec_suu.end(), 0.0);
+    std::fill(rec_syy.begin(), rec_syy.end(), 0.0);
+    std::fill(rec_suy.begin(), rec_suy.end(), 0.0);
+    if (with_r) {
+      std::fill(rec_srr.begin(), rec_srr.end(), 0.0);
+      std::fill(rec_sru.begin(), rec_sru.end(), 0.0);
+      std::fill(rec_sry.begin(), rec_sry.end(), 0.0);
+    }
+  }
+
+  /// Transforms the record's `segments` segments of u, y (and r, when not empty) and adds
+  /// their products to the record's sums. Returns the energy of the trends removed from u.
+  /// Throws InputError for a segment whose sums are not finite, naming the first non-finite
+  /// sample or the overflow.
+  double add_segments(std::span<const double> u, std::span<const double> y,
+                      std::span<const double> r, std::size_t segments) {
+    const auto reject = [](std::span<const double> x, const char* field) {
+      detail::require_finite(x, detail::Scan{.finite = false}, field);
+      throw InputError("", 0, field, "has samples too large to detrend (a segment sum overflows)");
+    };
+    const bool with_r = !r.empty();
+    double trend_u = 0.0;
+    for (std::size_t i = 0, start = 0; i < segments; ++i, start += step) {
+      const double tu = transform(u.data() + start, X_u.get());
+      if (std::isnan(tu)) reject(u, "input");
+      trend_u += tu;
+      if (std::isnan(transform(y.data() + start, X_y.get()))) reject(y, "output");
+      add_uy();
+      if (with_r) {
+        if (std::isnan(transform(r.data() + start, X_r.get()))) reject(r, "ref");
+        add_auto(X_r.get(), rec_srr);
+        add_cross(X_r.get(), X_u.get(), rec_sru);
+        add_cross(X_r.get(), X_y.get(), rec_sry);
+      }
+    }
+    return trend_u;
+  }
+
+  /// Σ_k |U_k|² of the current record over the one-sided lines off DC.
+  double record_power_off_dc() const {
+    double power = 0.0;
+    for (std::size_t k = 1; k < lines; ++k) power += rec_suu[k];
+    return power;
+  }
+
+  /// Adds the current record's sums to those of all records.
+  void commit_record(bool with_r) {
+    for (std::size_t k = 0; k < lines; ++k) {
+      suu[k] += rec_suu[k];
+      syy[k] += rec_syy[k];
+      suy[k] += rec_suy[k];
+    }
+    if (with_r) {
+      for (std::size_t k = 0; k < lines; ++k) {
+        srr[k] += rec_srr[k];
+        sru[k] += rec_sru[k];
+        sry[k] += rec_sry[k];
+      }
+    }
+  }
+
   /// The averaged one-sided density of a sum (scipy's scaling: 1 / (fs Σw²), ×2 off DC and
   /// Nyquist).
   template <class T>
@@ -438,59 +501,20 @@ void WelchSpectra::add_record(std::span<const double> u, std::span<const double>
   if (with_r) check_finite(r, "ref");
   if (m.detrend == Detrend::none) detail::require_excitation(u, detail::scan(u, true));
 
-  std::fill(m.rec_suu.begin(), m.rec_suu.end(), 0.0);
-  std::fill(m.rec_syy.begin(), m.rec_syy.end(), 0.0);
-  std::fill(m.rec_suy.begin(), m.rec_suy.end(), 0.0);
-  if (with_r) {
-    std::fill(m.rec_srr.begin(), m.rec_srr.end(), 0.0);
-    std::fill(m.rec_sru.begin(), m.rec_sru.end(), 0.0);
-    std::fill(m.rec_sry.begin(), m.rec_sry.end(), 0.0);
-  }
-  // A segment whose sums are not finite: name the first non-finite sample, or the overflow.
-  const auto reject = [](std::span<const double> x, const char* field) {
-    detail::require_finite(x, detail::Scan{.finite = false}, field);
-    throw InputError("", 0, field, "has samples too large to detrend (a segment sum overflows)");
-  };
-  double trend_u = 0.0;
-  for (std::size_t i = 0, start = 0; i < segments; ++i, start += m.step) {
-    const double tu = m.transform(u.data() + start, m.X_u.get());
-    if (std::isnan(tu)) reject(u, "input");
-    trend_u += tu;
-    if (std::isnan(m.transform(y.data() + start, m.X_y.get()))) reject(y, "output");
-    m.add_uy();
-    if (with_r) {
-      if (std::isnan(m.transform(r.data() + start, m.X_r.get()))) reject(r, "ref");
-      Impl::add_auto(m.X_r.get(), m.rec_srr);
-      Impl::add_cross(m.X_r.get(), m.X_u.get(), m.rec_sru);
-      Impl::add_cross(m.X_r.get(), m.X_y.get(), m.rec_sry);
-    }
-  }
-
+  m.clear_record(with_r);
+  const double trend_u = m.add_segments(u, y, r, segments);
   // No excitation left after detrending: the input's power off DC (Parseval: Σ_k |U_k|² over
   // the one-sided lines ≈ Σw²/2 · Σ_j d_j² for the detrended d) not above kNoExcitation of the
   // raw power, the trend removed included (a ramp under the linear detrend leaves only
   // rounding, ~1e-32 of it).
-  double power = 0.0;
-  for (std::size_t k = 1; k < m.lines; ++k) power += m.rec_suu[k];
+  const double power = m.record_power_off_dc();
   if (!(power > kNoExcitation * (power + 0.5 * m.sum_w2 * trend_u))) {
     detail::require_excitation(u, detail::scan(u, true));
     throw InputError("", 0, "input",
                      "has nothing left after " + std::string(to_string(options_.detrend)) +
                          " detrending (no excitation)");
   }
-
-  for (std::size_t k = 0; k < m.lines; ++k) {
-    m.suu[k] += m.rec_suu[k];
-    m.syy[k] += m.rec_syy[k];
-    m.suy[k] += m.rec_suy[k];
-  }
-  if (with_r) {
-    for (std::size_t k = 0; k < m.lines; ++k) {
-      m.srr[k] += m.rec_srr[k];
-      m.sru[k] += m.rec_sru[k];
-      m.sry[k] += m.rec_sry[k];
-    }
-  }
+  m.commit_record(with_r);
   has_reference_ = with_r;
   ++m.records;
   averages_ += segments;

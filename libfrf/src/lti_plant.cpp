@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -88,6 +89,62 @@ StateSpace sub_system(const StateSpace& sys, const std::vector<Eigen::Index>& id
   return s;
 }
 
+/// A block in modal form: its eigenvalues λ, and B and C in eigenvector coordinates
+/// (b = V⁻¹ B, c = C V).
+struct ModalForm {
+  Eigen::VectorXcd lambda;
+  Eigen::VectorXcd b;
+  Eigen::MatrixXcd c;
+};
+
+/// The block balanced and diagonalised; nullopt when Eigen fails or the eigenvectors are worse
+/// conditioned than kMaxEigenvectorCondition (a defective eigenvalue: realise it densely).
+std::optional<ModalForm> modal_form(StateSpace s) {
+  // Balance: x = D x̃, so Ã = D⁻¹ A D, B̃ = D⁻¹ B, C̃ = C D.
+  const Eigen::VectorXd bal = balancing_scales(s.A);
+  s.A = bal.cwiseInverse().asDiagonal() * s.A * bal.asDiagonal();
+  s.B = s.B.cwiseQuotient(bal);
+  s.C = s.C * bal.asDiagonal();
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(s.A, true);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  const Eigen::MatrixXcd V = es.eigenvectors();
+  const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(V);
+  const auto& sv = svd.singularValues();
+  if (!(sv(sv.size() - 1) > 0.0 && sv(0) / sv(sv.size() - 1) < kMaxEigenvectorCondition)) {
+    return std::nullopt;
+  }
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V);
+  return ModalForm{es.eigenvalues(), lu.solve(s.B.cast<Complex>()), s.C.cast<Complex>() * V};
+}
+
+/// One mode sampled with period T (docs/MATH.md §6): z_k = λ_d z_{k−1} + h0 u_{k−1} + h1 u_k.
+struct SampledMode {
+  Complex lambda_d;
+  Complex h0;
+  Complex h1;
+};
+
+SampledMode sample_mode(Complex lambda, Complex b, double T, bool foh) {
+  const Complex x = lambda * T;
+  const Complex g0 = T * phi1(x) * b;
+  const Complex g1 = foh ? T * phi2(x) * b : Complex(0.0);
+  return {std::exp(x), g0 - g1, g1};
+}
+
+/// The dense block's Φ, h0 = Γ0 − Γ1, h1 = Γ1 and C, row-major, appended to the vectors.
+void flatten_dense(const DiscreteStateSpace& d, std::vector<double>& Phi, std::vector<double>& h0,
+                   std::vector<double>& h1, std::vector<double>& C) {
+  const Eigen::Index n = d.Phi.rows();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) Phi.push_back(d.Phi(i, j));
+    h0.push_back(d.Gamma0(i) - d.Gamma1(i));
+    h1.push_back(d.Gamma1(i));
+  }
+  for (Eigen::Index r = 0; r < d.C.rows(); ++r) {
+    for (Eigen::Index j = 0; j < n; ++j) C.push_back(d.C(r, j));
+  }
+}
+
 }  // namespace
 
 LtiPlant::LtiPlant(const StateSpace& sys, std::span<const Signal> rows, const Options& options)
@@ -119,45 +176,25 @@ void LtiPlant::build_realisation(const StateSpace& sys) {
     std::iota(dense_idx.begin(), dense_idx.end(), Eigen::Index{0});
   }
   for (const auto& block : blocks) {
-    StateSpace s = sub_system(sys, block);
-    // Balance: x = D x̃, so Ã = D⁻¹ A D, B̃ = D⁻¹ B, C̃ = C D.
-    const Eigen::VectorXd bal = balancing_scales(s.A);
-    s.A = bal.cwiseInverse().asDiagonal() * s.A * bal.asDiagonal();
-    s.B = s.B.cwiseQuotient(bal);
-    s.C = s.C * bal.asDiagonal();
-    const Eigen::EigenSolver<Eigen::MatrixXd> es(s.A, true);
-    bool modal = es.info() == Eigen::Success;
-    Eigen::MatrixXcd V;
-    if (modal) {
-      V = es.eigenvectors();
-      const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(V);
-      const auto& sv = svd.singularValues();
-      modal = sv(sv.size() - 1) > 0.0 && sv(0) / sv(sv.size() - 1) < kMaxEigenvectorCondition;
-    }
-    if (!modal) {
+    const std::optional<ModalForm> form = modal_form(sub_system(sys, block));
+    if (!form) {
       dense_idx.insert(dense_idx.end(), block.begin(), block.end());
       continue;
     }
-    const Eigen::VectorXcd& lambda = es.eigenvalues();
-    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V);
-    const Eigen::VectorXcd b = lu.solve(s.B.cast<Complex>());
-    const Eigen::MatrixXcd c = s.C.cast<Complex>() * V;
-    for (Eigen::Index i = 0; i < lambda.size(); ++i) {
+    for (Eigen::Index i = 0; i < form->lambda.size(); ++i) {
       // Eigen returns each conjugate pair as exact conjugates; keep the upper one, twice.
-      if (lambda(i).imag() < 0.0) continue;
-      const double factor = lambda(i).imag() > 0.0 ? 2.0 : 1.0;
-      const Complex x = lambda(i) * T;
-      const Complex g0 = T * phi1(x) * b(i);
-      const Complex g1 = foh ? T * phi2(x) * b(i) : Complex(0.0);
-      const Complex ld = std::exp(x);
-      modes_.lr.push_back(ld.real());
-      modes_.li.push_back(ld.imag());
-      modes_.h0r.push_back((g0 - g1).real());
-      modes_.h0i.push_back((g0 - g1).imag());
-      modes_.h1r.push_back(g1.real());
-      modes_.h1i.push_back(g1.imag());
+      const Complex lambda = form->lambda(i);
+      if (lambda.imag() < 0.0) continue;
+      const double factor = lambda.imag() > 0.0 ? 2.0 : 1.0;
+      const SampledMode mode = sample_mode(lambda, form->b(i), T, foh);
+      modes_.lr.push_back(mode.lambda_d.real());
+      modes_.li.push_back(mode.lambda_d.imag());
+      modes_.h0r.push_back(mode.h0.real());
+      modes_.h0i.push_back(mode.h0.imag());
+      modes_.h1r.push_back(mode.h1.real());
+      modes_.h1i.push_back(mode.h1.imag());
       for (Eigen::Index j = 0; j < p; ++j) {
-        c_modes[static_cast<std::size_t>(j)].push_back(factor * c(j, i));
+        c_modes[static_cast<std::size_t>(j)].push_back(factor * form->c(j, i));
       }
     }
   }
@@ -173,16 +210,8 @@ void LtiPlant::build_realisation(const StateSpace& sys) {
 
   dense_.n = dense_idx.size();
   if (dense_.n > 0) {
-    const DiscreteStateSpace d = discretise(sub_system(sys, dense_idx), T, options_.hold);
-    const auto n = static_cast<Eigen::Index>(dense_.n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = 0; j < n; ++j) dense_.Phi.push_back(d.Phi(i, j));
-      dense_.h0.push_back(d.Gamma0(i) - d.Gamma1(i));
-      dense_.h1.push_back(d.Gamma1(i));
-    }
-    for (Eigen::Index r = 0; r < p; ++r) {
-      for (Eigen::Index j = 0; j < n; ++j) dense_.C.push_back(d.C(r, j));
-    }
+    flatten_dense(discretise(sub_system(sys, dense_idx), T, options_.hold), dense_.Phi, dense_.h0,
+                  dense_.h1, dense_.C);
   }
   dense_.x.assign(dense_.n, 0.0);
   dense_.x_next.assign(dense_.n, 0.0);

@@ -20,11 +20,16 @@ using Complex = std::complex<double>;
 // Eigenvector matrices worse conditioned than this are treated as defective.
 constexpr double kMaxEigenvectorCondition = 1e8;
 
-// φ1(x) = (e^x − 1)/x and φ2(x) = (e^x − 1 − x)/x², by their series near 0.
+// φ1 and φ2 by their series for |x| ≤ kSeriesRadius, where the closed forms cancel: kSeriesTerms
+// terms leave a remainder below 0.5^30 / 30! ≈ 4e-42 of the sum.
+constexpr double kSeriesRadius = 0.5;
+constexpr int kSeriesTerms = 30;
+
+// φ1(x) = (e^x − 1)/x and φ2(x) = (e^x − 1 − x)/x² (docs/MATH.md §6), by their series near 0.
 Complex phi1(Complex x) {
-  if (std::abs(x) > 0.5) return (std::exp(x) - 1.0) / x;
+  if (std::abs(x) > kSeriesRadius) return (std::exp(x) - 1.0) / x;
   Complex term = 1.0, sum = 1.0;
-  for (int k = 1; k < 30; ++k) {
+  for (int k = 1; k < kSeriesTerms; ++k) {
     term *= x / static_cast<double>(k + 1);
     sum += term;
   }
@@ -32,9 +37,9 @@ Complex phi1(Complex x) {
 }
 
 Complex phi2(Complex x) {
-  if (std::abs(x) > 0.5) return (std::exp(x) - 1.0 - x) / (x * x);
+  if (std::abs(x) > kSeriesRadius) return (std::exp(x) - 1.0 - x) / (x * x);
   Complex term = 0.5, sum = 0.5;
-  for (int k = 1; k < 30; ++k) {
+  for (int k = 1; k < kSeriesTerms; ++k) {
     term *= x / static_cast<double>(k + 2);
     sum += term;
   }

@@ -16,8 +16,12 @@
 #include <thread>
 #include <unordered_set>
 
-#include "column_pages.hpp"
 #include "frf/error.hpp"
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 namespace frf::detail {
 namespace {
@@ -29,6 +33,23 @@ constexpr std::size_t kRowsBeforeEstimate = 4096;
 constexpr std::size_t kParallelBytes = std::size_t{8} << 20;
 
 bool is_blank(char c) { return c == ' ' || c == '\t'; }
+
+/// Asks for transparent huge pages for the reserved storage of a large column, as numpy does for
+/// its large arrays: the first touch of each 4 KiB page is a page fault, and on a virtual machine
+/// these faults can cost more than parsing the numbers. A hint only (Linux; without effect where
+/// transparent huge pages are off).
+void advise_huge_pages(std::vector<double>& column) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  static const auto kPage = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  const std::size_t bytes = column.capacity() * sizeof(double);
+  if (bytes < (std::size_t{4} << 20)) return;
+  char* const begin = reinterpret_cast<char*>(column.data());
+  const std::size_t lead = (kPage - reinterpret_cast<std::uintptr_t>(begin) % kPage) % kPage;
+  madvise(begin + lead, (bytes - lead) / kPage * kPage, MADV_HUGEPAGE);
+#else
+  (void)column;
+#endif
+}
 
 /// Bytes from the read position to the end of a seekable stream; 0 when unknown (a pipe).
 std::size_t bytes_left(std::istream& in) {
@@ -148,6 +169,22 @@ void run_parallel(std::size_t n, const std::function<void(std::size_t)>& task) {
   for (const std::exception_ptr& e : errors) {
     if (e) std::rethrow_exception(e);
   }
+}
+
+/// Faults in the pages of values [first, last) of a column's reserved storage from the calling
+/// thread, so that threads share the cost of the first touch (a hint; Linux 5.14 and later).
+void populate(std::vector<double>& column, std::size_t first, std::size_t last) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  static const auto kPage = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  if (last <= first) return;
+  char* const begin = reinterpret_cast<char*>(column.data() + first);
+  const std::size_t lead = reinterpret_cast<std::uintptr_t>(begin) % kPage;
+  madvise(begin - lead, lead + (last - first) * sizeof(double), MADV_POPULATE_WRITE);
+#else
+  (void)column;
+  (void)first;
+  (void)last;
+#endif
 }
 
 /// A piece of the data rows of a file, read by one thread (TableParser::parse_file).
@@ -307,10 +344,13 @@ class TableParser {
       chunks[k].first_row = chunks[k - 1].first_row + chunks[k - 1].lines;
     }
     const std::size_t total = chunks.back().first_row + chunks.back().lines;
-    for (std::vector<double>& column : table_.columns) reserve_column(column, total);
+    for (std::vector<double>& column : table_.columns) {
+      column.reserve(total);
+      advise_huge_pages(column);
+    }
     run_parallel(chunks.size(), [&](std::size_t k) {
       for (std::vector<double>& column : table_.columns) {
-        prefault(column, chunks[k].first_row, chunks[k].first_row + chunks[k].lines);
+        populate(column, chunks[k].first_row, chunks[k].first_row + chunks[k].lines);
       }
     });
     for (std::vector<double>& column : table_.columns) column.resize(total);
@@ -442,7 +482,8 @@ class TableParser {
     const auto left = static_cast<double>(bytes_total_ > consumed ? bytes_total_ - consumed : 0);
     const auto more = static_cast<std::size_t>(1.1 * left / per_row) + 1024;
     for (std::vector<double>& column : table_.columns) {
-      reserve_column(column, rows + std::max(more, rows / 2));
+      column.reserve(rows + std::max(more, rows / 2));
+      advise_huge_pages(column);
     }
   }
 

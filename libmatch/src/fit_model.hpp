@@ -10,7 +10,6 @@
 #include <cstddef>
 #include <functional>
 #include <limits>
-#include <numbers>
 #include <span>
 #include <string>
 #include <vector>
@@ -20,11 +19,10 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include "log_error.hpp"
 #include "match/params.hpp"
 
 namespace match::detail {
-
-inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 /// The lines of the band with a non-zero weight: ω [rad/s], ln|Ĝ|, |Ĝ|², arg Ĝ, e^{−j arg Ĝ}
 /// (as cos, sin), √w_k and, for the sampled-data model, z⁻¹ = e^{−jωT}.
@@ -103,78 +101,25 @@ struct Layout {
   static constexpr int kFriction = kParams + 1;
 };
 
-/// The multiple of 2π that moves a phase difference a into (−π, π]; 0 (no libm call) when
-/// it is there already, as it is near a fit.
-inline double wrap_shift(double a) {
-  if (a > -std::numbers::pi && a <= std::numbers::pi) return 0.0;
-  return std::remainder(a, kTwoPi) - a;
-}
-
-/// t Σ_{k=0}^{10} (−1)^k u^k/(2k + 1): atan t for u = t², atanh t for u = −t², to t²¹
-/// (truncation below 1e-21 relative for |t| ≤ 1/8), in Estrin's scheme (pairs, then u², u⁴, u⁸):
-/// a short dependency chain instead of Horner's ten.
-inline double odd_series(double t, double u) {
-  const auto c = [](int k) { return (k % 2 == 0 ? 1.0 : -1.0) / (2.0 * k + 1.0); };
-  const double u2 = u * u;
-  const double u4 = u2 * u2;
-  const double q0 = (c(0) + c(1) * u) + (c(2) + c(3) * u) * u2;
-  const double q1 = (c(4) + c(5) * u) + (c(6) + c(7) * u) * u2;
-  const double q2 = (c(8) + c(9) * u) + c(10) * u2;
-  return t * ((q0 + q1 * u4) + q2 * (u4 * u4));
-}
-
-/// Whether atan_ratio(y, x) is atan2(y, x): |y| ≤ x/8 (a phase error near a fit).
-inline bool small_angle(double y, double x) { return std::abs(y) <= 0.125 * x; }
-
-/// atan2(y, x) for small_angle(y, x), by odd_series in t = y/x: branch-free, a few ulps, and
-/// several times faster than libm's atan2, which sets and restores the rounding mode on every
-/// call.
-inline double atan_ratio(double y, double x) {
-  const double t = y / x;
-  return odd_series(t, t * t);
-}
-
-/// Whether a, b > 0 are close enough for half_log_ratio: |a − b| ≤ (a + b)/8, a/b within
-/// [7/9, 9/7] (a magnitude error near a fit).
-inline bool near_ratio(double a, double b) { return std::abs(a - b) <= 0.125 * (a + b); }
-
-/// ½ ln(a/b) = atanh((a − b)/(a + b)) for near_ratio(a, b), by odd_series: branch-free, and
-/// the difference a − b taken before any rounding of a/b, so the error is a few units of 1e-16
-/// absolute however large ln a and ln b are.
-inline double half_log_ratio(double a, double b) {
-  const double t = (a - b) / (a + b);
-  return odd_series(t, -t * t);
-}
-
 /// The fit's weighted residuals r_k = √w_k (log G_θ(jω_k) − log Ĝ_k) (docs/MATH.md §8) for the
 /// continuous model, G_θ = N/D (docs/MATH.md §2, §3), times e^{−jωT_d} and with motor friction
 /// G = sN/(sD + d_m N) (fit.hpp) when kExtras: real parts of the K lines in r[0, K), imaginary
 /// parts (the phase error, wrapped into (−π, π]) in r[K, 2K), with their analytic Jacobian.
 ///
-/// Ceres sees these 2K residuals through their square-root information form: at x, with
-/// JᵀJ = Q Λ Qᵀ, the cost function returns r̃ = [Λ^{−1/2} Qᵀ Jᵀr; ρ] and J̃ = [Λ^{1/2} Qᵀ; 0]
-/// (kSize + 1 rows), ρ² = ‖r‖² − ‖Λ^{−1/2} Qᵀ Jᵀr‖². Then ‖r̃‖ = ‖r‖, J̃ᵀJ̃ = JᵀJ, J̃ᵀr̃ = Jᵀr
-/// and ‖r̃ + J̃Δ‖ = ‖r + JΔ‖ for every step Δ: Ceres' Levenberg–Marquardt takes exactly the
-/// steps and reports exactly the costs of the full problem, without a 2K × kSize Jacobian.
+/// Ceres sees these 2K residuals through their square-root information form (docs/MATH.md
+/// §8.1): at x, with JᵀJ = Q Λ Qᵀ, the cost function returns r̃ = [Λ^{−1/2} Qᵀ Jᵀr; ρ] and
+/// J̃ = [Λ^{1/2} Qᵀ; 0] (kSize + 1 rows), ρ² = ‖r‖² − ‖Λ^{−1/2} Qᵀ Jᵀr‖², so that
+/// ‖r̃ + J̃Δ‖ = ‖r + JΔ‖ for every step Δ: Ceres' Levenberg–Marquardt takes exactly the steps
+/// and reports exactly the costs of the full problem, without a 2K × kSize Jacobian. JᵀJ = K G Kᵀ
+/// and Jᵀr = K t come from moments of per-line factors X_f over a table of ω_k^p (docs/MATH.md
+/// §8.1), the coefficient derivatives K from Model::polynomials on Jets. The log errors are by
+/// series near a fit (docs/MATH.md §8.2, log_error.hpp).
 ///
-/// JᵀJ and Jᵀr come from moments over the lines. log G = log N − log D (log sN − log Q,
-/// Q = sD + d_m N, with the extras), so ∂ log G/∂ log θ_c = Σ_j (θ_c ∂n_j/∂θ_c) s^j U −
-/// (θ_c ∂d_j/∂θ_c) s^j V with U = 1/N, V = 1/D (with the extras U = 1/N − d_m/Q, V = s/Q),
-/// ∂ log G/∂T_d = −s, ∂ log G/∂d_m = −N/Q: every column is Σ_f Σ_j K[c][f, j] s^j X_f over
-/// a few complex line factors X_f (times √w) and a constant K. A residual pair (Re, Im) of a
-/// line contributes Re(a conj(b)) to (JᵀJ)'s entry of columns a, b, and s^j conj(s^l) =
-/// ω^{j+l} i^{j−l}, so JᵀJ = K G Kᵀ with G[(f, j), (g, l)] = Re(i^{j−l} Σ_k ω_k^{j+l} X_f X̄_g)
-/// and Jᵀr = K t with t[(f, j)] = Re(i^j Σ_k ω_k^j X_f r̄_k), r_k = Re + j Im of line k: the
-/// sums are two matrix products of a table of ω_k^p with the per-line factors. The coefficient
-/// derivatives θ_c ∂n_j/∂θ_c come from Model::polynomials on Jets. The magnitude error is
-/// ½ ln(|num|²/(|den|² |Ĝ|²)) and the phase error arg(num conj(den) e^{−j arg Ĝ}), already
-/// wrapped, both by series near a fit (half_log_ratio, atan_ratio).
-///
-/// An evaluation at a new x sweeps the lines once: the residuals, kept with the line factors
-/// for that x. The reduced Jacobian (the products, JᵀJ's eigen-decomposition) is formed only
-/// when a Jacobian is asked for: Ceres evaluates only the cost at a trial point, for which any
-/// residual vector of norm ‖r‖ does ([0, …, 0, ‖r‖]), and the Jacobian at the same point once
-/// the step is accepted. Two points are kept, the last one a Jacobian was asked for (the
+/// An evaluation at a new x sweeps the lines once, one LineValues per line: the residuals, kept
+/// with the line factors for that x. The reduced Jacobian (the products, JᵀJ's eigen-decomposition)
+/// is formed only when a Jacobian is asked for: Ceres evaluates only the cost at a trial point, for
+/// which any residual vector of norm ‖r‖ does ([0, …, 0, ‖r‖]), and the Jacobian at the same point
+/// once the step is accepted. Two points are kept, the last one a Jacobian was asked for (the
 /// accepted point) and the latest other: the fit's final figures at the solution, after a last
 /// trial step Ceres rejected, need no new sweep. Not thread-safe: one fit owns the object.
 template <ModelType M, bool kExtras>
@@ -186,8 +131,7 @@ class ContinuousCost final : public ceres::CostFunction {
   explicit ContinuousCost(const FitLines* lines)
       : lines_(lines),
         powers_(static_cast<Eigen::Index>(lines->size()), kPowers),
-        slots_{Slot(lines->size()), Slot(lines->size())},
-        scratch_(lines->size()) {
+        slots_{Slot(lines->size()), Slot(lines->size())} {
     set_num_residuals(kRows);
     mutable_parameter_block_sizes()->push_back(L::kSize);
     for (Eigen::Index i = 0; i < powers_.rows(); ++i) {
@@ -285,22 +229,22 @@ class ContinuousCost final : public ceres::CostFunction {
     std::array<double, kRows * L::kSize> jac{};  // row-major
   };
 
-  /// A sweep's per-line values between its passes (first_pass's outputs).
-  struct Scratch {
-    explicit Scratch(std::size_t k)
-        : nr(k),
-          ni(k),
-          br(k),
-          bi(k),
-          na(k),
-          b(k),
-          inv_nb(k),
-          inv_nn(k),
-          py(k),
-          px(k),
-          re(k),
-          im(k) {}
-    std::vector<double> nr, ni, br, bi, na, b, inv_nb, inv_nn, py, px, re, im;
+  /// The model's coefficients at x: N and D, and the extras (0 without them).
+  struct Coefficients {
+    std::array<double, m + 1> n{};
+    std::array<double, m + 1> d{};
+    double d_m = 0.0;    // motor friction [N·m·s/rad]
+    double delay = 0.0;  // T_d [s]
+  };
+
+  /// One line at one x (docs/MATH.md §8.1): G_θ = num/den, num = N and den = D, or with the
+  /// extras num = sN and den = Q = sD + d_m N; and the line's log error (docs/MATH.md §8.2).
+  struct LineValues {
+    std::complex<double> n;    // N(jω)
+    std::complex<double> den;  // den(jω)
+    double den2 = 0.0;         // |den|²
+    double log_error = 0.0;    // ln|G_θ| − ln|Ĝ|
+    double phase_error = 0.0;  // arg G_θ − arg Ĝ, wrapped into (−π, π]
   };
 
   /// Re(i^d z).
@@ -317,140 +261,108 @@ class ContinuousCost final : public ceres::CostFunction {
     }
   }
 
-  /// Re and Im of Σ_j c_j (jω)^j, u = −ω²: even and odd parts by Horner's rule in u.
-  static void at_j_omega(const std::array<double, m + 1>& c, double omega, double u, double& re,
-                         double& im) {
+  /// N, D and the extras at x.
+  static Coefficients coefficients(const double* x) {
+    std::array<double, np> p{};
+    for (int i = 0; i < np; ++i) p[static_cast<std::size_t>(i)] = std::exp(x[i]);
+    Coefficients c;
+    Model<M>::polynomials(p.data(), c.n.data(), c.d.data());
+    if constexpr (kExtras) {
+      c.d_m = x[L::kFriction];
+      c.delay = x[L::kDelay];
+    }
+    return c;
+  }
+
+  /// Σ_j c_j (jω)^j, u = −ω²: even and odd parts by Horner's rule in u.
+  static std::complex<double> at_j_omega(const std::array<double, m + 1>& c, double omega,
+                                         double u) {
     static_assert(m == 2 || m == 4);
     if constexpr (m == 2) {
-      re = c[0] + u * c[2];
-      im = omega * c[1];
+      return {c[0] + u * c[2], omega * c[1]};
     } else {
-      re = c[0] + u * (c[2] + u * c[4]);
-      im = omega * (c[1] + u * c[3]);
+      return {c[0] + u * (c[2] + u * c[4]), omega * (c[1] + u * c[3])};
     }
   }
 
-  /// The first pass of a sweep, branch-free so that the compiler vectorises it (restrict
-  /// parameters: it honours restrict only there). Per line: N (nr, ni) and den (br, bi), |num|²
-  /// (na), |den|² |Ĝ|² (b), 1/|den|², 1/|N|², the phase error's atan2(py, px) arguments, and the
-  /// errors by series (re = half_log_ratio(na, b), im = atan_ratio(py, px)), right where
-  /// near_ratio(na, b) and small_angle(py, px).
-  static void first_pass(std::size_t k, std::array<double, m + 1> n, std::array<double, m + 1> d,
-                         double d_m, const double* __restrict omega, const double* __restrict mag2,
-                         const double* __restrict unwind_re, const double* __restrict unwind_im,
-                         double* __restrict nr_out, double* __restrict ni_out,
-                         double* __restrict br_out, double* __restrict bi_out,
-                         double* __restrict na_out, double* __restrict b_out,
-                         double* __restrict inv_nb_out, double* __restrict inv_nn_out,
-                         double* __restrict py_out, double* __restrict px_out,
-                         double* __restrict re_out, double* __restrict im_out) {
-    for (std::size_t i = 0; i < k; ++i) {
-      const double w = omega[i];
-      const double u = -w * w;
-      double nr = 0.0;
-      double ni = 0.0;
-      double dr = 0.0;
-      double di = 0.0;
-      at_j_omega(n, w, u, nr, ni);
-      at_j_omega(d, w, u, dr, di);
-      // log G = log(num) − log(den): num = N, den = D; with the extras num = sN, den = Q.
-      double ar = nr;
-      double ai = ni;
-      double br = dr;
-      double bi = di;
-      if constexpr (kExtras) {
-        ar = -w * ni;
-        ai = w * nr;
-        br = -w * di + d_m * nr;
-        bi = w * dr + d_m * ni;
+  /// The model and its log error at line i.
+  LineValues at_line(const Coefficients& c, std::size_t i) const {
+    const double w = lines_->omega[i];
+    const double u = -w * w;
+    LineValues v;
+    v.n = at_j_omega(c.n, w, u);
+    v.den = at_j_omega(c.d, w, u);
+    std::complex<double> num = v.n;
+    if constexpr (kExtras) {
+      num = {-w * v.n.imag(), w * v.n.real()};  // sN
+      v.den = {-w * v.den.imag() + c.d_m * v.n.real(), w * v.den.real() + c.d_m * v.n.imag()};
+    }
+    v.den2 = std::norm(v.den);
+    v.log_error = log_magnitude_error(std::norm(num), v.den2, lines_->mag2[i], lines_->log_mag[i]);
+    const std::complex<double> unwind(lines_->unwind_re[i], lines_->unwind_im[i]);
+    const std::complex<double> q = num * std::conj(v.den) * unwind;  // |G_θ/Ĝ| e^{j phase error}
+    v.phase_error = phase_of(q.imag(), q.real());
+    if constexpr (kExtras) {
+      v.phase_error -= w * c.delay;
+      v.phase_error += wrap_shift(v.phase_error);
+    }
+    return v;
+  }
+
+  /// The line factors X_f times √w (docs/MATH.md §8.1) of line values v at ω.
+  static std::array<std::complex<double>, kFamilies> line_factors(const Coefficients& c,
+                                                                  const LineValues& v, double omega,
+                                                                  double sw) {
+    const double sw_nb = sw * (1.0 / v.den2);
+    const double sw_nn = sw * (1.0 / std::norm(v.n));
+    const std::complex<double> inv_den(sw_nb * v.den.real(), -sw_nb * v.den.imag());
+    std::array<std::complex<double>, kFamilies> X;
+    X[0] = std::complex<double>(sw_nn * v.n.real(), -sw_nn * v.n.imag());  // √w/N
+    X[1] = -inv_den;                                                       // −√w/D
+    if constexpr (kExtras) {
+      X[0] -= c.d_m * inv_den;                             // √w (1/N − d_m/Q)
+      X[1] = -std::complex<double>(0.0, omega) * inv_den;  // −√w s/Q
+      X[2] = -sw;                                          // −√w (times s)
+      X[3] = -v.n * inv_den;                               // −√w N/Q
+    }
+    return X;
+  }
+
+  /// Row `row` of the factors (see kPairColumn) from a line's X_f and conj(r_k).
+  static void store_factors(Eigen::Index row, const std::array<std::complex<double>, kFamilies>& X,
+                            std::complex<double> r_bar, Factors& factors) {
+    for (int f = 0; f < kFamilies; ++f) {
+      const std::complex<double> xf = X[static_cast<std::size_t>(f)];
+      const std::complex<double> xr = xf * r_bar;
+      factors(row, kXrColumn + 2 * f) = xr.real();
+      factors(row, kXrColumn + 2 * f + 1) = xr.imag();
+      factors(row, kPairColumn[static_cast<std::size_t>(pair_index(f, f))]) = std::norm(xf);
+      for (int g = f + 1; g < kFamilies; ++g) {
+        const std::complex<double> xx = xf * std::conj(X[static_cast<std::size_t>(g)]);
+        const int col = kPairColumn[static_cast<std::size_t>(pair_index(f, g))];
+        factors(row, col) = xx.real();
+        factors(row, col + 1) = xx.imag();
       }
-      const double na = ar * ar + ai * ai;
-      const double nb = br * br + bi * bi;
-      const double b = nb * mag2[i];
-      // arg(num conj(den) e^{−j arg Ĝ}) = atan2(py, px).
-      const double qr = ar * br + ai * bi;
-      const double qi = ai * br - ar * bi;
-      const double py = qi * unwind_re[i] + qr * unwind_im[i];
-      const double px = qr * unwind_re[i] - qi * unwind_im[i];
-      re_out[i] = half_log_ratio(na, b);
-      im_out[i] = atan_ratio(py, px);
-      nr_out[i] = nr;
-      ni_out[i] = ni;
-      br_out[i] = br;
-      bi_out[i] = bi;
-      na_out[i] = na;
-      b_out[i] = b;
-      inv_nb_out[i] = 1.0 / nb;
-      inv_nn_out[i] = 1.0 / (kExtras ? nr * nr + ni * ni : na);
-      py_out[i] = py;
-      px_out[i] = px;
     }
   }
 
   /// One sweep over the lines: the residuals into r, their Σ r² into rr and, unless null, the
-  /// line factors into `factors`. False when a residual is not finite. Three passes: first_pass
-  /// over every line; libm for the few lines far from a fit; the weights and the line factors.
+  /// line factors into `factors`. False when a residual is not finite.
   bool sweep(const double* x, double* r, Factors* factors, double& rr) const {
-    std::array<double, np> p{};
-    for (int i = 0; i < np; ++i) p[static_cast<std::size_t>(i)] = std::exp(x[i]);
-    std::array<double, m + 1> n{};
-    std::array<double, m + 1> d{};
-    Model<M>::polynomials(p.data(), n.data(), d.data());
-    const double d_m = kExtras ? x[L::kFriction] : 0.0;
-    const double delay = kExtras ? x[L::kDelay] : 0.0;
+    const Coefficients c = coefficients(x);
     const std::size_t k = lines_->size();
-    Scratch& s = scratch_;
-    first_pass(k, n, d, d_m, lines_->omega.data(), lines_->mag2.data(), lines_->unwind_re.data(),
-               lines_->unwind_im.data(), s.nr.data(), s.ni.data(), s.br.data(), s.bi.data(),
-               s.na.data(), s.b.data(), s.inv_nb.data(), s.inv_nn.data(), s.py.data(), s.px.data(),
-               s.re.data(), s.im.data());
     for (std::size_t i = 0; i < k; ++i) {
-      if (!near_ratio(s.na[i], s.b[i])) {
-        s.re[i] = 0.5 * std::log(s.na[i] * s.inv_nb[i]) - lines_->log_mag[i];
+      const LineValues v = at_line(c, i);
+      const double sw = lines_->sqrt_w[i];
+      r[i] = sw * v.log_error;
+      r[i + k] = sw * v.phase_error;
+      if (factors != nullptr) {
+        store_factors(static_cast<Eigen::Index>(i), line_factors(c, v, lines_->omega[i], sw),
+                      {r[i], -r[i + k]}, *factors);
       }
-      if (!small_angle(s.py[i], s.px[i])) s.im[i] = std::atan2(s.py[i], s.px[i]);
-      if constexpr (kExtras) {
-        s.im[i] -= lines_->omega[i] * delay;
-        s.im[i] += wrap_shift(s.im[i]);
-      }
-      r[i] = lines_->sqrt_w[i] * s.re[i];
-      r[i + k] = lines_->sqrt_w[i] * s.im[i];
     }
     rr = Eigen::Map<const Eigen::VectorXd>(r, static_cast<Eigen::Index>(2 * k)).squaredNorm();
-    if (!std::isfinite(rr)) return false;
-    if (factors == nullptr) return true;
-    for (std::size_t i = 0; i < k; ++i) {
-      const double sw = lines_->sqrt_w[i];
-      // The line factors X_f, times √w.
-      std::array<std::complex<double>, kFamilies> X;
-      const double sw_nb = sw * s.inv_nb[i];
-      const double sw_nn = sw * s.inv_nn[i];
-      const std::complex<double> inv_den(sw_nb * s.br[i], -sw_nb * s.bi[i]);
-      X[0] = std::complex<double>(sw_nn * s.nr[i], -sw_nn * s.ni[i]);  // √w/N
-      X[1] = -inv_den;                                                 // −√w/D
-      if constexpr (kExtras) {
-        X[0] -= d_m * inv_den;                                          // √w (1/N − d_m/Q)
-        X[1] = -std::complex<double>(0.0, lines_->omega[i]) * inv_den;  // −√w s/Q
-        X[2] = -sw;                                                     // −√w (times s)
-        X[3] = -std::complex<double>(s.nr[i], s.ni[i]) * inv_den;       // −√w N/Q
-      }
-      const std::complex<double> r_bar(r[i], -r[i + k]);
-      const auto row = static_cast<Eigen::Index>(i);
-      for (int f = 0; f < kFamilies; ++f) {
-        const std::complex<double> xf = X[static_cast<std::size_t>(f)];
-        const std::complex<double> xr = xf * r_bar;
-        (*factors)(row, kXrColumn + 2 * f) = xr.real();
-        (*factors)(row, kXrColumn + 2 * f + 1) = xr.imag();
-        (*factors)(row, kPairColumn[static_cast<std::size_t>(pair_index(f, f))]) = std::norm(xf);
-        for (int g = f + 1; g < kFamilies; ++g) {
-          const std::complex<double> xx = xf * std::conj(X[static_cast<std::size_t>(g)]);
-          const int c = kPairColumn[static_cast<std::size_t>(pair_index(f, g))];
-          (*factors)(row, c) = xx.real();
-          (*factors)(row, c + 1) = xx.imag();
-        }
-      }
-    }
-    return true;
+    return std::isfinite(rr);
   }
 
   /// slot.r and slot.jac (the square-root information form) at the slot's x from its factors
@@ -525,7 +437,6 @@ class ContinuousCost final : public ceres::CostFunction {
   const FitLines* lines_;
   Eigen::Matrix<double, Eigen::Dynamic, kPowers> powers_;  // ω_k^p, p = 0 … 2m
   mutable std::array<Slot, 2> slots_;
-  mutable Scratch scratch_;
   mutable std::size_t reduced_slot_ = 1;  // the slot a Jacobian was last asked for at
 };
 

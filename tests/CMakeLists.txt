@@ -8,14 +8,13 @@ target_link_libraries(test_plant_program PRIVATE frfkit::frf frfkit_warnings)
 file(GLOB FRF_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
 add_executable(frfkit_tests ${FRF_TESTS})
 target_link_libraries(frfkit_tests PRIVATE frfkit::frf frfkit::match GTest::gtest_main frfkit_warnings)
-# log_error_test.cpp tests a private header of libmatch (no Ceres in it); only it sees libmatch/src.
-set_source_files_properties(log_error_test.cpp PROPERTIES
-  INCLUDE_DIRECTORIES ${PROJECT_SOURCE_DIR}/libmatch/src)
 target_compile_definitions(frfkit_tests PRIVATE
   FRFKIT_CLI="$<TARGET_FILE:frfkit>"
   FRFKIT_TEST_PLANT="$<TARGET_FILE:test_plant_program>"
   FRFKIT_DATASETS="${FRFKIT_SOURCE_DATASETS}")
-target_include_directories(frfkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/libfrf/src)
+# The tests also see the libraries' internal headers (libfrf/src/io/csv_table.hpp, …).
+target_include_directories(frfkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/libfrf/src
+  ${PROJECT_SOURCE_DIR}/libmatch/src)
 add_dependencies(frfkit_tests frfkit test_plant_program)
 gtest_discover_tests(frfkit_tests DISCOVERY_TIMEOUT 60)
 

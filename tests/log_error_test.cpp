@@ -9,7 +9,7 @@
 #include <limits>
 #include <utility>
 
-#include "log_error.hpp"
+#include "match/log_error.hpp"
 
 namespace {
 

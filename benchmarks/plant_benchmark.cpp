@@ -19,7 +19,9 @@ namespace {
 
 constexpr std::size_t kBlock = 4096;
 
-frf::Chain two_mass() { return frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3); }
+frf::Chain two_mass() {
+  return frf::two_mass_chain({.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3});
+}
 
 frf::Chain lumped_15() {
   // Thesis Appendix D (docs/MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.

@@ -9,11 +9,13 @@
 #include <complex>
 #include <functional>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
 
 #include "frf/chain.hpp"
+#include "frf/error.hpp"
 #include "frf/state_space.hpp"
 
 namespace {
@@ -55,13 +57,8 @@ double max_relative_error(const Eigen::MatrixXcd& G, Eigen::Index row,
   return worst;
 }
 
-struct TwoMass {
-  double J_m, J_g, k_g, d_g;
-};
-
-struct ThreeMass {
-  double J_m, J_g, J_l, k_g, k_l, d_g, d_l;
-};
+using TwoMass = frf::TwoMassChainParams;
+using ThreeMass = frf::ThreeMassChainParams;
 
 // Thesis Fig 2.7 and Appendix B (k_g = 32).
 constexpr TwoMass kFig27{6e-3, 30e-3, 5.0, 30e-3};
@@ -86,11 +83,9 @@ std::vector<double> three_mass_denominator(const ThreeMass& p) {
           J_tot * (d_g * k_l + d_l * k_g), J_tot * k_g * k_l};
 }
 
-frf::Chain chain_of(const TwoMass& p) { return frf::two_mass_chain(p.J_m, p.J_g, p.k_g, p.d_g); }
+frf::Chain chain_of(const TwoMass& p) { return frf::two_mass_chain(p); }
 
-frf::Chain chain_of(const ThreeMass& p) {
-  return frf::three_mass_chain(p.J_m, p.J_g, p.J_l, p.k_g, p.k_l, p.d_g, p.d_l);
-}
+frf::Chain chain_of(const ThreeMass& p) { return frf::three_mass_chain(p); }
 
 // The squared frequencies ω² = −λ² of the eigenvalues of A away from 0, ascending
 // (each conjugate pair once). The rigid-body eigenvalues of a chain sit within
@@ -247,7 +242,8 @@ TEST(ChainFrf, DecoupledStateSpaceAccelerationMatchesMath2And3TransferFunctions)
 TEST(ChainUndamped, TwoMassZeroAndPoleFollowMath2) {
   const auto [J_m, J_g, k_g, d_g] = kFig27;
   (void)d_g;
-  const frf::StateSpace ss = frf::physical_state_space(frf::two_mass_chain(J_m, J_g, k_g, 0.0));
+  const frf::StateSpace ss = frf::physical_state_space(
+      frf::two_mass_chain({.J_m = J_m, .J_g = J_g, .k_g = k_g, .d_g = 0.0}));
   const std::vector<double> zeros = squared_zero_frequencies(ss, kAccM);
   const std::vector<double> poles = squared_pole_frequencies(ss);
   ASSERT_EQ(zeros.size(), 1u);
@@ -261,8 +257,8 @@ TEST(ChainUndamped, ThreeMassZerosAndPolesFollowMath3Relations) {
     const auto [J_m, J_g, J_l, k_g, k_l, d_g, d_l] = p;
     (void)d_g;
     (void)d_l;
-    const frf::StateSpace ss =
-        frf::physical_state_space(frf::three_mass_chain(J_m, J_g, J_l, k_g, k_l, 0.0, 0.0));
+    const frf::StateSpace ss = frf::physical_state_space(frf::three_mass_chain(
+        {.J_m = J_m, .J_g = J_g, .J_l = J_l, .k_g = k_g, .k_l = k_l, .d_g = 0.0, .d_l = 0.0}));
     const std::vector<double> z = squared_zero_frequencies(ss, kAccM);
     const std::vector<double> w = squared_pole_frequencies(ss);
     ASSERT_EQ(z.size(), 2u);
@@ -348,8 +344,13 @@ TEST(LumpedLinkChain, LinkElementInertiasAddUpToTheLinkInertia) {
 TEST(LumpedLinkChain, OneElementIsTheThreeMassChain) {
   const frf::LumpedLink link = thesis_multi_mass(1);
   const frf::Chain lumped = frf::lumped_link_chain(link);
-  const frf::Chain three =
-      frf::three_mass_chain(link.J_m, link.J_g, link.J_l, link.k_g, link.k_l, link.d_g, link.d_l);
+  const frf::Chain three = frf::three_mass_chain({.J_m = link.J_m,
+                                                  .J_g = link.J_g,
+                                                  .J_l = link.J_l,
+                                                  .k_g = link.k_g,
+                                                  .k_l = link.k_l,
+                                                  .d_g = link.d_g,
+                                                  .d_l = link.d_l});
   EXPECT_EQ(lumped.inertias, three.inertias);
   EXPECT_EQ(lumped.stiffnesses, three.stiffnesses);
   EXPECT_EQ(lumped.dampings, three.dampings);
@@ -391,4 +392,31 @@ TEST(LumpedLinkChain, FirstLinkModeConvergesFromBelowAtFirstOrderInOneOverElemen
   const double w30 = first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(30)));
   const double w60 = first_mode_rad_s(frf::lumped_link_chain(thesis_multi_mass(60)));
   EXPECT_NEAR((w30 - w15) / (w60 - w30), 2.0, 0.02);
+}
+
+namespace {
+
+std::string check_error(const frf::Chain& c) {
+  try {
+    c.check();
+  } catch (const frf::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ChainCheck, NamesTheValueThatBreaksARule) {
+  EXPECT_EQ(check_error({{1.0, 2.0}, {3.0}, {0.0}}), "");
+  EXPECT_EQ(check_error({{1.0}, {}, {}}), "chain: needs at least two inertias, got 1");
+  EXPECT_EQ(check_error({{1.0, 2.0}, {3.0, 4.0}, {0.0}}),
+            "chain: needs one spring and one damper between neighbours, got 2 inertias, 2 "
+            "springs and 1 dampers");
+  EXPECT_EQ(check_error({{1.0, -0.5}, {3.0}, {0.0}}), "chain: inertia J_1 must be > 0, got -0.5");
+  EXPECT_EQ(check_error({{1.0, 2.0, 3.0}, {3.0, 0.0}, {0.0, 0.0}}),
+            "chain: stiffness k_2 must be > 0, got 0");
+  EXPECT_EQ(check_error({{1.0, 2.0}, {3.0}, {-1.0}}), "chain: damping d_1 must be >= 0, got -1");
+  EXPECT_EQ(check_error({{1.0, 2.0}, {3.0}, {std::nan("")}}),
+            "chain: damping d_1 must be >= 0, got nan");
 }

@@ -153,7 +153,8 @@ TEST_F(Cli, SimulateWritesTheLogTheLibraryComputes) {
   chirp.duration_s = 3;
   chirp.fade_s = 0.5;
   const std::vector<double> tau = frf::chirp(chirp, 1000.0);
-  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(0.006, 0.03, 5.0, 0.03)),
+  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(
+                          {.J_m = 0.006, .J_g = 0.03, .k_g = 5.0, .d_g = 0.03})),
                       frf::kChainOutputs, {1000.0, frf::Hold::foh, true});
   const frf::RunResult expected = frf::run_experiment(plant, tau, {});
   ASSERT_EQ(expected.status, frf::RunResult::Status::ok);
@@ -193,7 +194,8 @@ TEST_F(Cli, SimulateWritesADriveLoggerFileAsTheLibraryLaysItOut) {
             0);
   frf::ChirpOptions chirp;
   chirp.duration_s = 2;
-  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(0.006, 0.03, 5.0, 0.03)),
+  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(
+                          {.J_m = 0.006, .J_g = 0.03, .k_g = 5.0, .d_g = 0.03})),
                       frf::kChainOutputs, {1000.0, frf::Hold::zoh, true});
   frf::RunOptions run_options;
   run_options.encoder_counts = 4096;

@@ -61,7 +61,8 @@ struct Record {
 
 // The same plant as the test program's, in process.
 Record reference_record(const std::vector<double>& tau) {
-  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3)),
+  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(
+                          {.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3})),
                       frf::kChainOutputs, {.sample_rate_hz = kFs, .hold = frf::Hold::zoh});
   Record run(tau.size());
   plant.step(tau, run.block(0, tau.size()));

@@ -131,8 +131,13 @@ TwoMassTruth two_mass_truth() {
   return {{{wz, zz}}, {{wp, zp}}, 1.0 / (kJm + kJg), 1.0 / kJm};
 }
 
-frf::Chain two_mass() { return frf::two_mass_chain(kJm, kJg, kKg, kDg); }
-frf::Chain three_mass() { return frf::three_mass_chain(kJm, kJg, kJl, kKg, kKl, kDg, kDl); }
+frf::Chain two_mass() {
+  return frf::two_mass_chain({.J_m = kJm, .J_g = kJg, .k_g = kKg, .d_g = kDg});
+}
+frf::Chain three_mass() {
+  return frf::three_mass_chain(
+      {.J_m = kJm, .J_g = kJg, .J_l = kJl, .k_g = kKg, .k_l = kKl, .d_g = kDg, .d_l = kDl});
+}
 
 // Zeros and poles of docs/MATH.md §3's N and D.
 void three_mass_truth(std::vector<Truth>& zeros, std::vector<Truth>& poles) {

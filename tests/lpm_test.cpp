@@ -26,6 +26,7 @@
 #include "frf/sensor.hpp"
 #include "frf/state_space.hpp"
 #include "frf/welch.hpp"
+#include "thesis_chains.hpp"
 
 namespace {
 
@@ -34,10 +35,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kFs = 1000.0;
 constexpr Eigen::Index kAccM = 2;  // row of the chain state spaces
 
-frf::Chain two_mass() { return frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3); }
-frf::Chain three_mass() {
-  return frf::three_mass_chain(6e-3, 30e-3, 60e-3, 5.0, 5.0, 30e-3, 30e-3);
-}
+frf::Chain two_mass() { return frf::two_mass_chain(frfkit::test::kFig2_7); }
+frf::Chain three_mass() { return frf::three_mass_chain(frfkit::test::kFig2_10); }
 
 enum class Plant { two_mass, three_mass };
 

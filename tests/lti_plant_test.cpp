@@ -18,6 +18,7 @@
 #include "frf/chain.hpp"
 #include "frf/lti_plant.hpp"
 #include "frf/state_space.hpp"
+#include "thesis_chains.hpp"
 
 namespace {
 
@@ -26,8 +27,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kFs = 1000.0;
 constexpr Eigen::Index kAccM = 2;  // row of the chain state spaces
 
-frf::Chain fig_2_7() { return frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3); }
-frf::Chain fig_2_10() { return frf::three_mass_chain(6e-3, 30e-3, 60e-3, 5.0, 5.0, 30e-3, 30e-3); }
+frf::Chain fig_2_7() { return frf::two_mass_chain(frfkit::test::kFig2_7); }
+frf::Chain fig_2_10() { return frf::three_mass_chain(frfkit::test::kFig2_10); }
 
 // Thesis multi-mass parameters (docs/MATH.md §13, Appendix D).
 frf::Chain thesis_lumped(int elements, double d_l = 30e-3) {

@@ -20,7 +20,8 @@ constexpr Eigen::Index kAccM = 2;
 TEST(Modes, TwoMassPairEqualsTheQuadraticsOfItsNumeratorAndDenominator) {
   // Fig 2.7's inertias with a damper: N = J_g s² + d s + k, D/s² = J_m J_g s² + J_tot (d s + k).
   const double J_m = 0.006, J_g = 0.03, k = 5.0, d = 0.03, J = J_m + J_g;
-  const frf::StateSpace sys = frf::decoupled_state_space(frf::two_mass_chain(J_m, J_g, k, d));
+  const frf::StateSpace sys =
+      frf::decoupled_state_space(frf::two_mass_chain({.J_m = J_m, .J_g = J_g, .k_g = k, .d_g = d}));
   const std::vector<frf::Mode> p = frf::poles(sys);
   const std::vector<frf::Mode> z = frf::zeros(sys, kAccM);
   ASSERT_EQ(p.size(), 1U);
@@ -33,7 +34,8 @@ TEST(Modes, TwoMassPairEqualsTheQuadraticsOfItsNumeratorAndDenominator) {
 }
 
 TEST(Modes, ThreeMassPairsEqualTheEigenvaluesOfTheFreeAndTheMotorHeldChain) {
-  const frf::Chain chain = frf::three_mass_chain(0.006, 0.03, 0.06, 5.0, 5.0, 0.03, 0.03);
+  const frf::Chain chain = frf::three_mass_chain(
+      {.J_m = 0.006, .J_g = 0.03, .J_l = 0.06, .k_g = 5.0, .k_l = 5.0, .d_g = 0.03, .d_l = 0.03});
   std::vector<frfkit::test::Truth> tz, tp;
   frfkit::test::chain_pairs(chain, tz, tp);
   const frf::StateSpace sys = frf::decoupled_state_space(chain);
@@ -50,7 +52,8 @@ TEST(Modes, ThreeMassPairsEqualTheEigenvaluesOfTheFreeAndTheMotorHeldChain) {
 }
 
 TEST(Modes, AnOutputWithoutFeedThroughHasNoZerosByThisDefinition) {
-  const frf::StateSpace sys = frf::decoupled_state_space(frf::two_mass_chain(1, 1, 1, 0));
+  const frf::StateSpace sys =
+      frf::decoupled_state_space(frf::two_mass_chain({.J_m = 1, .J_g = 1, .k_g = 1, .d_g = 0}));
   EXPECT_THROW(static_cast<void>(frf::zeros(sys, kPosM)), std::invalid_argument);
   EXPECT_THROW(static_cast<void>(frf::zeros(sys, 9)), std::invalid_argument);
 }

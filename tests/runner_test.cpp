@@ -16,7 +16,8 @@
 namespace {
 
 frf::LtiPlant thesis_two_mass() {
-  return {frf::decoupled_state_space(frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3)),
+  return {frf::decoupled_state_space(
+              frf::two_mass_chain({.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3})),
           frf::kChainOutputs, frf::LtiPlant::Options{}};
 }
 

@@ -51,8 +51,13 @@ Complex three_mass_acc(Complex s) {
   return polynomial(N, s) / polynomial(D, s);
 }
 
-frf::Chain fig_2_7() { return frf::two_mass_chain(kJm, kJg, kKg, kDg); }
-frf::Chain fig_2_10() { return frf::three_mass_chain(kJm, kJg, kJl, kKg, kKl, kDg, kDl); }
+frf::Chain fig_2_7() {
+  return frf::two_mass_chain({.J_m = kJm, .J_g = kJg, .k_g = kKg, .d_g = kDg});
+}
+frf::Chain fig_2_10() {
+  return frf::three_mass_chain(
+      {.J_m = kJm, .J_g = kJg, .J_l = kJl, .k_g = kKg, .k_l = kKl, .d_g = kDg, .d_l = kDl});
+}
 
 // |G_hold(e^{jωT}) − G(jω)| / |G(jω)| of the acc_m row at f [Hz].
 double hold_error(const frf::Chain& chain, Complex (*continuous)(Complex), double f_hz,

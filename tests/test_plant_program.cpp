@@ -112,7 +112,8 @@ int main(int argc, char** argv) {
   std::cout << outputs_line(mode) << '\n' << std::flush;
   if (mode == Mode::bad_outputs || mode == Mode::duplicate_outputs) return 0;
 
-  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3)),
+  frf::LtiPlant plant(frf::decoupled_state_space(frf::two_mass_chain(
+                          {.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3})),
                       frf::kChainOutputs, {.sample_rate_hz = *fs, .hold = frf::Hold::zoh});
   std::array<double, 1> tau{};
   std::array<double, 1> pos_m{};

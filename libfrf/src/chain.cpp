@@ -3,8 +3,9 @@
 
 #include <cmath>
 #include <numeric>
-#include <stdexcept>
 #include <string>
+
+#include "frf/error.hpp"
 
 namespace frf {
 
@@ -13,39 +14,49 @@ double Chain::total_inertia() const {
 }
 
 void Chain::check() const {
-  if (inertias.size() < 2) throw std::invalid_argument("Chain: needs at least two inertias");
+  const auto fail = [](const std::string& reason) { throw InputError("", 0, "chain", reason); };
+  if (inertias.size() < 2) {
+    fail("needs at least two inertias, got " + std::to_string(inertias.size()));
+  }
   if (stiffnesses.size() + 1 != inertias.size() || dampings.size() != stiffnesses.size()) {
-    throw std::invalid_argument("Chain: needs one spring and one damper between neighbours");
+    fail("needs one spring and one damper between neighbours, got " +
+         std::to_string(inertias.size()) + " inertias, " + std::to_string(stiffnesses.size()) +
+         " springs and " + std::to_string(dampings.size()) + " dampers");
   }
-  for (const double J : inertias) {
-    if (!(J > 0.0) || !std::isfinite(J)) throw std::invalid_argument("Chain: inertia must be > 0");
-  }
-  for (const double k : stiffnesses) {
-    if (!(k > 0.0) || !std::isfinite(k))
-      throw std::invalid_argument("Chain: stiffness must be > 0");
-  }
-  for (const double d : dampings) {
-    if (!(d >= 0.0) || !std::isfinite(d))
-      throw std::invalid_argument("Chain: damping must be >= 0");
-  }
+  // J_0 … J_n, k_1 … k_n, d_1 … d_n, as in the struct.
+  const auto check_each = [&](const std::vector<double>& values, const char* name, bool zero_ok) {
+    const std::size_t first = name[0] == 'J' ? 0 : 1;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const double v = values[i];
+      if (std::isfinite(v) && (v > 0.0 || (zero_ok && v == 0.0))) continue;
+      fail(std::string(name) + std::to_string(first + i) + " must be " +
+           (zero_ok ? ">= 0" : "> 0") + ", got " + format_double(v));
+    }
+  };
+  check_each(inertias, "inertia J_", false);
+  check_each(stiffnesses, "stiffness k_", false);
+  check_each(dampings, "damping d_", true);
 }
 
-Chain two_mass_chain(double J_m, double J_g, double k_g, double d_g) {
-  Chain c{{J_m, J_g}, {k_g}, {d_g}};
+Chain two_mass_chain(const TwoMassChainParams& p) {
+  Chain c{{p.J_m, p.J_g}, {p.k_g}, {p.d_g}};
   c.check();
   return c;
 }
 
-Chain three_mass_chain(double J_m, double J_g, double J_l, double k_g, double k_l, double d_g,
-                       double d_l) {
-  Chain c{{J_m, J_g, J_l}, {k_g, k_l}, {d_g, d_l}};
+Chain three_mass_chain(const ThreeMassChainParams& p) {
+  Chain c{{p.J_m, p.J_g, p.J_l}, {p.k_g, p.k_l}, {p.d_g, p.d_l}};
   c.check();
   return c;
 }
 
 Chain lumped_link_chain(const LumpedLink& link) {
-  if (link.elements < 1) throw std::invalid_argument("LumpedLink: elements must be >= 1");
-  if (!(link.J_tip >= 0.0)) throw std::invalid_argument("LumpedLink: J_tip must be >= 0");
+  if (link.elements < 1) {
+    throw InputError("", 0, "elements", "must be >= 1, got " + std::to_string(link.elements));
+  }
+  if (!(link.J_tip >= 0.0)) {
+    throw InputError("", 0, "J_tip", "must be >= 0, got " + format_double(link.J_tip));
+  }
   const int n = link.elements;
   // docs/MATH.md §4: element i has inertia J_l i²/Σj² (point masses at radius iL/n_e), and
   // n_e springs of n_e k_l (and dampers n_e d_l) in series give the link's k_l (d_l).

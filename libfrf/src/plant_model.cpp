@@ -18,9 +18,15 @@ namespace {
 
 using nlohmann::json;
 
+/// A plant file's JSON text and the name its errors give.
+struct PlantText {
+  const std::string& text;
+  std::string name;
+};
+
 class Reader {
  public:
-  Reader(const std::string& text, std::string name) : text_(text), name_(std::move(name)) {}
+  explicit Reader(PlantText source) : text_(source.text), name_(std::move(source.name)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& parent,
                          const std::string& reason) const {
@@ -93,16 +99,19 @@ class Reader {
 Chain read_chain(const std::string& model, const json& p, const Reader& r) {
   using Rule = Reader::Rule;
   if (model == "two_mass") {
-    return two_mass_chain(r.number(p, "J_m", Rule::positive), r.number(p, "J_g", Rule::positive),
-                          r.number(p, "k_g", Rule::positive),
-                          r.number(p, "d_g", Rule::non_negative));
+    return two_mass_chain({.J_m = r.number(p, "J_m", Rule::positive),
+                           .J_g = r.number(p, "J_g", Rule::positive),
+                           .k_g = r.number(p, "k_g", Rule::positive),
+                           .d_g = r.number(p, "d_g", Rule::non_negative)});
   }
   if (model == "three_mass") {
-    return three_mass_chain(r.number(p, "J_m", Rule::positive), r.number(p, "J_g", Rule::positive),
-                            r.number(p, "J_l", Rule::positive), r.number(p, "k_g", Rule::positive),
-                            r.number(p, "k_l", Rule::positive),
-                            r.number(p, "d_g", Rule::non_negative),
-                            r.number(p, "d_l", Rule::non_negative));
+    return three_mass_chain({.J_m = r.number(p, "J_m", Rule::positive),
+                             .J_g = r.number(p, "J_g", Rule::positive),
+                             .J_l = r.number(p, "J_l", Rule::positive),
+                             .k_g = r.number(p, "k_g", Rule::positive),
+                             .k_l = r.number(p, "k_l", Rule::positive),
+                             .d_g = r.number(p, "d_g", Rule::non_negative),
+                             .d_l = r.number(p, "d_l", Rule::non_negative)});
   }
   // multi_mass: explicit arrays, or the lumped link of docs/MATH.md §4.
   if (p.contains("inertias")) {
@@ -190,7 +199,7 @@ PlantModel parse_plant_model(const std::string& text, const std::string& name) {
   } catch (const json::parse_error& e) {
     throw_json_syntax_error(name, text, e.byte, e.what());
   }
-  const Reader r(text, name);
+  const Reader r({.text = text, .name = name});
   if (!doc.is_object()) throw InputError(name, 1, "json", "a model file is a JSON object");
   const auto fmt = doc.find("format");
   if (fmt == doc.end()) r.fail("format", "", "missing (expected \"frfkit.model/1\")");

@@ -59,7 +59,9 @@ Complex TwoMassParams::link_frf(Complex s) const {
   return (d_g * s + k_g) / (J_m * J_g * s * s + Jt * d_g * s + Jt * k_g);
 }
 
-frf::Chain TwoMassParams::chain() const { return frf::two_mass_chain(J_m, J_g, k_g, d_g); }
+frf::Chain TwoMassParams::chain() const {
+  return frf::two_mass_chain({.J_m = J_m, .J_g = J_g, .k_g = k_g, .d_g = d_g});
+}
 
 void TwoMassParams::validate() const {
   check_positive(J_m, "J_m");
@@ -82,7 +84,8 @@ Complex ThreeMassParams::link_frf(Complex s) const {
 }
 
 frf::Chain ThreeMassParams::chain() const {
-  return frf::three_mass_chain(J_m, J_g, J_l, k_g, k_l, d_g, d_l);
+  return frf::three_mass_chain(
+      {.J_m = J_m, .J_g = J_g, .J_l = J_l, .k_g = k_g, .k_l = k_l, .d_g = d_g, .d_l = d_l});
 }
 
 void ThreeMassParams::validate() const {

@@ -7,7 +7,8 @@
 #include "frf/state_space.hpp"
 
 int main() {
-  const frf::Chain chain = frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3);
+  const frf::Chain chain =
+      frf::two_mass_chain({.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3});
   const std::vector<double> omega = {1e-3};
   const auto G = frf::frequency_response(frf::physical_state_space(chain), omega);
   std::printf("%.6f\n", G(2, 0).real() * chain.total_inertia());

@@ -16,7 +16,8 @@ struct Chain {
   std::vector<double> dampings;     ///< d_1 … d_n [N·m·s/rad], non-negative
 
   double total_inertia() const;
-  /// Throws std::invalid_argument when sizes disagree or a value is out of range.
+  /// Throws frf::InputError("", 0, "chain", …) when sizes disagree or a value is out of range,
+  /// naming the value: "inertia J_1 must be > 0, got -1".
   void check() const;
 };
 
@@ -28,13 +29,26 @@ struct LumpedLink {
   double J_tip = 0.0;                                 ///< optional tip inertia on the last element
 };
 
-/// Two-mass chain (docs/MATH.md §2): J_m —(k_g, d_g)— J_g.
-Chain two_mass_chain(double J_m, double J_g, double k_g, double d_g);
-/// Three-mass chain (docs/MATH.md §3): J_m —(k_g, d_g)— J_g —(k_l, d_l)— J_l.
-Chain three_mass_chain(double J_m, double J_g, double J_l, double k_g, double k_l, double d_g,
-                       double d_l);
+/// The parameters of a two-mass chain (docs/MATH.md §2), SI, motor side.
+struct TwoMassChainParams {
+  double J_m = 0.0, J_g = 0.0;  ///< motor and load inertia [kg·m²]
+  double k_g = 0.0, d_g = 0.0;  ///< gearbox stiffness [N·m/rad] and damping [N·m·s/rad]
+};
+
+/// The parameters of a three-mass chain (docs/MATH.md §3), SI, motor side.
+struct ThreeMassChainParams {
+  double J_m = 0.0, J_g = 0.0, J_l = 0.0;  ///< motor, gearbox output and link inertia [kg·m²]
+  double k_g = 0.0, k_l = 0.0;             ///< gearbox and link stiffness [N·m/rad]
+  double d_g = 0.0, d_l = 0.0;             ///< gearbox and link damping [N·m·s/rad]
+};
+
+/// Two-mass chain (docs/MATH.md §2): J_m —(k_g, d_g)— J_g. Checked (Chain::check).
+Chain two_mass_chain(const TwoMassChainParams& p);
+/// Three-mass chain (docs/MATH.md §3): J_m —(k_g, d_g)— J_g —(k_l, d_l)— J_l. Checked.
+Chain three_mass_chain(const ThreeMassChainParams& p);
 /// Motor, gearbox, J_g, then n_e link elements with inertia J_l i²/Σj² and springs
-/// n_e k_l, dampers n_e d_l (docs/MATH.md §4); J_tip adds to the last element.
+/// n_e k_l, dampers n_e d_l (docs/MATH.md §4); J_tip adds to the last element. Throws
+/// frf::InputError naming "elements" (< 1), "J_tip" (< 0) or, from Chain::check, "chain".
 Chain lumped_link_chain(const LumpedLink& link);
 
 /// The output rows of the chain state spaces: pos_m, vel_m, acc_m, pos_l (the last inertia).

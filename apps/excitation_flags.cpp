@@ -39,8 +39,8 @@ Excitation make_excitation(const ExcitationFlags& flags) {
       throw frf::InputError(flags.file, 0, "tau_m", "the log has no tau_m column");
     // The stated rate, else the mean step of t (read_log has checked that one of them is there).
     double fs = 0.0;
-    if (const auto rate = log.meta("sample_rate_hz"); rate) {
-      fs = std::stod(*rate);
+    if (const auto rate = frf::meta_number(log.metadata, "sample_rate_hz")) {
+      fs = *rate;
     } else {
       const auto& t = log.column("t");
       fs = t.size() > 1 ? static_cast<double>(t.size() - 1) / (t.back() - t.front()) : 0.0;

@@ -10,6 +10,23 @@
 namespace frf {
 namespace {
 
+/// The number after `name=` in the `excitation` metadata (describe(), also inside a playback's
+/// "file NAME (…)"), up to the next blank, ',' or ')'; nothing without `name=`. Throws
+/// InputError(file, line, "excitation", "NAME must be a number, got 'TEXT'").
+std::optional<double> excitation_number(const Metadata& metadata, std::string_view name) {
+  const auto value = find_meta(metadata, "excitation");
+  if (!value) return std::nullopt;
+  const std::string tag = std::string(name) + "=";
+  const std::size_t at = value->find(tag);
+  if (at == std::string::npos) return std::nullopt;
+  const std::size_t start = at + tag.size();
+  const std::size_t stop = std::min(value->find_first_of(" \t,)", start), value->size());
+  const std::string text = value->substr(start, stop - start);
+  if (const auto v = parse_number(text)) return v;
+  throw InputError(metadata.file, metadata.line("excitation"), "excitation",
+                   std::string(name) + " must be a number, got '" + text + "'");
+}
+
 /// Fewest samples a record may have: enough for a first and a second difference.
 constexpr double kMinSamples = 4.0;
 /// Most samples a record may have (8 GB of doubles); keeps round(T·fs) representable.
@@ -198,6 +215,13 @@ std::string describe(const MultisineOptions& o, double sample_rate_hz) {
   return "multisine schroeder f0_hz=" + format_double(o.f0_hz) +
          " f1_hz=" + format_double(o.f1_hz) + " duration_s=" + format_double(o.duration_s) +
          " amplitude_Nm=" + format_double(o.amplitude) + " lines=" + std::to_string(k_lines);
+}
+
+std::optional<std::pair<double, double>> swept_band(const Metadata& metadata) {
+  const auto f0 = excitation_number(metadata, "f0_hz");
+  const auto f1 = excitation_number(metadata, "f1_hz");
+  if (!f0 || !f1) return std::nullopt;
+  return std::make_pair(*f0, *f1);
 }
 
 }  // namespace frf

@@ -53,10 +53,12 @@ std::vector<double> take(detail::CsvTable& table, std::string_view name) {
   return i == detail::CsvTable::npos ? std::vector<double>{} : std::move(table.columns[i]);
 }
 
-/// The frequency response of a table read.
-Frf frf_from_table(detail::CsvTable table) {
+/// The frequency response of a table read from `file`.
+Frf frf_from_table(detail::CsvTable table, const std::string& file) {
   Frf frf;
   frf.metadata = std::move(table.metadata);
+  frf.metadata.file = file;
+  frf.metadata.lines = std::move(table.meta_lines);
   frf.freq_hz = take(table, "freq_hz");
   const std::vector<double> re = take(table, "re");
   const std::vector<double> im = take(table, "im");
@@ -113,6 +115,24 @@ void check_band_option(double lo_hz, double hi_hz) {
   if (!(lo_hz == 0.0 && hi_hz == 0.0) && !(lo_hz < hi_hz)) fail("LO must be below HI");
 }
 
+std::pair<double, double> parse_band_option(std::string_view text, const Frf& frf) {
+  if (text.empty()) return {0.0, 0.0};
+  const std::size_t colon = text.find(':');
+  const auto lo = parse_number(text.substr(0, colon));
+  const auto hi =
+      colon == std::string_view::npos ? std::nullopt : parse_number(text.substr(colon + 1));
+  if (!lo || !hi) {
+    throw InputError("", 0, "--band", "expected LO:HI in Hz, got '" + std::string(text) + "'");
+  }
+  check_band_option(*lo, *hi);
+  if (const auto rate = meta_number(frf.metadata, "sample_rate_hz"); rate && *hi >= *rate / 2) {
+    throw InputError("", 0, "--band",
+                     std::string(text) + " Hz reaches the Nyquist frequency " +
+                         format_double(*rate / 2) + " Hz");
+  }
+  return {*lo, *hi};
+}
+
 std::pair<double, double> resolve_band(const Frf& frf, double lo_hz, double hi_hz) {
   constexpr double kTolerance = 1e-9;  // relative slack at the first and last line
   const double first = frf.freq_hz.front();
@@ -153,11 +173,12 @@ void write_frf(const std::string& path, const Frf& frf) {
 }
 
 Frf read_frf(std::istream& in, const std::string& name_for_errors) {
-  return frf_from_table(detail::read_csv_table(in, name_for_errors, frf_table_options()));
+  return frf_from_table(detail::read_csv_table(in, name_for_errors, frf_table_options()),
+                        name_for_errors);
 }
 
 Frf read_frf(const std::string& path) {
-  return frf_from_table(detail::read_csv_table_file(path, frf_table_options()));
+  return frf_from_table(detail::read_csv_table_file(path, frf_table_options()), path);
 }
 
 }  // namespace frf

@@ -59,10 +59,8 @@ void check_sample_rate(const detail::CsvTable& table, const std::string& file,
     throw InputError(file, 0, "sample_rate_hz",
                      "missing: a log without a 't' column needs '# sample_rate_hz: <Hz>'");
   }
-  const std::string_view text = *rate;
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v) || v <= 0.0) {
+  const std::optional<double> v = parse_number(*rate);
+  if (!v || *v <= 0.0) {
     throw InputError(file, table.meta_line("sample_rate_hz"), "sample_rate_hz",
                      "'" + *rate + "' is not a positive number");
   }
@@ -201,6 +199,8 @@ TimeLog log_from_table(detail::CsvTable table, const std::string& file,
   }
   TimeLog log;
   log.metadata = std::move(table.metadata);
+  log.metadata.file = file;
+  log.metadata.lines = std::move(table.meta_lines);
   log.names = std::move(table.names);
   log.columns = std::move(table.columns);
   return log;

@@ -5,7 +5,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
+
+#include "frf/metadata.hpp"
 
 namespace frf {
 
@@ -92,5 +95,10 @@ std::string describe(const ChirpOptions& o);
 /// on it): "multisine schroeder f0_hz=0.1 f1_hz=20 duration_s=60 amplitude_Nm=0.5 lines=1195".
 /// Validates first; throws InputError.
 std::string describe(const MultisineOptions& o, double sample_rate_hz);
+
+/// The swept band {f0_hz, f1_hz} [Hz] a log's `excitation` metadata states (describe(), also
+/// inside a playback's "file NAME (…)"), or nothing when it does not state both. Throws
+/// InputError(file, line, "excitation", "f0_hz must be a number, got 'x'") (parse_number).
+std::optional<std::pair<double, double>> swept_band(const Metadata& metadata);
 
 }  // namespace frf

@@ -4,6 +4,7 @@
 #include <complex>
 #include <iosfwd>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,13 @@ void check_frf(const Frf& frf, std::size_t min_lines);
 /// InputError("", 0, "--band", …) for a limit that is not finite or negative ("the limits must
 /// be finite and non-negative, got -1:5") or LO ≥ HI ("LO must be below HI, got 5:2").
 void check_band_option(double lo_hz, double hi_hz);
+
+/// `--band LO:HI` [Hz] as text, with the one rule of check_band_option: "" (or 0:0) is the
+/// whole FRF, {0, 0}. Throws InputError("", 0, "--band", …) for text that is not two numbers
+/// (parse_number) joined by ':' ("expected LO:HI in Hz, got 'x'"), what check_band_option
+/// refuses, and HI at or above the Nyquist frequency of the FRF's `sample_rate_hz` when it has
+/// one ("1:600 Hz reaches the Nyquist frequency 500 Hz"; meta_number reads it).
+std::pair<double, double> parse_band_option(std::string_view text, const Frf& frf);
 
 /// A fit band [lo, hi] in Hz: the FRF's first to last line when hi is 0, else lo:hi, which
 /// must lie within them (up to 1e-9 relative); otherwise throws InputError("", 0, "--band",

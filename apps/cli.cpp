@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <stdexcept>
 
 #include "frf/error.hpp"
 
@@ -37,39 +37,27 @@ int execute(const Command& command) {
                 << '\n';
     }
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    // A bug, not the user's input: still one line and a documented exit code, never an abort.
+    std::string what = e.what();
+    std::replace_if(
+        what.begin(), what.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+    std::cerr << name << ": internal error: " << what << '\n';
+    return kExitInternal;
+  }
+}
+
+void add_output_option(CLI::App& app, std::string& file, const std::string& help,
+                       bool output_file_alias) {
+  app.add_option("-o,--output", file, help);
+  if (output_file_alias) {
+    app.add_option("--output-file", file, "Deprecated spelling of --output")->group("");
   }
 }
 
 void check_output(const std::string& out_file, bool json) {
   if (out_file.empty()) throw frf::InputError("", 0, "-o", "an output file is required");
   if (json && out_file == "-") throw frf::InputError("", 0, "--json", "cannot be used with -o -");
-}
-
-std::pair<double, double> band_option(const std::string& text, const frf::Frf& frf) {
-  if (text.empty()) return {0.0, 0.0};
-  const std::size_t colon = text.find(':');
-  double lo = 0.0, hi = 0.0;
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument("no colon");
-    std::size_t used_lo = 0, used_hi = 0;
-    lo = std::stod(text.substr(0, colon), &used_lo);
-    hi = std::stod(text.substr(colon + 1), &used_hi);
-    if (used_lo != colon || used_hi != text.size() - colon - 1) {
-      throw std::invalid_argument("trailing text");
-    }
-  } catch (const std::logic_error&) {
-    throw frf::InputError("", 0, "--band", "expected LO:HI in Hz, got '" + text + "'");
-  }
-  if (!(lo > 0.0 && hi > lo)) {
-    throw frf::InputError("", 0, "--band", "needs 0 < LO < HI, got " + text);
-  }
-  if (const auto rate = frf::find_meta(frf.metadata, "sample_rate_hz");
-      rate && hi >= std::stod(*rate) / 2) {
-    throw frf::InputError("", 0, "--band",
-                          text + " Hz reaches the Nyquist frequency " +
-                              frf::format_double(std::stod(*rate) / 2) + " Hz");
-  }
-  return {lo, hi};
 }
 
 std::string datasets_dir() {

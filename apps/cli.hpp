@@ -18,6 +18,7 @@ namespace frfkit::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitNumerical = 1;  // a numerical outcome that is not a result
 inline constexpr int kExitBadInput = 2;   // bad input or usage
+inline constexpr int kExitInternal = 3;   // an internal error (a bug): any other exception
 
 /// What a subcommand reports: the JSON summary (`--json` on stdout) and the human one (stderr).
 struct Outcome {
@@ -36,17 +37,19 @@ struct Command {
 /// Adds `--json` to a subcommand.
 std::shared_ptr<bool> add_json_flag(CLI::App& app);
 
+/// Registers the output file flag, `-o,--output FILE` (docs/FORMATS.md §5). With
+/// `output_file_alias` the former spelling `--output-file` is accepted too, as a deprecated alias
+/// hidden from --help, for the commands that had it.
+void add_output_option(CLI::App& app, std::string& file, const std::string& help,
+                       bool output_file_alias = false);
+
 /// The checks of `-o FILE` every writing subcommand makes: throws InputError("-o") when no
 /// output file is given and ("--json") for `--json` with `-o -` (docs/FORMATS.md §5).
 void check_output(const std::string& out_file, bool json);
 
-/// Runs the command: prints the summary, maps InputError to exit 2 with a one-line reason.
+/// Runs the command, parsing of its values included: prints the summary, maps InputError to
+/// exit 2 with a one-line reason and any other exception to "internal error: …", exit 3.
 int execute(const Command& command);
-
-/// `--band LO:HI` [Hz] for `frf`: {0, 0} (the whole FRF) when `text` is empty. Throws
-/// InputError("--band") for text that is not LO:HI, LO ≤ 0, HI ≤ LO, or HI at or above the
-/// Nyquist frequency of the FRF's `sample_rate_hz`.
-std::pair<double, double> band_option(const std::string& text, const frf::Frf& frf);
 
 /// Where the bundled data sets are: $FRFKIT_DATASETS, the source tree, or the installed copy.
 std::string datasets_dir();

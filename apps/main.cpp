@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // frfkit: the command line (docs/FORMATS.md §5). Thin: every subcommand lives in its own file.
+#include <exception>
 #include <iostream>
 #include <vector>
 
 #include "cli.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   using namespace frfkit::cli;
   CLI::App root("frfkit " FRFKIT_VERSION
                 " — identify flexible robot drive trains from chirp experiments");
@@ -37,4 +40,18 @@ int main(int argc, char** argv) {
   // No subcommand: the usage, and where to start (docs/FORMATS.md §5).
   std::cout << root.help() << "\nStart with `frfkit demo`: the main job on bundled data.\n";
   return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // execute() reports a subcommand's own errors; this is for one that escapes the set-up.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "frfkit: internal error: " << e.what() << '\n';
+  } catch (...) {
+    std::cerr << "frfkit: internal error: an unknown exception\n";
+  }
+  return frfkit::cli::kExitInternal;
 }

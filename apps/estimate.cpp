@@ -3,15 +3,15 @@
 // (docs/FORMATS.md §2, §5; docs/MATH.md §6).
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <memory>
-#include <numbers>
 #include <sstream>
 
 #include "cli.hpp"
 #include "estimate.hpp"
 #include "frf/error.hpp"
+#include "frf/excitation.hpp"
 #include "frf/frf.hpp"
+#include "frf/frf_algebra.hpp"
 #include "frf/lpm.hpp"
 #include "frf/resample.hpp"
 #include "frf/time_log.hpp"
@@ -31,18 +31,14 @@ struct Record {
   std::optional<std::pair<double, double>> sweep_hz;  // from the excitation metadata
 };
 
-std::optional<double> metadata_number(const std::string& text, const std::string& key) {
-  const std::size_t at = text.find(key + "=");
-  if (at == std::string::npos) return std::nullopt;
-  try {
-    return std::stod(text.substr(at + key.size() + 1));
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
+// What reading the logs of one experiment gathers beside the records.
+struct LoadNotes {
+  std::string output_name;  // the output column, chosen on the first log
+  std::string summary;      // extra summary lines (resampling), each "  …\n"
+};
 
-Record load(const std::string& path, const Flags& f, std::string& output_name,
-            std::string& summary_note) {
+Record load(const std::string& path, const Flags& f, LoadNotes& notes) {
+  std::string& output_name = notes.output_name;
   frf::ReadLogOptions opts;
   opts.require_even_time = !f.resample;
   opts.time_column = f.time;
@@ -55,19 +51,16 @@ Record load(const std::string& path, const Flags& f, std::string& output_name,
     s << "  " << path << ": resampled onto the mean step " << frf::format_double(rep.step_s)
       << " s (worst jitter " << frf::format_double(rep.worst_jitter) << " of a step at row "
       << rep.worst_row << ")\n";
-    summary_note += s.str();
+    notes.summary += s.str();
   }
   Record rec;
-  const auto rate = log.meta("sample_rate_hz");
+  const auto rate = frf::meta_number(log.metadata, "sample_rate_hz");
   if (log.has("t")) {
     const auto& t = log.column("t");
     rec.fs = static_cast<double>(t.size() - 1) / (t.back() - t.front());
-    if (rate) {
-      const double stated = std::stod(*rate);
-      if (std::abs(stated - rec.fs) <= 1e-6 * stated) rec.fs = stated;
-    }
+    if (rate && std::abs(*rate - rec.fs) <= 1e-6 * *rate) rec.fs = *rate;
   } else if (rate) {
-    rec.fs = std::stod(*rate);
+    rec.fs = *rate;
   }
   // --fs gives the rate of a log that states none; one that does must agree (docs/FORMATS.md §1).
   if (f.sample_rate_hz) {
@@ -116,11 +109,8 @@ Record load(const std::string& path, const Flags& f, std::string& output_name,
   for (double& v : rec.y) v *= f.output_scale;
   if (has_ref) rec.r = take("ref", "ref", false);
   if (const auto hold = log.meta("hold")) rec.hold = *hold;
-  if (const auto exc = log.meta("excitation")) {
-    const auto f0 = metadata_number(*exc, "f0_hz");
-    const auto f1 = metadata_number(*exc, "f1_hz");
-    if (f0 && f1) rec.sweep_hz = std::make_pair(*f0, *f1);
-  }
+  // The swept band, where the estimator reads it (docs/FORMATS.md §5, dft and lpm).
+  if (f.estimator == "dft" || f.estimator == "lpm") rec.sweep_hz = frf::swept_band(log.metadata);
   return rec;
 }
 
@@ -145,33 +135,6 @@ int derivatives_to_acceleration(const std::string& column, const std::string& qu
   return q == "position" ? 2 : q == "velocity" ? 1 : 0;
 }
 
-// Averages FRFs of several records on the same lines: inverse-variance weights where the
-// estimates carry a standard deviation, equal weights otherwise.
-frf::Frf average(const std::vector<frf::Frf>& parts) {
-  frf::Frf out = parts.front();
-  if (parts.size() == 1) return out;
-  const bool weighted = !out.std_re.empty();
-  for (std::size_t i = 0; i < out.freq_hz.size(); ++i) {
-    std::complex<double> sum = 0.0;
-    double wsum = 0.0;
-    for (const frf::Frf& p : parts) {
-      if (p.freq_hz.size() != out.freq_hz.size()) {
-        throw frf::InputError("", 0, "LOG", "the logs of one experiment must have equal length");
-      }
-      const double var = weighted ? p.std_re[i] * p.std_re[i] + p.std_im[i] * p.std_im[i] : 1.0;
-      const double w = var > 0.0 ? 1.0 / var : 1.0;
-      sum += w * p.G[i];
-      wsum += w;
-    }
-    out.G[i] = sum / wsum;
-    if (weighted) {
-      out.std_re[i] = out.std_im[i] = std::sqrt(0.5 / wsum);
-    }
-  }
-  out.set_meta("records", std::to_string(parts.size()));
-  return out;
-}
-
 // Runs `estimate` on the data of `path`; a data error that names no file gets that one.
 template <typename F>
 auto naming_the_log(const std::string& path, F&& estimate) {
@@ -181,6 +144,63 @@ auto naming_the_log(const std::string& path, F&& estimate) {
     if (!e.file().empty() || e.field().rfind("--", 0) == 0) throw;
     throw frf::InputError(path, 0, e.field(), e.reason());
   }
+}
+
+// dft or lpm: one FRF per record, averaged (frf::average_records).
+frf::Frf per_record_frf(const std::vector<Record>& records, const std::vector<std::string>& logs,
+                        const Flags& f, double fs) {
+  std::vector<frf::Frf> parts;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const Record& rec = records[i];
+    if (f.estimator == "dft") {
+      if (!rec.sweep_hz) {
+        throw frf::InputError(logs[i], 0, "excitation",
+                              "--estimator dft needs the swept band: the log has no "
+                              "excitation metadata with f0_hz and f1_hz");
+      }
+      parts.push_back(naming_the_log(logs[i], [&] {
+        return frf::dft_frf(rec.u, rec.y, fs, rec.sweep_hz->first, rec.sweep_hz->second);
+      }));
+    } else {
+      // The swept band if the log states it, else every line below fs/2 (frf::LpmOptions).
+      frf::LpmOptions o;
+      if (rec.sweep_hz) {
+        o.f0_hz = rec.sweep_hz->first;
+        o.f1_hz = std::min(rec.sweep_hz->second, fs / 2);
+      }
+      parts.push_back(naming_the_log(logs[i], [&] { return frf::lpm(rec.u, rec.y, fs, o); }));
+    }
+  }
+  return frf::average_records(parts);
+}
+
+// Welch (h1, h2, hv, closed_loop): the spectra of every record summed, then one estimate.
+frf::Frf welch_frf(const std::vector<Record>& records, const std::vector<std::string>& logs,
+                   const Flags& f, double fs) {
+  frf::WelchOptions o;
+  o.segment_samples = f.segment_samples;
+  o.overlap = f.overlap;
+  o.window = *frf::window_from_string(f.window);
+  o.detrend = *frf::detrend_from_string(f.detrend);
+  std::size_t shortest = records.front().u.size();
+  for (const Record& rec : records) shortest = std::min(shortest, rec.u.size());
+  o.validate(shortest);
+  frf::WelchSpectra spectra(fs, o, shortest);
+  const auto estimator = *frf::estimator_from_string(f.estimator);
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const Record& rec = records[i];
+    if (estimator == frf::Estimator::closed_loop && rec.r.empty()) {
+      throw frf::InputError(logs[i], 0, "ref", "--estimator closed_loop needs a ref column");
+    }
+    naming_the_log(logs[i], [&] {
+      spectra.add_record(rec.u, rec.y,
+                         estimator == frf::Estimator::closed_loop ? std::span<const double>(rec.r)
+                                                                  : std::span<const double>());
+    });
+  }
+  frf::Frf result = frf::estimate_frf(spectra, estimator);
+  if (records.size() > 1) result.set_meta("records", std::to_string(records.size()));
+  return result;
 }
 
 }  // namespace
@@ -227,11 +247,11 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
     throw frf::InputError(
         "", 0, "--fs", "must be positive and finite, got " + frf::format_double(*f.sample_rate_hz));
   }
-  std::string output_name;
-  std::string notes;
+  LoadNotes notes;
   std::vector<Record> records;
   records.reserve(logs.size());
-  for (const std::string& path : logs) records.push_back(load(path, f, output_name, notes));
+  for (const std::string& path : logs) records.push_back(load(path, f, notes));
+  const std::string& output_name = notes.output_name;
   const int order = derivatives_to_acceleration(output_name, f.output_quantity);
   const double fs = records.front().fs;
   for (std::size_t i = 1; i < records.size(); ++i) {
@@ -241,76 +261,18 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
     }
   }
 
-  frf::Frf result;
-  if (f.estimator == "dft" || f.estimator == "lpm") {
-    std::vector<frf::Frf> parts;
-    for (std::size_t i = 0; i < records.size(); ++i) {
-      const Record& rec = records[i];
-      if (f.estimator == "dft") {
-        if (!rec.sweep_hz) {
-          throw frf::InputError(logs[i], 0, "excitation",
-                                "--estimator dft needs the swept band: the log has no "
-                                "excitation metadata with f0_hz and f1_hz");
-        }
-        parts.push_back(naming_the_log(logs[i], [&] {
-          return frf::dft_frf(rec.u, rec.y, fs, rec.sweep_hz->first, rec.sweep_hz->second);
-        }));
-      } else {
-        // The swept band if the log states it, else every line below fs/2 (frf::LpmOptions).
-        frf::LpmOptions o;
-        if (rec.sweep_hz) {
-          o.f0_hz = rec.sweep_hz->first;
-          o.f1_hz = std::min(rec.sweep_hz->second, fs / 2);
-        }
-        parts.push_back(naming_the_log(logs[i], [&] { return frf::lpm(rec.u, rec.y, fs, o); }));
-      }
-    }
-    result = average(parts);
-  } else {
-    frf::WelchOptions o;
-    o.segment_samples = f.segment_samples;
-    o.overlap = f.overlap;
-    o.window = *frf::window_from_string(f.window);
-    o.detrend = *frf::detrend_from_string(f.detrend);
-    std::size_t shortest = records.front().u.size();
-    for (const Record& rec : records) shortest = std::min(shortest, rec.u.size());
-    o.validate(shortest);
-    frf::WelchSpectra spectra(fs, o, shortest);
-    const auto estimator = *frf::estimator_from_string(f.estimator);
-    for (std::size_t i = 0; i < records.size(); ++i) {
-      const Record& rec = records[i];
-      if (estimator == frf::Estimator::closed_loop && rec.r.empty()) {
-        throw frf::InputError(logs[i], 0, "ref", "--estimator closed_loop needs a ref column");
-      }
-      naming_the_log(logs[i], [&] {
-        spectra.add_record(rec.u, rec.y,
-                           estimator == frf::Estimator::closed_loop ? std::span<const double>(rec.r)
-                                                                    : std::span<const double>());
-      });
-    }
-    result = frf::estimate_frf(spectra, estimator);
-    if (records.size() > 1) result.set_meta("records", std::to_string(records.size()));
-  }
+  frf::Frf result = f.estimator == "dft" || f.estimator == "lpm"
+                        ? per_record_frf(records, logs, f, fs)
+                        : welch_frf(records, logs, f, fs);
 
-  // A velocity or position is converted to the acceleration FRF exactly: ×jω, ×(jω)²
-  // (docs/MATH.md §6).
-  if (order > 0) {
-    for (std::size_t i = 0; i < result.G.size(); ++i) {
-      const std::complex<double> jw(0.0, 2.0 * std::numbers::pi * result.freq_hz[i]);
-      const std::complex<double> factor = order == 2 ? jw * jw : jw;
-      result.G[i] *= factor;
-      if (!result.std_re.empty()) {
-        result.std_re[i] *= std::abs(factor);
-        result.std_im[i] *= std::abs(factor);
-      }
-    }
-  }
+  // A velocity or position is converted to the acceleration FRF exactly (docs/MATH.md §6).
+  frf::differentiate(result, order);
   if (output_name != "acc_m") result.set_meta("measured_output", output_name);
   result.set_meta("input", f.input);
   result.set_meta("output", "acc_m");
   result.set_meta("sample_rate_hz", frf::format_double(fs));
   result.set_meta("hold", records.front().hold);
-  return {std::move(result), output_name, order > 0, fs, records.front().hold, notes};
+  return {std::move(result), output_name, order > 0, fs, records.front().hold, notes.summary};
 }
 
 Command add_estimate(CLI::App& root) {
@@ -345,8 +307,8 @@ Command add_estimate(CLI::App& root) {
                            {"hold", est.hold},
                            {"output", f.out_file},
                            {"status", "ok"}};
-            if (const auto avg = frf::find_meta(result.metadata, "averages")) {
-              out.summary["averages"] = std::stoul(*avg);
+            if (const auto avg = frf::meta_number(result.metadata, "averages")) {
+              out.summary["averages"] = static_cast<std::size_t>(*avg);
             }
             std::ostringstream human;
             human << "frfkit estimate: " << f.estimate.estimator << " on " << f.logs.size()

@@ -24,8 +24,7 @@ Command add_features(CLI::App& root) {
   app->add_option("--band", flags->band, "Band LO:HI [Hz] (default: the whole FRF)");
   app->add_option("--min-coherence", flags->min_coherence, "Lines below it are not used")
       ->capture_default_str();
-  app->add_option("-o,--output", flags->out_file,
-                  "Output features (docs/FORMATS.md §3), - for stdout");
+  add_output_option(*app, flags->out_file, "Output features (docs/FORMATS.md §3), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {
@@ -33,7 +32,7 @@ Command add_features(CLI::App& root) {
             check_output(f.out_file, *json);
             const frf::Frf frf = frf::read_frf(f.frf);
             frf::FeatureOptions o;
-            std::tie(o.band_lo_hz, o.band_hi_hz) = band_option(f.band, frf);
+            std::tie(o.band_lo_hz, o.band_hi_hz) = frf::parse_band_option(f.band, frf);
             o.min_coherence = f.min_coherence;
             const frf::Features feat = frf::extract_features(frf, o);
             Outcome out;

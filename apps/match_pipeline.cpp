@@ -116,7 +116,7 @@ void validate(const MatchFlags& flags) { static_cast<void>(choose(flags)); }
 Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const MatchSource& source,
                         const std::string& out_file) {
   match::MatchOptions c = choose(flags);
-  std::tie(c.band_lo_hz, c.band_hi_hz) = band_option(flags.band, frf);
+  std::tie(c.band_lo_hz, c.band_hi_hz) = frf::parse_band_option(flags.band, frf);
   const match::MatchOutcome r = match::match_frf(frf, c);
   if (r.status != match::MatchStatus::ok) return failure(source, c, flags, r.status, r.message);
   const frf::Features& feat = r.features;

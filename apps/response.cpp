@@ -1,18 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `frfkit response`: a plant's exact FRF, continuous or sampled-data (docs/FORMATS.md §5,
 // docs/MATH.md §6).
-#include <cmath>
 #include <filesystem>
 #include <memory>
-#include <numbers>
 #include <sstream>
 
 #include "cli.hpp"
-#include "frf/chain.hpp"
 #include "frf/error.hpp"
+#include "frf/exact_frf.hpp"
 #include "frf/frf.hpp"
 #include "frf/plant_model.hpp"
-#include "frf/state_space.hpp"
 
 namespace frfkit::cli {
 
@@ -44,90 +41,57 @@ Command add_response(CLI::App& root) {
   app->add_option("-o,--output-file", flags->output,
                   "Output FRF (docs/FORMATS.md §2), - for stdout");
   auto json = add_json_flag(*app);
-  return {
-      app,
-      [flags, json] {
-        using frf::InputError;
-        const Flags& f = *flags;
-        if (f.output.empty()) throw InputError("", 0, "-o", "an output file is required");
-        if (*json && f.output == "-") {
-          throw InputError("", 0, "--json", "cannot be used with -o -");
-        }
-        if (!(f.f0_hz > 0.0)) {
-          throw InputError("", 0, "--f0", "must be positive, got " + frf::format_double(f.f0_hz));
-        }
-        if (!(f.f1_hz > f.f0_hz) || !std::isfinite(f.f1_hz)) {
-          throw InputError("", 0, "--f1",
-                           "must be above --f0 (" + frf::format_double(f.f0_hz) + " Hz), got " +
-                               frf::format_double(f.f1_hz));
-        }
-        if (f.points < 2) throw InputError("", 0, "--points", "must be at least 2");
-        const bool sampled = f.sample_rate_hz != 0.0;
-        if (sampled && !(f.sample_rate_hz > 0.0 && std::isfinite(f.sample_rate_hz))) {
-          throw InputError("", 0, "--fs", "must be positive");
-        }
-        if (sampled && !(f.f1_hz < f.sample_rate_hz / 2)) {
-          throw InputError("", 0, "--f1",
-                           "must be below the Nyquist frequency " +
-                               frf::format_double(f.sample_rate_hz / 2) + " Hz, got " +
-                               frf::format_double(f.f1_hz));
-        }
-        const frf::PlantModel pm = frf::read_plant_model(f.plant);
-        const frf::StateSpace& sys = pm.system;
-        const auto signal = *frf::signal_from_string(f.output_signal);
-        Eigen::Index row = 0;
-        while (frf::kChainOutputs[static_cast<std::size_t>(row)] != signal) ++row;
+  return {app,
+          [flags, json] {
+            const Flags& f = *flags;
+            check_output(f.output, *json);
+            frf::ExactFrfOptions o;
+            o.f0_hz = f.f0_hz;
+            o.f1_hz = f.f1_hz;
+            o.points = f.points < 0 ? 0 : static_cast<std::size_t>(f.points);
+            o.output = *frf::signal_from_string(f.output_signal);
+            o.sample_rate_hz = f.sample_rate_hz;
+            o.hold = *frf::hold_from_string(f.hold);
+            o.validate();
+            const bool sampled = f.sample_rate_hz != 0.0;
+            const frf::PlantModel pm = frf::read_plant_model(f.plant);
+            frf::Frf out_frf = frf::exact_frf(pm.system, o);
+            const std::string plant_name =
+                std::filesystem::path(f.plant).stem().string() + " " + pm.model;
+            out_frf.set_meta("input", "tau_m");
+            out_frf.set_meta("output", f.output_signal);
+            out_frf.set_meta("estimator", "exact");
+            out_frf.set_meta("plant", plant_name);
+            if (sampled) {
+              out_frf.set_meta("sample_rate_hz", frf::format_double(f.sample_rate_hz));
+              out_frf.set_meta("hold", f.hold);
+            }
+            frf::write_frf(f.output, out_frf);
 
-        std::vector<double> freq(static_cast<std::size_t>(f.points));
-        std::vector<double> omega(freq.size());
-        for (std::size_t i = 0; i < freq.size(); ++i) {
-          freq[i] = f.f0_hz * std::pow(f.f1_hz / f.f0_hz,
-                                       static_cast<double>(i) / static_cast<double>(f.points - 1));
-          omega[i] = 2.0 * std::numbers::pi * freq[i];
-        }
-        const frf::Hold hold = *frf::hold_from_string(f.hold);
-        const Eigen::MatrixXcd G =
-            sampled
-                ? frf::frequency_response(frf::discretise(sys, 1.0 / f.sample_rate_hz, hold), omega)
-                : frf::frequency_response(sys, omega);
-        frf::Frf out_frf;
-        const std::string plant_name =
-            std::filesystem::path(f.plant).stem().string() + " " + pm.model;
-        out_frf.set_meta("input", "tau_m");
-        out_frf.set_meta("output", f.output_signal);
-        out_frf.set_meta("estimator", "exact");
-        out_frf.set_meta("plant", plant_name);
-        if (sampled) {
-          out_frf.set_meta("sample_rate_hz", frf::format_double(f.sample_rate_hz));
-          out_frf.set_meta("hold", f.hold);
-        }
-        out_frf.freq_hz = freq;
-        for (Eigen::Index i = 0; i < G.cols(); ++i) out_frf.G.push_back(G(row, i));
-        frf::write_frf(f.output, out_frf);
-
-        Outcome out;
-        out.summary = {{"command", "response"},
-                       {"plant", plant_name},
-                       {"output_signal", f.output_signal},
-                       {"points", f.points},
-                       {"band_hz", {f.f0_hz, f.f1_hz}},
-                       {"output", f.output},
-                       {"status", "ok"}};
-        if (sampled) {
-          out.summary["sample_rate_hz"] = f.sample_rate_hz;
-          out.summary["hold"] = f.hold;
-        }
-        std::ostringstream human;
-        human << "frfkit response: " << plant_name << ", tau_m -> " << f.output_signal << ", "
-              << f.points << " lines " << frf::format_double(f.f0_hz) << "-"
-              << frf::format_double(f.f1_hz) << " Hz, "
-              << (sampled ? "sampled at " + frf::format_double(f.sample_rate_hz) + " Hz, " + f.hold
+            Outcome out;
+            out.summary = {{"command", "response"},
+                           {"plant", plant_name},
+                           {"output_signal", f.output_signal},
+                           {"points", f.points},
+                           {"band_hz", {f.f0_hz, f.f1_hz}},
+                           {"output", f.output},
+                           {"status", "ok"}};
+            if (sampled) {
+              out.summary["sample_rate_hz"] = f.sample_rate_hz;
+              out.summary["hold"] = f.hold;
+            }
+            std::ostringstream human;
+            human << "frfkit response: " << plant_name << ", tau_m -> " << f.output_signal << ", "
+                  << f.points << " lines " << frf::format_double(f.f0_hz) << "-"
+                  << frf::format_double(f.f1_hz) << " Hz, "
+                  << (sampled
+                          ? "sampled at " + frf::format_double(f.sample_rate_hz) + " Hz, " + f.hold
                           : std::string("continuous"))
-              << " -> " << (f.output == "-" ? "stdout" : f.output) << "\n";
-        out.human = human.str();
-        return out;
-      },
-      json};
+                  << " -> " << (f.output == "-" ? "stdout" : f.output) << "\n";
+            out.human = human.str();
+            return out;
+          },
+          json};
 }
 
 }  // namespace frfkit::cli

@@ -1,13 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <memory>
-#include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -17,6 +15,8 @@
 #include "frf/error.hpp"
 #include "frf/external_plant.hpp"
 #include "frf/lti_plant.hpp"
+#include "frf/metadata.hpp"
+#include "frf/pd_servo.hpp"
 #include "frf/plant_model.hpp"
 #include "frf/runner.hpp"
 #include "frf/sensor.hpp"
@@ -50,9 +50,6 @@ struct SimulateFlags {
   std::string output;                // -o
 };
 
-// The damping ratio of the default weak PD servo around the rigid body.
-constexpr double kServoDampingRatio = 0.7;
-
 std::string fmt(double v) { return frf::format_double(v); }
 
 /// `COLUMN=VALUE` items of `flag` as pairs; throws InputError naming the flag for an item that is
@@ -76,17 +73,61 @@ frf::WriteLogOptions layout(const SimulateFlags& flags) {
   o.columns = flags.columns;
   o.rename = assignments(flags.rename, "--rename");
   for (const auto& [name, text] : assignments(flags.scale, "--scale")) {
-    double factor = 0.0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), factor);
-    if (ec != std::errc() || end != text.data() + text.size()) {
+    const std::optional<double> factor = frf::parse_number(text);
+    if (!factor) {
       std::string reason = name;
       reason.append(": '").append(text).append("' is not a number");
       throw frf::InputError("", 0, "--scale", reason);
     }
-    o.scale.emplace_back(name, factor);
+    o.scale.emplace_back(name, *factor);
   }
   o.digits = flags.digits;
   return o;
+}
+
+/// The plant a simulation runs, and how the log and summary name it.
+struct SimulatedPlant {
+  std::unique_ptr<frf::Plant> plant;
+  std::string name;            // the log's `plant` metadata
+  std::string model;           // the plant file's model, or "external"
+  double total_inertia = 0.0;  // J_tot [kg·m²], 0 for an external plant
+};
+
+SimulatedPlant make_plant(const SimulateFlags& flags, double fs, frf::Hold hold) {
+  SimulatedPlant out;
+  if (!flags.plant.empty()) {
+    const frf::PlantModel pm = frf::read_plant_model(flags.plant);
+    out.model = pm.model;
+    out.total_inertia = pm.total_inertia;
+    out.name = std::filesystem::path(flags.plant).stem().string() + " " + out.model;
+    out.plant = std::make_unique<frf::LtiPlant>(pm.system, frf::kChainOutputs,
+                                                frf::LtiPlant::Options{fs, hold, true});
+    return out;
+  }
+  if (!(flags.plant_timeout_s > 0.0)) {
+    throw frf::InputError("", 0, "--plant-timeout", "must be positive");
+  }
+  out.model = "external";
+  out.name = "command " + flags.plant_command;
+  out.plant = std::make_unique<frf::ExternalPlant>(
+      flags.plant_command, frf::ExternalPlant::Options{fs, flags.plant_timeout_s});
+  return out;
+}
+
+/// rms and peak of every column for the summary, and a human line for each but t.
+nlohmann::json column_summary(const frf::TimeLog& log, std::ostream& human) {
+  nlohmann::json columns = nlohmann::json::object();
+  for (std::size_t c = 0; c < log.names.size(); ++c) {
+    const auto& v = log.columns[c];
+    double peak = 0.0;
+    for (const double x : v) peak = std::max(peak, std::abs(x));
+    const double r = frf::rms(v);
+    columns[log.names[c]] = {{"rms", r}, {"peak", peak}};
+    if (log.names[c] != "t") {
+      human << "  " << log.names[c] << ": rms " << fmt(r) << ", peak " << fmt(peak) << "\n";
+    }
+  }
+  return columns;
 }
 
 Outcome simulate(const SimulateFlags& flags) {
@@ -113,48 +154,21 @@ Outcome simulate(const SimulateFlags& flags) {
   run.closed_loop = flags.closed_loop;
   run.inject = *frf::injection_from_string(flags.inject);
 
-  std::unique_ptr<frf::Plant> plant;
-  std::string plant_name;
-  std::string model;
-  double J_tot = 0.0;
-  if (!flags.plant.empty()) {
-    const frf::PlantModel pm = frf::read_plant_model(flags.plant);
-    model = pm.model;
-    J_tot = pm.total_inertia;
-    plant_name = std::filesystem::path(flags.plant).stem().string() + " " + model;
-    plant = std::make_unique<frf::LtiPlant>(pm.system, frf::kChainOutputs,
-                                            frf::LtiPlant::Options{fs, hold, true});
-  } else {
-    if (!(flags.plant_timeout_s > 0.0)) {
-      throw InputError("", 0, "--plant-timeout", "must be positive");
-    }
-    model = "external";
-    plant_name = "command " + flags.plant_command;
-    plant = std::make_unique<frf::ExternalPlant>(
-        flags.plant_command, frf::ExternalPlant::Options{fs, flags.plant_timeout_s});
-  }
+  const SimulatedPlant sim = make_plant(flags, fs, hold);
+  const std::string& plant_name = sim.name;
+  const std::string& model = sim.model;
+  frf::Plant& plant = *sim.plant;
   if (flags.closed_loop) {
-    // A weak PD servo around the rigid body J_tot: k_p = ω_c² J_tot, k_d = 2 ζ √(k_p J_tot).
-    if (J_tot == 0.0 && (!(flags.servo_kp > 0.0) || flags.servo_kd < 0.0)) {
-      throw InputError("", 0, "--servo-kp",
-                       "an external plant in closed loop needs --servo-kp and --servo-kd");
-    }
-    if (flags.servo_kp > 0.0) {
-      run.servo_kp = flags.servo_kp;
-    } else {
-      if (!(flags.servo_bandwidth_hz > 0.0) || !(flags.servo_bandwidth_hz < fs / 2)) {
-        throw InputError("", 0, "--servo-bandwidth",
-                         "must be positive and below fs/2, got " + fmt(flags.servo_bandwidth_hz));
-      }
-      const double wc = 2.0 * std::numbers::pi * flags.servo_bandwidth_hz;
-      run.servo_kp = J_tot * wc * wc;
-    }
-    run.servo_kd = flags.servo_kd >= 0.0
-                       ? flags.servo_kd
-                       : 2.0 * kServoDampingRatio * std::sqrt(run.servo_kp * J_tot);
+    const frf::PdGains gains = frf::pd_servo_gains({.total_inertia = sim.total_inertia,
+                                                    .bandwidth_hz = flags.servo_bandwidth_hz,
+                                                    .kp = flags.servo_kp,
+                                                    .kd = flags.servo_kd,
+                                                    .sample_rate_hz = fs});
+    run.servo_kp = gains.kp;
+    run.servo_kd = gains.kd;
   }
 
-  frf::RunResult result = frf::run_experiment(*plant, exc.samples, run);
+  frf::RunResult result = frf::run_experiment(plant, exc.samples, run);
   Outcome out;
   out.summary = {{"command", "simulate"},         {"plant", plant_name}, {"model", model},
                  {"excitation", exc.description}, {"hold", flags.hold},  {"sample_rate_hz", fs}};
@@ -187,21 +201,10 @@ Outcome simulate(const SimulateFlags& flags) {
         << (flags.closed_loop ? ", closed loop (" + flags.inject + ")" : "") << "\n  " << log.rows()
         << " samples, " << fmt(duration) << " s at " << fmt(fs) << " Hz -> "
         << (flags.output == "-" ? "stdout" : flags.output) << "\n";
-  nlohmann::json columns = nlohmann::json::object();
-  for (std::size_t c = 0; c < log.names.size(); ++c) {
-    const auto& v = log.columns[c];
-    double peak = 0.0;
-    for (const double x : v) peak = std::max(peak, std::abs(x));
-    const double r = frf::rms(v);
-    columns[log.names[c]] = {{"rms", r}, {"peak", peak}};
-    if (log.names[c] != "t") {
-      human << "  " << log.names[c] << ": rms " << fmt(r) << ", peak " << fmt(peak) << "\n";
-    }
-  }
+  out.summary["columns"] = column_summary(log, human);
   out.summary["samples"] = log.rows();
   out.summary["duration_s"] = duration;
   out.summary["output"] = flags.output;
-  out.summary["columns"] = columns;
   out.summary["status"] = "ok";
   out.human = human.str();
   return out;
@@ -251,7 +254,7 @@ Command add_simulate(CLI::App& root) {
       ->delimiter(',');
   app->add_option("--digits", flags->digits,
                   "Significant digits of the data, 1-17 (default: shortest round trip)");
-  app->add_option("-o,--output", flags->output, "Output log (docs/FORMATS.md §1), - for stdout");
+  add_output_option(*app, flags->output, "Output log (docs/FORMATS.md §1), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Arithmetic on estimated FRFs: averaging the records of one experiment, and differentiation
+// by jω (docs/MATH.md §6).
+#pragma once
+
+#include <vector>
+
+#include "frf/frf.hpp"
+
+namespace frf {
+
+/// The average of FRFs of several records of one experiment on the same lines: inverse-variance
+/// weights w = 1/(std_re² + std_im²) where the estimates carry a standard deviation (std 1/√(2Σw)
+/// per part), equal weights otherwise; metadata and coherence of the first, plus `records` when
+/// there is more than one. Throws InputError("", 0, "LOG", "the logs of one experiment must have
+/// equal length") for parts with different line counts. `parts` must not be empty.
+Frf average_records(const std::vector<Frf>& parts);
+
+/// Multiplies G by (jω)^times, ω = 2π freq_hz, and std_re, std_im by |jω|^times: a velocity
+/// (times 1) or position (times 2) FRF becomes the acceleration FRF, exactly (docs/MATH.md §6).
+void differentiate(Frf& frf, int times);
+
+}  // namespace frf

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "frf/frf_algebra.hpp"
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <string>
+
+#include "frf/error.hpp"
+
+namespace frf {
+
+Frf average_records(const std::vector<Frf>& parts) {
+  Frf out = parts.front();
+  if (parts.size() == 1) return out;
+  const bool weighted = !out.std_re.empty();
+  for (std::size_t i = 0; i < out.freq_hz.size(); ++i) {
+    std::complex<double> sum = 0.0;
+    double wsum = 0.0;
+    for (const Frf& p : parts) {
+      if (p.freq_hz.size() != out.freq_hz.size()) {
+        throw InputError("", 0, "LOG", "the logs of one experiment must have equal length");
+      }
+      const double var = weighted ? p.std_re[i] * p.std_re[i] + p.std_im[i] * p.std_im[i] : 1.0;
+      const double w = var > 0.0 ? 1.0 / var : 1.0;
+      sum += w * p.G[i];
+      wsum += w;
+    }
+    out.G[i] = sum / wsum;
+    if (weighted) {
+      out.std_re[i] = out.std_im[i] = std::sqrt(0.5 / wsum);
+    }
+  }
+  out.set_meta("records", std::to_string(parts.size()));
+  return out;
+}
+
+void differentiate(Frf& frf, int times) {
+  if (times <= 0) return;
+  for (std::size_t i = 0; i < frf.G.size(); ++i) {
+    const std::complex<double> jw(0.0, 2.0 * std::numbers::pi * frf.freq_hz[i]);
+    std::complex<double> factor = 1.0;
+    for (int k = 0; k < times; ++k) factor *= jw;
+    frf.G[i] *= factor;
+    if (!frf.std_re.empty()) {
+      frf.std_re[i] *= std::abs(factor);
+      frf.std_im[i] *= std::abs(factor);
+    }
+  }
+}
+
+}  // namespace frf

@@ -142,8 +142,8 @@ Command add_validate(CLI::App& root) {
   app->add_option("--series", flags->series,
                   "Also write the run's time series (CSV: t, link/motor references and "
                   "measurements, torques)");
-  app->add_option("-o,--output-file", flags->out_file,
-                  "Output result (docs/FORMATS.md §6), - for stdout");
+  add_output_option(*app, flags->out_file, "Output result (docs/FORMATS.md §6), - for stdout",
+                    true);
   auto json = add_json_flag(*app);
   return {app,
           [flags, json, feedforward] {

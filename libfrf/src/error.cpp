@@ -8,8 +8,16 @@
 namespace frf {
 namespace {
 
-std::string compose(const std::string& file, std::size_t line, const std::string& field,
-                    const std::string& reason) {
+/// The parts of InputError::what().
+struct Parts {
+  const std::string& file;
+  std::size_t line;
+  const std::string& field;
+  const std::string& reason;
+};
+
+std::string compose(const Parts& parts) {
+  const auto& [file, line, field, reason] = parts;
   std::string out;
   if (!file.empty()) {
     out += file;
@@ -28,7 +36,7 @@ std::string compose(const std::string& file, std::size_t line, const std::string
 }  // namespace
 
 InputError::InputError(std::string file, std::size_t line, std::string field, std::string reason)
-    : std::runtime_error(compose(file, line, field, reason)),
+    : std::runtime_error(compose({.file = file, .line = line, .field = field, .reason = reason})),
       file_(std::move(file)),
       line_(line),
       field_(std::move(field)),

@@ -220,7 +220,12 @@ struct ExternalPlant::Impl {
   void write_some();
   void read_some(std::size_t line);
   std::vector<Signal> parse_outputs(std::string_view line);
-  void parse_answer(std::string_view line, std::size_t line_no, std::size_t sample);
+  /// One answer line of the protocol and its line number (docs/FORMATS.md §9).
+  struct Answer {
+    std::string_view line;
+    std::size_t line_no = 0;
+  };
+  void parse_answer(const Answer& answer, std::size_t sample);
   void step(std::span<const double> tau, const OutputBlock& out);
 
   std::string command;
@@ -474,8 +479,8 @@ std::vector<Signal> ExternalPlant::Impl::parse_outputs(std::string_view line) {
   return named;
 }
 
-void ExternalPlant::Impl::parse_answer(std::string_view line, std::size_t line_no,
-                                       std::size_t sample) {
+void ExternalPlant::Impl::parse_answer(const Answer& answer, std::size_t sample) {
+  const auto [line, line_no] = answer;
   const std::size_t got = count_fields(line);
   if (got != outputs.size()) {
     fail(line_no, "outputs",
@@ -551,7 +556,7 @@ void ExternalPlant::Impl::step(std::span<const double> tau, const OutputBlock& o
         fail(line_no, "outputs",
              "an answer before sample " + std::to_string(answered) + " was sent: " + quote(line));
       }
-      parse_answer(line, line_no, i);
+      parse_answer({.line = line, .line_no = line_no}, i);
       ++answered;
     }
   } catch (...) {

@@ -11,15 +11,15 @@
 namespace frf {
 namespace {
 
-/// `n` standard normal samples: std::mt19937_64 (fully specified by the standard), 53-bit
-/// uniforms from its top bits and the Marsaglia polar method, so the sequence does not depend on
-/// the standard library (std::normal_distribution does).
-std::vector<double> standard_normal(std::size_t n, std::uint64_t seed) {
+/// Fills `out` with standard normal samples: std::mt19937_64 (fully specified by the standard),
+/// 53-bit uniforms from its top bits and the Marsaglia polar method, so the sequence does not
+/// depend on the standard library (std::normal_distribution does).
+void fill_standard_normal(std::span<double> out, std::uint64_t seed) {
+  const std::size_t n = out.size();
   std::mt19937_64 generator(seed);
   const auto uniform = [&generator] {  // in [−1, 1)
     return 2.0 * std::ldexp(static_cast<double>(generator() >> 11), -53) - 1.0;
   };
-  std::vector<double> out(n);
   for (std::size_t k = 0; k < n; k += 2) {
     double v1 = 0.0;
     double v2 = 0.0;
@@ -33,7 +33,6 @@ std::vector<double> standard_normal(std::size_t n, std::uint64_t seed) {
     out[k] = v1 * factor;
     if (k + 1 < n) out[k + 1] = v2 * factor;
   }
-  return out;
 }
 
 }  // namespace
@@ -51,7 +50,8 @@ void add_noise(std::span<double> x, double snr_db, std::uint64_t seed) {
   }
   const double signal_rms = rms(x);
   if (signal_rms == 0.0) return;
-  const std::vector<double> noise = standard_normal(x.size(), seed);
+  std::vector<double> noise(x.size());
+  fill_standard_normal(noise, seed);
   const double scale = signal_rms / std::pow(10.0, snr_db / 20.0) / rms(noise);
   for (std::size_t k = 0; k < x.size(); ++k) x[k] += scale * noise[k];
 }

@@ -21,7 +21,9 @@ inline constexpr int kExitBadInput = 2;   // bad input or usage
 inline constexpr int kExitInternal = 3;   // an internal error (a bug): any other exception
 
 /// What a subcommand reports: the JSON summary (`--json` on stdout) and the human one (stderr).
-struct Outcome {
+/// Its implicit move constructor is noexcept; clang-tidy finds a throw inside nlohmann::json's
+/// (for a value type the move never constructs), hence the one suppression.
+struct Outcome {  // NOLINT(bugprone-exception-escape)
   nlohmann::json summary;
   std::string human;
   int exit_code = kExitOk;

@@ -168,37 +168,28 @@ struct Row {
   match::ValidationResult thesis_variant, exact_variant;  // PID only: both the same run
 };
 
-// The least extra_smoothing, from the options' own on, whose move has every derivative the
-// feed-forward of `inverse` needs (match::Feedforward throws "extra_smoothing" below it); throws
-// the trajectory's InputError past its largest.
-int smoothing_needed(const match::InverseParams& inverse, const match::ValidationOptions& o) {
-  match::TrajectoryOptions t = o.trajectory;
-  for (;; ++t.extra_smoothing) {
-    t.validate();
-    try {
-      static_cast<void>(match::Feedforward(match::Trajectory(t), inverse,
-                                           {.kind = o.feedforward, .omega_c = o.omega_c}));
-      return t.extra_smoothing;
-    } catch (const frf::InputError& e) {
-      if (e.field() != "extra_smoothing") throw;
-    }
-  }
-}
-
 // A run; a feed-forward that needs more continuous derivatives than the thesis's move has
-// (the thesis variant's filtered compensation) is rerun on the smoother move it needs.
+// (the thesis variant's filtered compensation) is rerun on the least smoother move it runs on:
+// extra_smoothing counts up from the options' own while match::Feedforward refuses the move
+// ("extra_smoothing"); TrajectoryOptions::validate ends the count at its largest.
 match::ValidationResult run(const frf::StateSpace& plant,
                             const std::optional<match::InverseParams>& inverse,
                             match::ValidationOptions o, std::string& extra) {
-  try {
-    return match::validate_tracking(plant, inverse, o);
-  } catch (const frf::InputError& e) {
-    if (e.field() != "extra_smoothing" || !inverse) throw;
-    const std::string& r = e.reason();
-    o.trajectory.extra_smoothing = smoothing_needed(*inverse, o);
-    extra = "; " + std::string(match::to_string(o.feedforward)) + " ff on extra_smoothing " +
-            std::to_string(o.trajectory.extra_smoothing) + " (" + r + ")";
-    return match::validate_tracking(plant, inverse, o);
+  std::string first_reason;
+  for (;;) {
+    o.trajectory.validate();
+    try {
+      match::ValidationResult r = match::validate_tracking(plant, inverse, o);
+      if (!first_reason.empty()) {
+        extra = "; " + std::string(match::to_string(o.feedforward)) + " ff on extra_smoothing " +
+                std::to_string(o.trajectory.extra_smoothing) + " (" + first_reason + ")";
+      }
+      return r;
+    } catch (const frf::InputError& e) {
+      if (e.field() != "extra_smoothing") throw;
+      if (first_reason.empty()) first_reason = e.reason();
+      ++o.trajectory.extra_smoothing;
+    }
   }
 }
 

@@ -24,8 +24,8 @@ void Chain::check() const {
          " springs and " + std::to_string(dampings.size()) + " dampers");
   }
   // J_0 … J_n, k_1 … k_n, d_1 … d_n, as in the struct.
-  const auto check_each = [&](const std::vector<double>& values, const char* name, bool zero_ok) {
-    const std::size_t first = name[0] == 'J' ? 0 : 1;
+  const auto check_each = [&](const std::vector<double>& values, const char* name,
+                              std::size_t first, bool zero_ok) {
     for (std::size_t i = 0; i < values.size(); ++i) {
       const double v = values[i];
       if (std::isfinite(v) && (v > 0.0 || (zero_ok && v == 0.0))) continue;
@@ -33,9 +33,9 @@ void Chain::check() const {
            (zero_ok ? ">= 0" : "> 0") + ", got " + format_double(v));
     }
   };
-  check_each(inertias, "inertia J_", false);
-  check_each(stiffnesses, "stiffness k_", false);
-  check_each(dampings, "damping d_", true);
+  check_each(inertias, "inertia J_", 0, false);
+  check_each(stiffnesses, "stiffness k_", 1, false);
+  check_each(dampings, "damping d_", 1, true);
 }
 
 Chain two_mass_chain(const TwoMassChainParams& p) {

@@ -169,19 +169,27 @@ struct Row {
 };
 
 // A run; a feed-forward that needs more continuous derivatives than the thesis's move has
-// (the thesis variant's filtered compensation) is rerun on the smoother move it names.
+// (the thesis variant's filtered compensation) is rerun on the least smoother move it runs on:
+// extra_smoothing counts up from the options' own while match::Feedforward refuses the move
+// ("extra_smoothing"); TrajectoryOptions::validate ends the count at its largest.
 match::ValidationResult run(const frf::StateSpace& plant,
                             const std::optional<match::InverseParams>& inverse,
                             match::ValidationOptions o, std::string& extra) {
-  try {
-    return match::validate_tracking(plant, inverse, o);
-  } catch (const frf::InputError& e) {
-    if (e.field() != "extra_smoothing") throw;
-    const std::string& r = e.reason();
-    o.trajectory.extra_smoothing = std::stoi(r.substr(r.rfind(' ') + 1));
-    extra = "; " + std::string(match::to_string(o.feedforward)) + " ff on extra_smoothing " +
-            std::to_string(o.trajectory.extra_smoothing) + " (" + r + ")";
-    return match::validate_tracking(plant, inverse, o);
+  std::string first_reason;
+  for (;;) {
+    o.trajectory.validate();
+    try {
+      match::ValidationResult r = match::validate_tracking(plant, inverse, o);
+      if (!first_reason.empty()) {
+        extra = "; " + std::string(match::to_string(o.feedforward)) + " ff on extra_smoothing " +
+                std::to_string(o.trajectory.extra_smoothing) + " (" + first_reason + ")";
+      }
+      return r;
+    } catch (const frf::InputError& e) {
+      if (e.field() != "extra_smoothing") throw;
+      if (first_reason.empty()) first_reason = e.reason();
+      ++o.trajectory.extra_smoothing;
+    }
   }
 }
 

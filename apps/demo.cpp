@@ -69,7 +69,7 @@ struct Matched {
 /// One closed-loop run with the file its result went to.
 struct Tracking {
   std::string label;
-  std::optional<match::InverseParams> inverse;
+  std::optional<match::InverseModel> inverse;
   match::ValidationResult result;
   std::string file;
 };
@@ -82,11 +82,6 @@ void make_folder(const std::string& dir) {
     throw frf::InputError("", 0, "--out",
                           "cannot make the folder " + dir + (ec ? ": " + ec.message() : ""));
   }
-}
-
-match::InverseParams as_inverse(const match::InverseModel& m) {
-  if (m.model == match::ModelType::two_mass) return m.two_mass;
-  return m.three_mass;
 }
 
 /// The pairs found beside the plant's zeros and poles, interlaced z1 p1 z2 p2 ….
@@ -125,16 +120,16 @@ void print_model(std::ostringstream& out, nlohmann::json& summary, const Matched
     summary["models"].push_back(j);
     return;
   }
-  out << to_string(m.options.method) << " fit, rms " << format("%.3f", r.rms_db) << " dB / "
-      << format("%.3f", r.rms_deg) << " deg in " << format("%.3g", r.band_lo_hz) << "-"
-      << format("%.3g", r.band_hi_hz) << " Hz\n";
-  const auto found = match::named_parameters(r.model);
+  out << to_string(m.options.method) << " fit, rms " << format("%.3f", r.fit.rms_db) << " dB / "
+      << format("%.3f", r.fit.rms_deg) << " deg in " << format("%.3g", r.fit.band_lo_hz) << "-"
+      << format("%.3g", r.fit.band_hi_hz) << " Hz\n";
+  const auto found = match::named_parameters(r.fit.model);
   nlohmann::json params = nlohmann::json::array();
   for (std::size_t i = 0; i < found.size(); ++i) {
     const auto& [name, value] = found[i];
     nlohmann::json p{{"name", name}, {"value", value}};
     std::string sd = r.strategy_fit ? "(closed form)" : "";
-    for (const auto& [sname, s] : r.std) {
+    for (const auto& [sname, s] : r.fit.std) {
       if (sname == name) {
         sd = format("± %.2g", s);
         p["std"] = s;
@@ -151,8 +146,8 @@ void print_model(std::ostringstream& out, nlohmann::json& summary, const Matched
     params.push_back(p);
   }
   j["parameters"] = params;
-  j["rms_db"] = r.rms_db;
-  j["rms_deg"] = r.rms_deg;
+  j["rms_db"] = r.fit.rms_db;
+  j["rms_deg"] = r.fit.rms_deg;
   summary["models"].push_back(j);
 }
 
@@ -185,69 +180,50 @@ void print_tracking(std::ostringstream& out, nlohmann::json& summary,
   summary["tracking"] = rows;
 }
 
-Outcome run_demo(const std::string& out_dir) {
-  const std::string data = datasets_dir();
-  const std::string log = data + "/" + kLog;
-  const frf::PlantModel plant = frf::read_plant_model(data + "/" + kPlant);
-  const match::InverseModel plant_params = match::read_inverse_model(data + "/" + kPlant);
-  make_folder(out_dir);
-  const auto path = [&](const std::string& name) {
-    return (std::filesystem::path(out_dir) / name).string();
-  };
+std::string in_folder(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / name).string();
+}
 
-  EstimateFlags estimate;
-  estimate.estimator = "lpm";
-  const EstimatedFrf est = estimate_frf({log}, estimate);
-  frf::write_frf(path("frf.csv"), est.frf);
-
-  const std::vector<frf::Mode> zeros = frf::zeros(plant.system, kAccMRow);
-  const std::vector<frf::Mode> poles = frf::poles(plant.system);
-  if (zeros.empty() || poles.empty()) {
-    throw frf::InputError(data + "/" + kPlant, 0, "model", "has no resonance to identify");
-  }
-  // The two-mass truth: the closed form of the plant's lowest pair (docs/FORMATS.md §8); a
-  // reduced model's damping has no true value.
-  const match::TwoMassParams lowest =
-      match::closed_form_two_mass(1.0 / plant.total_inertia, zeros[0].omega_rad_s,
-                                  poles[0].omega_rad_s)
-          .params;
-  std::vector<std::optional<double>> three_mass_truth;
-  for (const auto& nv : match::named_parameters(plant_params))
-    three_mass_truth.emplace_back(nv.second);
-
+/// The two_mass (lowest pair) and three_mass matches of `frf`, each written to
+/// OUT/MODEL.json when ok. `truth` holds the plant's parameters, `lowest` the closed form of
+/// its lowest pair: the two-mass truth, whose damping has no true value.
+std::vector<Matched> match_models(const frf::Frf& frf, const match::InverseModel& truth,
+                                  const match::TwoMassParams& lowest, const std::string& log,
+                                  const std::string& out_dir) {
   std::vector<Matched> models(2);
   models[0].label = "two_mass (lowest pair)";
   models[0].options.model = match::ModelType::two_mass;
   models[0].truth = {lowest.J_m, lowest.J_g, lowest.k_g, std::nullopt};
   models[1].label = "three_mass";
   models[1].options.model = match::ModelType::three_mass;
-  models[1].truth = three_mass_truth;
+  for (const auto& nv : match::named_parameters(truth)) models[1].truth.emplace_back(nv.second);
   for (Matched& m : models) {
-    m.outcome = match::match_frf(est.frf, m.options);
+    m.outcome = match::match_frf(frf, m.options);
     if (m.outcome.status != match::MatchStatus::ok) continue;
-    m.file = path(std::string(match::to_string(m.options.model)) + ".json");
+    m.file = in_folder(out_dir, std::string(match::to_string(m.options.model)) + ".json");
     match::ModelFile file = match::model_file(m.outcome, m.options);
     file.source_file = log;
     file.source_sha256 = match::sha256_file(log);
     file.generator = "frfkit " FRFKIT_VERSION;
     match::write_model_file(m.file, file);
   }
-  const frf::Features& feat = models[1].outcome.features;
-  if (feat.status == frf::Features::Status::ok)
-    frf::write_features(path("features.json"), feat, est.frf);
+  return models;
+}
 
-  std::vector<Tracking> runs{{"PID only", std::nullopt, {}, path("validation_pid.json")},
-                             {"true plant's inverse (three_mass)",
-                              as_inverse(plant_params),
-                              {},
-                              path("validation_true.json")}};
+/// Closed-loop runs on the plant: PID only, the true plant's inverse, and each matched model's,
+/// each result written to OUT/validation_NAME.json.
+std::vector<Tracking> track(const frf::PlantModel& plant, const match::InverseModel& truth,
+                            const std::vector<Matched>& models, const std::string& out_dir) {
+  std::vector<Tracking> runs{
+      {"PID only", std::nullopt, {}, in_folder(out_dir, "validation_pid.json")},
+      {"true plant's inverse (three_mass)", truth, {}, in_folder(out_dir, "validation_true.json")}};
   for (const Matched& m : models) {
     if (m.outcome.status != match::MatchStatus::ok) continue;
-    runs.push_back(
-        {"matched " + std::string(match::to_string(m.options.model)) + " inverse",
-         as_inverse(m.outcome.model),
-         {},
-         path("validation_" + std::string(match::to_string(m.options.model)) + ".json")});
+    const std::string name(match::to_string(m.options.model));
+    runs.push_back({"matched " + name + " inverse",
+                    m.outcome.fit.model,
+                    {},
+                    in_folder(out_dir, "validation_" + name + ".json")});
   }
   match::ValidationOptions options;
   options.servo.gains = match::thesis_gains(plant.model);
@@ -257,37 +233,93 @@ Outcome run_demo(const std::string& out_dir) {
     match::write_validation_result(
         t.file, {plant.model, match::inverse_name(t.inverse), options, t.result});
   }
+  return runs;
+}
 
-  Outcome out;
-  out.summary = {{"command", "demo"}, {"log", log}, {"out", out_dir}};
-  std::ostringstream human;
-  human << "frfkit demo: the thesis's three-mass plant (Fig 2.10), a 60 s chirp at 40 dB SNR, "
-           "foh\n  log  datasets/"
-        << kLog << "\n  FRF  " << estimate.estimator << ", " << est.frf.freq_hz.size() << " lines, "
-        << format("%.3g", est.frf.freq_hz.front()) << "-" << format("%.3g", est.frf.freq_hz.back())
-        << " Hz\n";
-  print_pairs(human, out.summary, feat, zeros, poles);
-  out.summary["models"] = nlohmann::json::array();
-  for (const Matched& m : models) print_model(human, out.summary, m);
-  print_tracking(human, out.summary, runs);
+/// The files written, by name, in the order made.
+std::vector<std::string> written_files(const frf::Features& feat,
+                                       const std::vector<Matched>& models,
+                                       const std::vector<Tracking>& runs) {
   std::vector<std::string> written{"frf.csv"};
   if (feat.status == frf::Features::Status::ok) written.emplace_back("features.json");
   for (const Matched& m : models) {
     if (!m.file.empty()) written.push_back(std::filesystem::path(m.file).filename().string());
   }
-  for (const Tracking& t : runs)
+  for (const Tracking& t : runs) {
     written.push_back(std::filesystem::path(t.file).filename().string());
-  human << "  written to " << out_dir << "/:\n   ";
+  }
+  return written;
+}
+
+/// What the demo found, as a table of pairs, models and runs against the truth.
+struct DemoRun {
+  std::string log, out_dir, estimator;
+  frf::Frf frf;
+  std::vector<frf::Mode> zeros, poles;
+  std::vector<Matched> models;
+  std::vector<Tracking> runs;
+};
+
+Outcome summarise(const DemoRun& d) {
+  const frf::Features& feat = d.models[1].outcome.features;
+  Outcome out;
+  out.summary = {{"command", "demo"}, {"log", d.log}, {"out", d.out_dir}};
+  std::ostringstream human;
+  human << "frfkit demo: the thesis's three-mass plant (Fig 2.10), a 60 s chirp at 40 dB SNR, "
+           "foh\n  log  datasets/"
+        << kLog << "\n  FRF  " << d.estimator << ", " << d.frf.freq_hz.size() << " lines, "
+        << format("%.3g", d.frf.freq_hz.front()) << "-" << format("%.3g", d.frf.freq_hz.back())
+        << " Hz\n";
+  print_pairs(human, out.summary, feat, d.zeros, d.poles);
+  out.summary["models"] = nlohmann::json::array();
+  for (const Matched& m : d.models) print_model(human, out.summary, m);
+  print_tracking(human, out.summary, d.runs);
+  const std::vector<std::string> written = written_files(feat, d.models, d.runs);
+  human << "  written to " << d.out_dir << "/:\n   ";
   for (std::size_t i = 0; i < written.size(); ++i) {
     human << (i == 0 ? " " : i == 4 ? ",\n    " : ", ") << written[i];
   }
   human << "\n";
   out.summary["files"] = written;
   out.human = human.str();
-  for (const Matched& m : models) {
+  for (const Matched& m : d.models) {
     if (m.outcome.status != match::MatchStatus::ok) out.exit_code = kExitNumerical;
   }
   return out;
+}
+
+Outcome run_demo(const std::string& out_dir) {
+  const std::string data = datasets_dir();
+  DemoRun d;
+  d.log = data + "/" + kLog;
+  d.out_dir = out_dir;
+  const frf::PlantModel plant = frf::read_plant_model(data + "/" + kPlant);
+  const match::InverseModel truth = match::read_inverse_model(data + "/" + kPlant);
+  make_folder(out_dir);
+
+  EstimateFlags estimate;
+  estimate.estimator = "lpm";
+  d.estimator = estimate.estimator;
+  d.frf = estimate_frf({d.log}, estimate).frf;
+  frf::write_frf(in_folder(out_dir, "frf.csv"), d.frf);
+
+  d.zeros = frf::zeros(plant.system, kAccMRow);
+  d.poles = frf::poles(plant.system);
+  if (d.zeros.empty() || d.poles.empty()) {
+    throw frf::InputError(data + "/" + kPlant, 0, "model", "has no resonance to identify");
+  }
+  // The two-mass truth: the closed form of the plant's lowest pair (docs/FORMATS.md §8).
+  const match::TwoMassParams lowest =
+      match::closed_form_two_mass(1.0 / plant.total_inertia, d.zeros[0].omega_rad_s,
+                                  d.poles[0].omega_rad_s)
+          .params;
+  d.models = match_models(d.frf, truth, lowest, d.log, out_dir);
+  const frf::Features& feat = d.models[1].outcome.features;
+  if (feat.status == frf::Features::Status::ok) {
+    frf::write_features(in_folder(out_dir, "features.json"), feat, d.frf);
+  }
+  d.runs = track(plant, truth, d.models, out_dir);
+  return summarise(d);
 }
 
 }  // namespace

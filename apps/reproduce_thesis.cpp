@@ -127,8 +127,8 @@ frf::Features exact_features(const frf::StateSpace& plant) {
 }
 
 // The row's inverse model, and what it was matched from.
-std::optional<match::InverseParams> inverse_of(const RowSpec& row, const frf::PlantModel& plant,
-                                               std::string& source) {
+std::optional<match::InverseModel> inverse_of(const RowSpec& row, const frf::PlantModel& plant,
+                                              std::string& source) {
   const frf::Chain& c = plant.chain;
   switch (row.inverse) {
     case Inverse::none:
@@ -171,7 +171,7 @@ struct Row {
 // A run; a feed-forward that needs more continuous derivatives than the thesis's move has
 // (the thesis variant's filtered compensation) is rerun on the smoother move it names.
 match::ValidationResult run(const frf::StateSpace& plant,
-                            const std::optional<match::InverseParams>& inverse,
+                            const std::optional<match::InverseModel>& inverse,
                             match::ValidationOptions o, std::string& extra) {
   try {
     return match::validate_tracking(plant, inverse, o);
@@ -226,7 +226,7 @@ Outcome reproduce(double fs) {
   for (const RowSpec& spec : kRows) {
     const frf::PlantModel plant = frf::read_plant_model(dir + spec.plant_file + ".json");
     Row row{&spec, "", "", {}, {}};
-    const std::optional<match::InverseParams> inverse = inverse_of(spec, plant, row.source);
+    const std::optional<match::InverseModel> inverse = inverse_of(spec, plant, row.source);
     match::ValidationOptions o;
     o.servo.gains = match::thesis_gains(plant.model);
     o.servo.sample_rate_hz = fs;

@@ -19,7 +19,7 @@ const match::ThreeMassParams kFig210{
 // range(0): settle_s [s] (the move takes 1.5 s).
 void BM_ValidateThreeMassExact(benchmark::State& state) {
   const frf::StateSpace plant = frf::decoupled_state_space(kFig210.chain());
-  const std::optional<match::InverseParams> inverse = kFig210;
+  const std::optional<match::InverseModel> inverse = kFig210;
   match::ValidationOptions options;
   options.trajectory.settle_s = static_cast<double>(state.range(0)) - 1.5;
   match::ValidationResult r;

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -127,7 +128,7 @@ std::vector<double> values(const ThreeMassParams& p) {
   return {p.J_m, p.J_g, p.J_l, p.k_g, p.k_l, p.d_g, p.d_l};
 }
 std::vector<double> values(const FitResult& r) {
-  return r.model == match::ModelType::two_mass ? values(r.two_mass) : values(r.three_mass);
+  return std::visit([](const auto& p) { return values(p); }, r.model);
 }
 
 FitResult fit(const frf::Frf& data, const TwoMassParams& start, const FitOptions& o) {
@@ -219,7 +220,8 @@ TEST(FitZoh, HoldAwareFitRecoversTheParametersFromZohData) {
 TEST(FitZoh, ContinuousFitOfZohDataGetsTheDampingWrongByMoreThanTenPercent) {
   const FitResult r = fit(zoh_frf(kFig27, 1000.0), damped_start(kFig27), {});
   ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
-  EXPECT_GT(std::abs(r.two_mass.d_g / kFig27.d_g - 1.0), 0.1) << r.two_mass.d_g;
+  EXPECT_GT(std::abs(std::get<TwoMassParams>(r.model).d_g / kFig27.d_g - 1.0), 0.1)
+      << std::get<TwoMassParams>(r.model).d_g;
 }
 
 TEST(FitZoh, OptionsForTakesTheHoldAndSampleRateFromTheMetadata) {
@@ -304,9 +306,9 @@ TEST(FitDampingOnly, RecoversTheDampingsWithTheRestHeld) {
   start.d_g = 0.0;
   const FitResult r = fit(exact_frf(kFig27), start, o);
   ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
-  EXPECT_NEAR(r.two_mass.d_g / kFig27.d_g, 1.0, 1e-6);
-  EXPECT_EQ(r.two_mass.J_m, kFig27.J_m);
-  EXPECT_EQ(r.two_mass.k_g, kFig27.k_g);
+  EXPECT_NEAR(std::get<TwoMassParams>(r.model).d_g / kFig27.d_g, 1.0, 1e-6);
+  EXPECT_EQ(std::get<TwoMassParams>(r.model).J_m, kFig27.J_m);
+  EXPECT_EQ(std::get<TwoMassParams>(r.model).k_g, kFig27.k_g);
   ASSERT_EQ(r.std.size(), 1U);
   EXPECT_EQ(r.std[0].first, "d_g");
 
@@ -315,9 +317,9 @@ TEST(FitDampingOnly, RecoversTheDampingsWithTheRestHeld) {
   start3.d_l = 0.0;
   const FitResult r3 = fit(exact_frf(kFig210), start3, o);
   ASSERT_EQ(r3.status, MatchStatus::ok) << r3.message;
-  EXPECT_NEAR(r3.three_mass.d_g / kFig210.d_g, 1.0, 1e-6);
-  EXPECT_NEAR(r3.three_mass.d_l / kFig210.d_l, 1.0, 1e-6);
-  EXPECT_EQ(r3.three_mass.J_l, kFig210.J_l);
+  EXPECT_NEAR(std::get<ThreeMassParams>(r3.model).d_g / kFig210.d_g, 1.0, 1e-6);
+  EXPECT_NEAR(std::get<ThreeMassParams>(r3.model).d_l / kFig210.d_l, 1.0, 1e-6);
+  EXPECT_EQ(std::get<ThreeMassParams>(r3.model).J_l, kFig210.J_l);
 }
 
 TEST(FitExtras, RecoverADeadTimeAndMotorFriction) {

@@ -7,6 +7,7 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <variant>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -116,7 +117,7 @@ TEST_F(MatchCli, ClosedFormOfAnExactFrfGivesTheThesisTwoMassParameters) {
   EXPECT_EQ(model["generator"].get<std::string>().rfind("frfkit 0.", 0), 0U) << model;
   // The model reads back as an inverse model.
   const match::InverseModel back = match::read_inverse_model(path("model.json").string());
-  EXPECT_EQ(back.two_mass.k_g, model["parameters"]["k_g"].get<double>());
+  EXPECT_EQ(std::get<match::TwoMassParams>(back).k_g, model["parameters"]["k_g"].get<double>());
 }
 
 TEST_F(MatchCli, AppendixE1ConvergesToTheClosedFormWhenTheLoadIsHeavier) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <variant>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,8 +21,7 @@ using frfkit::test::slurp;
 // Doubles whose shortest text is long, or that are near a rounding boundary.
 match::ModelFile two_mass_file() {
   match::ModelFile f;
-  f.model.model = match::ModelType::two_mass;
-  f.model.two_mass = {0.1 + 0.2, 1.0 / 3.0, std::nextafter(5.0, 6.0), 2.0 / 70.0};
+  f.model = match::TwoMassParams{0.1 + 0.2, 1.0 / 3.0, std::nextafter(5.0, 6.0), 2.0 / 70.0};
   f.strategy = "lowest_pair";
   f.anti_resonances_rad_s = {12.909944487358056};
   f.resonances_rad_s = {31.622776601683793};
@@ -55,23 +55,23 @@ TEST(ModelFile, TwoMassRoundTripIsBitForBit) {
   const match::ModelFile f = two_mass_file();
   match::write_model_file(dir.file("m.json"), f);
   const match::InverseModel back = match::read_inverse_model(dir.file("m.json"));
-  ASSERT_EQ(back.model, match::ModelType::two_mass);
-  EXPECT_EQ(back.two_mass.J_m, f.model.two_mass.J_m);
-  EXPECT_EQ(back.two_mass.J_g, f.model.two_mass.J_g);
-  EXPECT_EQ(back.two_mass.k_g, f.model.two_mass.k_g);
-  EXPECT_EQ(back.two_mass.d_g, f.model.two_mass.d_g);
+  ASSERT_EQ(match::model_type(back), match::ModelType::two_mass);
+  EXPECT_EQ(std::get<match::TwoMassParams>(back).J_m, std::get<match::TwoMassParams>(f.model).J_m);
+  EXPECT_EQ(std::get<match::TwoMassParams>(back).J_g, std::get<match::TwoMassParams>(f.model).J_g);
+  EXPECT_EQ(std::get<match::TwoMassParams>(back).k_g, std::get<match::TwoMassParams>(f.model).k_g);
+  EXPECT_EQ(std::get<match::TwoMassParams>(back).d_g, std::get<match::TwoMassParams>(f.model).d_g);
 }
 
 TEST(ModelFile, ThreeMassRoundTripIsBitForBit) {
   const frfkit::test::TempDir dir;
   match::ModelFile f = two_mass_file();
-  f.model.model = match::ModelType::three_mass;
-  f.model.three_mass = {1.0 / 7.0, 0.1 + 0.7, 6e-3 * 3.0, std::sqrt(2.0), 1e300, 0.0, 5e-324};
+  f.model =
+      match::ThreeMassParams{1.0 / 7.0, 0.1 + 0.7, 6e-3 * 3.0, std::sqrt(2.0), 1e300, 0.0, 5e-324};
   f.strategy = "lowest_pairs";
   f.std.clear();
   match::write_model_file(dir.file("m.json"), f);
   const match::InverseModel back = match::read_inverse_model(dir.file("m.json"));
-  ASSERT_EQ(back.model, match::ModelType::three_mass);
+  ASSERT_EQ(match::model_type(back), match::ModelType::three_mass);
   const auto want = match::named_parameters(f.model);
   const auto got = match::named_parameters(back);
   ASSERT_EQ(got.size(), 7U);
@@ -120,7 +120,7 @@ TEST(ModelFile, NoStdObjectWithoutStandardDeviations) {
 TEST(ModelFile, InvalidParametersAreRefusedAndNothingIsWritten) {
   const frfkit::test::TempDir dir;
   match::ModelFile f = two_mass_file();
-  f.model.two_mass.k_g = -1.0;
+  std::get<match::TwoMassParams>(f.model).k_g = -1.0;
   try {
     match::write_model_file(dir.file("m.json"), f);
     FAIL() << "no error";
@@ -185,15 +185,15 @@ TEST(ModelFile, WrongFormatIsReportedByThePlantReader) {
 TEST(ModelFile, ThesisPlantsReadAsInverseModels) {
   const match::InverseModel two =
       match::read_inverse_model(std::string(FRFKIT_DATASETS) + "/plants/thesis_fig_2_7.json");
-  ASSERT_EQ(two.model, match::ModelType::two_mass);
-  EXPECT_EQ(two.two_mass.J_m, 0.006);
-  EXPECT_EQ(two.two_mass.J_g, 0.030);
-  EXPECT_EQ(two.two_mass.k_g, 5.0);
-  EXPECT_EQ(two.two_mass.d_g, 0.030);
+  ASSERT_EQ(match::model_type(two), match::ModelType::two_mass);
+  EXPECT_EQ(std::get<match::TwoMassParams>(two).J_m, 0.006);
+  EXPECT_EQ(std::get<match::TwoMassParams>(two).J_g, 0.030);
+  EXPECT_EQ(std::get<match::TwoMassParams>(two).k_g, 5.0);
+  EXPECT_EQ(std::get<match::TwoMassParams>(two).d_g, 0.030);
   const match::InverseModel three =
       match::read_inverse_model(std::string(FRFKIT_DATASETS) + "/plants/thesis_fig_2_10.json");
-  ASSERT_EQ(three.model, match::ModelType::three_mass);
-  const match::ThreeMassParams& p = three.three_mass;
+  ASSERT_EQ(match::model_type(three), match::ModelType::three_mass);
+  const auto& p = std::get<match::ThreeMassParams>(three);
   EXPECT_EQ(p.J_m, 0.006);
   EXPECT_EQ(p.J_g, 0.030);
   EXPECT_EQ(p.J_l, 0.060);

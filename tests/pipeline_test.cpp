@@ -5,6 +5,7 @@
 #include <complex>
 #include <numbers>
 #include <random>
+#include <variant>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -56,17 +57,17 @@ TEST(Pipeline, TwoMassLowestPairFitOnAThreeMassPlantIsTheClosedFormOfItsLowestPa
   ASSERT_EQ(o.method, match::MatchOptions::Method::ceres);
   const match::MatchOutcome r = match::match_frf(noisy_frf(kFig210, 7), o);
   ASSERT_EQ(r.status, match::MatchStatus::ok) << r.message;
-  ASSERT_TRUE(r.fit.has_value());
+  EXPECT_EQ(r.fit.start, "closed_form");
   EXPECT_TRUE(r.strategy_fit);
   EXPECT_NE(r.fit_message.find("fit of the damping only"), std::string::npos) << r.fit_message;
-  const match::TwoMassParams& got = r.model.two_mass;
+  const auto& got = std::get<match::TwoMassParams>(r.fit.model);
   EXPECT_NEAR(got.J_m, want.params.J_m, 0.03 * want.params.J_m);
   EXPECT_NEAR(got.J_g, want.params.J_g, 0.03 * want.params.J_g);
   EXPECT_NEAR(got.k_g, want.params.k_g, 0.03 * want.params.k_g);
   EXPECT_GT(got.d_g, 0.0);
   // The band stops between the lowest pole and the next zero.
   const double cut_hz = std::sqrt(poles[0].omega * zeros[1].omega) / (2.0 * std::numbers::pi);
-  EXPECT_NEAR(r.band_hi_hz, cut_hz, 0.05 * cut_hz);
+  EXPECT_NEAR(r.fit.band_hi_hz, cut_hz, 0.05 * cut_hz);
 }
 
 TEST(Pipeline, EveryStrategyOnAThreeMassPlantFitsOnlyTheDamping) {
@@ -78,8 +79,8 @@ TEST(Pipeline, EveryStrategyOnAThreeMassPlantFitsOnlyTheDamping) {
     const match::MatchOutcome r = match::match_frf(frf, o);
     ASSERT_EQ(r.status, match::MatchStatus::ok) << r.message;
     EXPECT_TRUE(r.strategy_fit);
-    EXPECT_DOUBLE_EQ(r.model.two_mass.J_m, r.two_mass_start.params.J_m);
-    EXPECT_DOUBLE_EQ(r.model.two_mass.k_g, r.two_mass_start.params.k_g);
+    EXPECT_DOUBLE_EQ(std::get<match::TwoMassParams>(r.fit.model).J_m, r.two_mass_start.params.J_m);
+    EXPECT_DOUBLE_EQ(std::get<match::TwoMassParams>(r.fit.model).k_g, r.two_mass_start.params.k_g);
   }
 }
 
@@ -88,13 +89,41 @@ TEST(Pipeline, TwoMassPlantGetsTheFullFitAndThreeMassItsTruth) {
   const match::MatchOutcome two = match::match_frf(noisy_frf(kFig27, 3), o);
   ASSERT_EQ(two.status, match::MatchStatus::ok) << two.message;
   EXPECT_FALSE(two.strategy_fit);
-  EXPECT_NEAR(two.model.two_mass.J_m, kFig27.J_m, 0.03 * kFig27.J_m);
-  EXPECT_NEAR(two.model.two_mass.k_g, kFig27.k_g, 0.03 * kFig27.k_g);
+  EXPECT_NEAR(std::get<match::TwoMassParams>(two.fit.model).J_m, kFig27.J_m, 0.03 * kFig27.J_m);
+  EXPECT_NEAR(std::get<match::TwoMassParams>(two.fit.model).k_g, kFig27.k_g, 0.03 * kFig27.k_g);
   o.model = match::ModelType::three_mass;
   const match::MatchOutcome three = match::match_frf(noisy_frf(kFig210, 3), o);
   ASSERT_EQ(three.status, match::MatchStatus::ok) << three.message;
-  EXPECT_NEAR(three.model.three_mass.J_l, kFig210.J_l, 0.03 * kFig210.J_l);
-  EXPECT_NEAR(three.model.three_mass.k_l, kFig210.k_l, 0.03 * kFig210.k_l);
+  EXPECT_NEAR(std::get<match::ThreeMassParams>(three.fit.model).J_l, kFig210.J_l,
+              0.03 * kFig210.J_l);
+  EXPECT_NEAR(std::get<match::ThreeMassParams>(three.fit.model).k_l, kFig210.k_l,
+              0.03 * kFig210.k_l);
+}
+
+// Without a fit the final result is the closed form's: its parameters, no iterations, no std, the
+// features' band, and rms errors at least the data's noise (1 % complex: 0.01·√½ in ln-magnitude,
+// 0.061 dB rms).
+TEST(Pipeline, AClosedFormMatchIsAResultWithoutIterations) {
+  match::MatchOptions o;
+  o.method = match::MatchOptions::Method::closed_form;
+  const match::MatchOutcome r = match::match_frf(noisy_frf(kFig27, 5), o);
+  ASSERT_EQ(r.status, match::MatchStatus::ok) << r.message;
+  EXPECT_EQ(r.fit.status, match::MatchStatus::ok);
+  EXPECT_EQ(r.fit.message, r.message);
+  const auto& p = std::get<match::TwoMassParams>(r.fit.model);
+  EXPECT_EQ(p.J_m, r.two_mass_start.params.J_m);
+  EXPECT_EQ(p.k_g, r.two_mass_start.params.k_g);
+  EXPECT_EQ(p.d_g, r.two_mass_start.params.d_g);
+  EXPECT_EQ(r.fit.iterations, 0);
+  EXPECT_TRUE(r.fit.std.empty());
+  EXPECT_EQ(r.fit.band_lo_hz, r.features.band_lo_hz);
+  EXPECT_EQ(r.fit.band_hi_hz, r.features.band_hi_hz);
+  EXPECT_GT(r.fit.rms_db, 0.05);
+  const match::ModelFile file = match::model_file(r, o);
+  EXPECT_EQ(file.start, "features");
+  EXPECT_EQ(file.method, "closed_form");
+  EXPECT_EQ(file.rms_db, r.fit.rms_db);
+  EXPECT_FALSE(file.has_delay || file.has_friction);
 }
 
 TEST(Pipeline, OptionsAreValidated) {

@@ -41,7 +41,7 @@ frf::StateSpace plant(const match::ThreeMassParams& p) {
 }
 
 match::ValidationResult run(const frf::StateSpace& sys,
-                            const std::optional<match::InverseParams>& inv,
+                            const std::optional<match::InverseModel>& inv,
                             match::FeedforwardKind kind) {
   return match::validate_tracking(sys, inv, {.feedforward = kind});
 }

@@ -111,7 +111,7 @@ TEST(ValidationFile, ThesisGainsFollowThePlantType) {
     EXPECT_EQ(g.T_i, 3.0);
   }
   EXPECT_EQ(match::inverse_name(std::nullopt), "none");
-  EXPECT_EQ(match::inverse_name(match::InverseParams{match::ThreeMassParams{}}), "three_mass");
+  EXPECT_EQ(match::inverse_name(match::InverseModel{match::ThreeMassParams{}}), "three_mass");
 }
 
 }  // namespace

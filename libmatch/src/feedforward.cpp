@@ -131,7 +131,7 @@ Inverse three_mass_inverse(Cascade& c, const Form& x, const ThreeMassParams& p,
   return r;
 }
 
-Inverse build_inverse(Cascade& c, const Form& x, const InverseParams& model,
+Inverse build_inverse(Cascade& c, const Form& x, const InverseModel& model,
                       const FeedforwardOptions& o) {
   if (o.kind == FeedforwardKind::none) {
     Inverse r;
@@ -171,6 +171,88 @@ std::vector<double> breakpoints(const Trajectory& traj) {
   return out;
 }
 
+constexpr int kOutputs = Feedforward::kOutputs;
+
+/// The cascade of one feed-forward and its outputs (MotorReference's order) as forms.
+struct Realisation {
+  Cascade cascade;
+  std::array<Form, kOutputs> outputs;
+};
+
+/// The uncompensated model gives c; with a relation a second model runs on s = φ_l − γ c
+/// (γ = speed_slope), and its position gets −(α − γ) c − β on top, so its input is
+/// φ_l − α c − β in angle and φ_l⁽ᵏ⁾ − γ c⁽ᵏ⁾ in every derivative (docs/MATH.md §12).
+Realisation realise(const InverseModel& model, const FeedforwardOptions& o) {
+  Realisation re;
+  Cascade& cascade = re.cascade;
+  const Form link = Cascade::phi(0);
+  Inverse inv = build_inverse(cascade, link, model, o);
+  const Form c = link - inv.position;
+  const Form c_rate = cascade.derivative(c);
+  const CompensationRelation& rel = o.compensation;
+  if (!rel.identity()) {
+    inv = build_inverse(cascade, link - rel.speed_slope * c, model, o);
+    inv.position = inv.position - (rel.angle_slope - rel.speed_slope) * c;
+    inv.position.constant -= rel.angle_offset;
+  }
+  re.outputs = {inv.position, inv.velocity, inv.acceleration, inv.torque, c, c_rate};
+  return re;
+}
+
+/// Φ = (φ⁽⁰⁾ … φ⁽ⁿ⁾) for n windows; φ⁽ⁿ⁾ is piecewise constant, so nothing may need a higher
+/// order. Throws frf::InputError("", 0, "extra_smoothing", …) otherwise.
+void check_smoothness(const Realisation& re, int n) {
+  int needed = 0;
+  for (const Form& row : re.cascade.rows()) needed = std::max(needed, highest_order(row));
+  for (const Form& f : re.outputs) needed = std::max(needed, highest_order(f));
+  if (needed > n) {
+    throw frf::InputError(
+        "", 0, "extra_smoothing",
+        "the inverse model needs the trajectory's derivative of order " + std::to_string(needed) +
+            ", which exists only with extra_smoothing ≥ " + std::to_string(needed - 4));
+  }
+}
+
+/// Particular solution of ż = A z + B Φ for polynomial Φ: z_p = −Σ_j A^−(j+1) B Φ⁽ʲ⁾, i.e.
+/// W[:, k] = Σ_{j ≤ k} M_j[:, k − j] with M_j = −A^−(j+1) B (A is triangular with the
+/// negative diagonal −k/d, so invertible).
+Eigen::MatrixXd particular_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                    int orders) {
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(A.rows(), orders);
+  if (A.rows() > 0) {
+    const Eigen::MatrixXd A_inv = A.inverse();
+    Eigen::MatrixXd M = -A_inv * B;
+    for (int j = 0; j < orders; ++j) {
+      W.rightCols(orders - j) += M.leftCols(orders - j);
+      M = A_inv * M;
+    }
+  }
+  return W;
+}
+
+/// Taylor coefficients at each interval's start, from the analytic derivatives at its
+/// midpoint (exact: Φ is a polynomial of degree ≤ n − k there).
+std::vector<Eigen::VectorXd> taylor_coefficients(const Trajectory& trajectory,
+                                                 const std::vector<double>& breaks, int orders) {
+  const std::size_t N = breaks.size() - 1;
+  std::vector<double> at(static_cast<std::size_t>(orders));
+  std::vector<Eigen::VectorXd> taylor(N, Eigen::VectorXd::Zero(orders));
+  for (std::size_t i = 0; i < N; ++i) {
+    const double h = 0.5 * (breaks[i + 1] - breaks[i]);
+    trajectory.evaluate(breaks[i] + h, at);
+    for (int k = 0; k < orders; ++k) {
+      double sum = 0.0;
+      double term = 1.0;
+      for (int j = 0; k + j < orders; ++j) {
+        sum += at[static_cast<std::size_t>(k) + static_cast<std::size_t>(j)] * term;
+        term *= -h / (j + 1);
+      }
+      taylor[i](k) = sum;
+    }
+  }
+  return taylor;
+}
+
 }  // namespace
 
 std::string_view to_string(FeedforwardKind k) {
@@ -208,103 +290,49 @@ void FeedforwardOptions::validate() const {
   }
 }
 
-Feedforward::Feedforward(const Trajectory& trajectory, const InverseParams& model,
+Feedforward::Feedforward(const Trajectory& trajectory, const InverseModel& model,
                          const FeedforwardOptions& options)
     : options_(options), q0_(trajectory.options().q0), q1_(trajectory.options().q1) {
   options_.validate();
-  if (options_.kind != FeedforwardKind::none) {
-    std::visit([](const auto& p) { p.validate(); }, model);
-  }
-
-  // The uncompensated model gives c; with a relation a second model runs on
-  // s = φ_l − γ c (γ = speed_slope), and its position gets −(α − γ) c − β on top, so its
-  // input is φ_l − α c − β in angle and φ_l⁽ᵏ⁾ − γ c⁽ᵏ⁾ in every derivative (docs/MATH.md §12).
-  Cascade cascade;
-  const Form link = Cascade::phi(0);
-  Inverse inv = build_inverse(cascade, link, model, options_);
-  const Form c = link - inv.position;
-  const Form c_rate = cascade.derivative(c);
-  const CompensationRelation& rel = options_.compensation;
-  if (!rel.identity()) {
-    inv = build_inverse(cascade, link - rel.speed_slope * c, model, options_);
-    inv.position = inv.position - (rel.angle_slope - rel.speed_slope) * c;
-    inv.position.constant -= rel.angle_offset;
-  }
-  const std::array<const Form*, kOutputs> outputs{
-      &inv.position, &inv.velocity, &inv.acceleration, &inv.torque, &c, &c_rate};
-
-  // Φ = (φ⁽⁰⁾ … φ⁽ⁿ⁾); φ⁽ⁿ⁾ is piecewise constant, so nothing may need a higher order.
+  if (options_.kind != FeedforwardKind::none) match::validate(model);
+  const Realisation re = realise(model, options_);
   const int n = static_cast<int>(trajectory.windows().size());
-  int needed = 0;
-  for (const Form& row : cascade.rows()) needed = std::max(needed, highest_order(row));
-  for (const Form* f : outputs) needed = std::max(needed, highest_order(*f));
-  if (needed > n) {
-    throw frf::InputError(
-        "", 0, "extra_smoothing",
-        "the inverse model needs the trajectory's derivative of order " + std::to_string(needed) +
-            ", which exists only with extra_smoothing ≥ " + std::to_string(needed - 4));
-  }
+  check_smoothness(re, n);
   orders_ = n + 1;
 
-  const auto m = static_cast<Eigen::Index>(cascade.rows().size());
+  const auto m = static_cast<Eigen::Index>(re.cascade.rows().size());
   A_.setZero(m, m);
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(m, orders_);
   for (Eigen::Index i = 0; i < m; ++i) {
-    const Form& row = cascade.rows()[static_cast<std::size_t>(i)];
+    const Form& row = re.cascade.rows()[static_cast<std::size_t>(i)];
     for (std::size_t j = 0; j < row.z.size(); ++j) A_(i, static_cast<Eigen::Index>(j)) = row.z[j];
     for (int k = 0; k < orders_; ++k) B(i, k) = row.phi[static_cast<std::size_t>(k)];
   }
   C_.setZero(kOutputs, m);
   E_.setZero(kOutputs, orders_);
   for (int r = 0; r < kOutputs; ++r) {
-    const Form& f = *outputs[static_cast<std::size_t>(r)];
+    const Form& f = re.outputs[static_cast<std::size_t>(r)];
     for (std::size_t j = 0; j < f.z.size(); ++j) C_(r, static_cast<Eigen::Index>(j)) = f.z[j];
     for (int k = 0; k < orders_; ++k) E_(r, k) = f.phi[static_cast<std::size_t>(k)];
     constant_(r) = f.constant;
   }
-
-  // Particular solution of ż = A z + B Φ for polynomial Φ: z_p = −Σ_j A^−(j+1) B Φ⁽ʲ⁾, i.e.
-  // W[:, k] = Σ_{j ≤ k} M_j[:, k − j] with M_j = −A^−(j+1) B (A is triangular with the
-  // negative diagonal −k/d, so invertible).
-  W_.setZero(m, orders_);
-  if (m > 0) {
-    const Eigen::MatrixXd A_inv = A_.inverse();
-    Eigen::MatrixXd M = -A_inv * B;
-    for (int j = 0; j < orders_; ++j) {
-      W_.rightCols(orders_ - j) += M.leftCols(orders_ - j);
-      M = A_inv * M;
-    }
-  }
-
-  // Taylor coefficients at each interval's start, from the analytic derivatives at its
-  // midpoint (exact: Φ is a polynomial of degree ≤ n − k there).
+  W_ = particular_solution(A_, B, orders_);
   breaks_ = breakpoints(trajectory);
-  const std::size_t N = breaks_.size() - 1;
-  std::vector<double> at(static_cast<std::size_t>(orders_));
-  taylor_.assign(N, Eigen::VectorXd::Zero(orders_));
-  for (std::size_t i = 0; i < N; ++i) {
-    const double h = 0.5 * (breaks_[i + 1] - breaks_[i]);
-    trajectory.evaluate(breaks_[i] + h, at);
-    for (int k = 0; k < orders_; ++k) {
-      double sum = 0.0;
-      double term = 1.0;
-      for (int j = 0; k + j < orders_; ++j) {
-        sum += at[static_cast<std::size_t>(k) + static_cast<std::size_t>(j)] * term;
-        term *= -h / (j + 1);
-      }
-      taylor_[i](k) = sum;
-    }
-  }
+  taylor_ = taylor_coefficients(trajectory, breaks_, orders_);
+  homogeneous_solutions();
+}
 
+void Feedforward::homogeneous_solutions() {
   // z is continuous: h_0 = −W Φ(0⁺) (z(0) = 0), then h_{i+1} = z(b_{i+1}) − W Φ(b_{i+1}⁺).
-  homogeneous_.assign(N + 1, Eigen::VectorXd::Zero(m));
+  const std::size_t N = breaks_.size() - 1;
+  homogeneous_.assign(N + 1, Eigen::VectorXd::Zero(A_.rows()));
   Eigen::VectorXd phi(orders_);
   derivatives(0, 0.0, phi);
   homogeneous_[0] = -W_ * phi;
   for (std::size_t i = 0; i < N; ++i) {
     derivatives(static_cast<int>(i), breaks_[i + 1], phi);
     Eigen::VectorXd z = W_ * phi;
-    if (m > 0) z += (A_ * (breaks_[i + 1] - breaks_[i])).exp() * homogeneous_[i];
+    if (A_.rows() > 0) z += (A_ * (breaks_[i + 1] - breaks_[i])).exp() * homogeneous_[i];
     derivatives(static_cast<int>(i + 1), breaks_[i + 1], phi);
     homogeneous_[i + 1] = z - W_ * phi;
   }

@@ -99,7 +99,7 @@ FitResult fit(const frf::Frf& frf, const typename Api<M>::Params& start,
       (options.fit_all ? Model::kParams : static_cast<int>(Model::kDampings.size())) +
       (options.delay ? 1 : 0) + (options.friction ? 1 : 0);
   FitResult result;
-  result.model = M;
+  result.model = typename Api<M>::Params{};
   const FitLines lines = select_lines(frf, options, n_free, result);
   detail::Theta<M> theta = Api<M>::values(start);
   for (std::size_t j = 0; j < Model::kDampings.size(); ++j) {

@@ -37,8 +37,7 @@ struct Api<ModelType::two_mass> {
   static constexpr std::array<std::array<int, 2>, 1> kDampingScale{{{1, 2}}};
   static std::array<double, 4> values(const Params& p) { return {p.J_m, p.J_g, p.k_g, p.d_g}; }
   static void store(const double* v, FitResult& r) {
-    r.model = ModelType::two_mass;
-    r.two_mass = {v[0], v[1], v[2], v[3]};
+    r.model = TwoMassParams{v[0], v[1], v[2], v[3]};
   }
 };
 
@@ -50,8 +49,7 @@ struct Api<ModelType::three_mass> {
     return {p.J_m, p.J_g, p.J_l, p.k_g, p.k_l, p.d_g, p.d_l};
   }
   static void store(const double* v, FitResult& r) {
-    r.model = ModelType::three_mass;
-    r.three_mass = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
+    r.model = ThreeMassParams{v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
   }
 };
 
@@ -91,122 +89,104 @@ Cost make_cost(const FitLines& lines) {
 bool inverse_normal_matrix(const ceres::CostFunction& cost, const double* x, int size,
                            const std::vector<int>& free_index, Eigen::MatrixXd& out);
 
-/// The solve on prepared lines from the start θ (dampings already positive).
-template <ModelType M, bool kExtras>
-void solve(const FitLines& lines, const Theta<M>& theta, double total_inertia,
-           const FitOptions& options, FitResult& result) {
-  using L = Layout<M, kExtras>;
-  using Model = Model<M>;
-  std::vector<double> x(L::kSize, 0.0);
-  for (int i = 0; i < L::kParams; ++i) x[i] = std::log(theta[static_cast<std::size_t>(i)]);
-
-  // The held variables: all but the dampings for fit_all = false, and the extras not asked for.
-  std::vector<bool> is_free(L::kSize, options.fit_all);
-  for (const int i : Model::kDampings) is_free[static_cast<std::size_t>(i)] = true;
-  if constexpr (kExtras) {
-    is_free[L::kDelay] = options.delay;
-    is_free[L::kFriction] = options.friction;
-  }
-  std::vector<int> held;
+/// Which variables a solve fits: every θ with fit_all, else only the dampings; and the extras
+/// asked for. free_index lists them, held the others.
+struct FreeVariables {
+  std::vector<bool> is_free;
   std::vector<int> free_index;
-  for (int i = 0; i < L::kSize; ++i)
-    (is_free[static_cast<std::size_t>(i)] ? free_index : held).push_back(i);
+  std::vector<int> held;
+};
 
-  ceres::Problem problem;
-  const Cost made = make_cost<M, kExtras>(lines);
-  ceres::CostFunction* cost = made.function;
-  problem.AddResidualBlock(cost, nullptr, x.data());
+template <ModelType M, bool kExtras>
+FreeVariables free_variables(const FitOptions& options) {
+  using L = Layout<M, kExtras>;
+  FreeVariables v;
+  v.is_free.assign(L::kSize, options.fit_all);
+  for (const int i : Model<M>::kDampings) v.is_free[static_cast<std::size_t>(i)] = true;
   if constexpr (kExtras) {
-    problem.SetParameterLowerBound(x.data(), L::kDelay, 0.0);
-    problem.SetParameterLowerBound(x.data(), L::kFriction, 0.0);
+    v.is_free[L::kDelay] = options.delay;
+    v.is_free[L::kFriction] = options.friction;
   }
-  if (!held.empty()) problem.SetManifold(x.data(), new ceres::SubsetManifold(L::kSize, held));
+  for (int i = 0; i < L::kSize; ++i) {
+    (v.is_free[static_cast<std::size_t>(i)] ? v.free_index : v.held).push_back(i);
+  }
+  return v;
+}
 
+inline constexpr double kFunctionTolerance = 1e-12;   // Ceres: relative cost change
+inline constexpr double kGradientTolerance = 1e-14;   // Ceres: max-norm of the scaled gradient
+inline constexpr double kParameterTolerance = 1e-12;  // Ceres: relative step in log θ
+inline constexpr double kCornerFactor = 10.0;         // NLopt box: d_m/J_tot ≤ 10 × lowest ω
+
+/// Levenberg–Marquardt on `problem` (docs/MATH.md §8); returns what it did, in one line.
+inline std::string solve_ceres(ceres::Problem& problem, const FitOptions& options,
+                               FitResult& result) {
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = kFunctionTolerance;
+  so.gradient_tolerance = kGradientTolerance;
+  so.parameter_tolerance = kParameterTolerance;
+  so.num_threads = 1;
+  so.jacobi_scaling = false;  // log θ columns are alike; LM scales by diag(JᵀJ) anyway
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  return "ceres Levenberg–Marquardt, " + std::to_string(result.iterations) +
+         " iterations: " + summary.message;
+}
+
+/// The NLopt search over the free variables of x, in place; returns what it did, in one line.
+/// The box: each θ within a factor 10 of the start; T_d ≤ half a period of the band's top line;
+/// d_m/J_tot ≤ 10 × the band's lowest ω.
+template <ModelType M, bool kExtras>
+std::string solve_nlopt(const ceres::CostFunction& cost, const FitLines& lines,
+                        double total_inertia, const std::vector<int>& free_index,
+                        std::vector<double>& x, FitResult& result) {
+  using L = Layout<M, kExtras>;
+  std::vector<double> lower;
+  std::vector<double> upper;
+  std::vector<double> z;
+  for (const int i : free_index) {
+    const double v = x[static_cast<std::size_t>(i)];
+    z.push_back(v);
+    if (i < L::kParams) {
+      lower.push_back(v - std::log(kSearchFactor));
+      upper.push_back(v + std::log(kSearchFactor));
+    } else {
+      lower.push_back(0.0);
+      upper.push_back(i == L::kDelay ? std::numbers::pi / lines.omega.back()
+                                     : kCornerFactor * total_inertia * lines.omega.front());
+    }
+  }
+  std::vector<double> trial = x;
   std::vector<double> r;
-  result.initial_cost = cost_at(*cost, x.data(), r);
-  if (!std::isfinite(result.initial_cost)) {
-    result.status = MatchStatus::not_converged;
-    result.message = "the model cannot be evaluated at the start (repeated poles?)";
-    return;
-  }
-  std::string how;
-  if (options.method == FitMethod::ceres) {
-    ceres::Solver::Options so;
-    so.minimizer_type = ceres::TRUST_REGION;
-    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = options.max_iterations;
-    so.function_tolerance = 1e-12;
-    so.gradient_tolerance = 1e-14;
-    so.parameter_tolerance = 1e-12;
-    so.num_threads = 1;
-    so.jacobi_scaling = false;  // log θ columns are alike; LM scales by diag(JᵀJ) anyway
-    so.logging_type = ceres::SILENT;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
-    result.converged = summary.termination_type == ceres::CONVERGENCE;
-    how = "ceres Levenberg–Marquardt, " + std::to_string(result.iterations) +
-          " iterations: " + summary.message;
-  } else {
-    // The box: each θ within a factor 10 of the start; T_d ≤ half a period of the band's top
-    // line; d_m/J_tot ≤ 10 × the band's lowest ω.
-    std::vector<double> lower;
-    std::vector<double> upper;
-    std::vector<double> z;
-    for (const int i : free_index) {
-      const double v = x[static_cast<std::size_t>(i)];
-      z.push_back(v);
-      if (i < L::kParams) {
-        lower.push_back(v - std::log(kSearchFactor));
-        upper.push_back(v + std::log(kSearchFactor));
-      } else {
-        lower.push_back(0.0);
-        upper.push_back(i == L::kDelay ? std::numbers::pi / lines.omega.back()
-                                       : 10.0 * total_inertia * lines.omega.front());
-      }
-    }
-    std::vector<double> trial = x;
-    const std::function<double(const double*)> objective = [&](const double* v) {
-      for (std::size_t j = 0; j < free_index.size(); ++j) {
-        trial[static_cast<std::size_t>(free_index[j])] = v[j];
-      }
-      return cost_at(*cost, trial.data(), r);
-    };
-    const SearchResult s = global_search(objective, z, lower, upper);
+  const std::function<double(const double*)> objective = [&](const double* v) {
     for (std::size_t j = 0; j < free_index.size(); ++j) {
-      x[static_cast<std::size_t>(free_index[j])] = z[j];
+      trial[static_cast<std::size_t>(free_index[j])] = v[j];
     }
-    result.iterations = s.evaluations;
-    result.converged = s.converged;
-    how = s.message;
+    return cost_at(cost, trial.data(), r);
+  };
+  const SearchResult s = global_search(objective, z, lower, upper);
+  for (std::size_t j = 0; j < free_index.size(); ++j) {
+    x[static_cast<std::size_t>(free_index[j])] = z[j];
   }
+  result.iterations = s.evaluations;
+  result.converged = s.converged;
+  return s.message;
+}
 
-  result.final_cost = cost_at(*cost, x.data(), r);
-  std::array<double, L::kParams> p{};
-  for (int i = 0; i < L::kParams; ++i) {
-    const auto j = static_cast<std::size_t>(i);
-    p[j] = is_free[j] ? std::exp(x[j]) : theta[j];  // held values exactly as given
-  }
-  Api<M>::store(p.data(), result);
-  if constexpr (kExtras) {
-    result.delay_s = x[L::kDelay];
-    result.friction = x[L::kFriction];
-  }
-  const bool finite = std::isfinite(result.final_cost) &&
-                      std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
-  if (!finite) {
-    result.status = MatchStatus::not_converged;
-    result.converged = false;
-    result.message = how + "; the solution is not finite";
-    return;
-  }
-
-  // Errors on the lines, unweighted (docs/MATH.md §8's log error: real part ln-magnitude, imaginary
-  // part phase).
+/// The unweighted rms errors on the lines at x (docs/MATH.md §8's log error: real part
+/// ln-magnitude, imaginary part phase).
+inline void error_figures(const FitLines& lines, const Cost& cost, const double* x,
+                          FitResult& result) {
   const std::size_t k = lines.size();
-  r.resize(2 * k);
-  made.line_residuals(x.data(), r.data());
+  std::vector<double> r(2 * k);
+  cost.line_residuals(x, r.data());
   double sum_re = 0.0;
   double sum_im = 0.0;
   for (std::size_t i = 0; i < k; ++i) {
@@ -219,21 +199,19 @@ void solve(const FitLines& lines, const Theta<M>& theta, double total_inertia,
   result.rms_log_error = std::sqrt((sum_re + sum_im) / kd);
   result.rms_db = 20.0 / std::numbers::ln10 * std::sqrt(sum_re / kd);
   result.rms_deg = 180.0 / std::numbers::pi * std::sqrt(sum_im / kd);
+}
 
-  if (!result.converged) {
-    result.status = MatchStatus::not_converged;
-    result.message = how;
-    return;
-  }
-  result.status = MatchStatus::ok;
-  result.message = how + "; rms log error " + frf::format_double(result.rms_log_error);
-
-  // Standard deviations: the covariance (J^T J)^{-1} of the weighted residuals at the
-  // solution, scaled by the residual variance s² = 2·cost/(2K − p) = Σ r²/(n − p) over the
-  // n = 2K real residuals and p free variables (docs/MATH.md §8), then σ_θ = θ σ_{log θ}.
-  const double dof = 2.0 * kd - static_cast<double>(free_index.size());
+/// Standard deviations: the covariance (J^T J)^{-1} of the weighted residuals at the solution x,
+/// scaled by the residual variance s² = 2·cost/(2K − p) = Σ r²/(n − p) over the n = 2K real
+/// residuals of K lines and p free variables (docs/MATH.md §8), then σ_θ = θ σ_{log θ} with θ = p.
+template <ModelType M, bool kExtras>
+void standard_deviations(const ceres::CostFunction& cost, const std::vector<double>& x,
+                         const std::array<double, Model<M>::kParams>& theta,
+                         const std::vector<int>& free_index, std::size_t lines, FitResult& result) {
+  using L = Layout<M, kExtras>;
+  const double dof = 2.0 * static_cast<double>(lines) - static_cast<double>(free_index.size());
   Eigen::MatrixXd c;
-  if (dof <= 0.0 || !inverse_normal_matrix(*cost, x.data(), L::kSize, free_index, c)) {
+  if (dof <= 0.0 || !inverse_normal_matrix(cost, x.data(), L::kSize, free_index, c)) {
     result.message += "; no standard deviations: the Jacobian is rank deficient at the solution";
     return;
   }
@@ -243,12 +221,73 @@ void solve(const FitLines& lines, const Theta<M>& theta, double total_inertia,
     const auto e = static_cast<Eigen::Index>(f);
     const double sd = std::sqrt(variance * c(e, e));
     if (i < L::kParams) {
-      result.std.emplace_back(Model::kNames[static_cast<std::size_t>(i)],
-                              p[static_cast<std::size_t>(i)] * sd);
+      result.std.emplace_back(Model<M>::kNames[static_cast<std::size_t>(i)],
+                              theta[static_cast<std::size_t>(i)] * sd);
     } else {
       result.std.emplace_back(i == L::kDelay ? "delay_s" : "d_m", sd);
     }
   }
+}
+
+/// The solve on prepared lines from the start θ (dampings already positive).
+template <ModelType M, bool kExtras>
+void solve(const FitLines& lines, const Theta<M>& theta, double total_inertia,
+           const FitOptions& options, FitResult& result) {
+  using L = Layout<M, kExtras>;
+  std::vector<double> x(L::kSize, 0.0);
+  for (int i = 0; i < L::kParams; ++i) x[i] = std::log(theta[static_cast<std::size_t>(i)]);
+  const FreeVariables v = free_variables<M, kExtras>(options);
+
+  ceres::Problem problem;
+  const Cost made = make_cost<M, kExtras>(lines);
+  ceres::CostFunction* cost = made.function;
+  problem.AddResidualBlock(cost, nullptr, x.data());
+  if constexpr (kExtras) {
+    problem.SetParameterLowerBound(x.data(), L::kDelay, 0.0);
+    problem.SetParameterLowerBound(x.data(), L::kFriction, 0.0);
+  }
+  if (!v.held.empty()) problem.SetManifold(x.data(), new ceres::SubsetManifold(L::kSize, v.held));
+
+  std::vector<double> r;
+  result.initial_cost = cost_at(*cost, x.data(), r);
+  if (!std::isfinite(result.initial_cost)) {
+    result.status = MatchStatus::not_converged;
+    result.message = "the model cannot be evaluated at the start (repeated poles?)";
+    return;
+  }
+  const std::string how =
+      options.method == FitMethod::ceres
+          ? solve_ceres(problem, options, result)
+          : solve_nlopt<M, kExtras>(*cost, lines, total_inertia, v.free_index, x, result);
+
+  result.final_cost = cost_at(*cost, x.data(), r);
+  std::array<double, L::kParams> p{};
+  for (int i = 0; i < L::kParams; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    p[j] = v.is_free[j] ? std::exp(x[j]) : theta[j];  // held values exactly as given
+  }
+  Api<M>::store(p.data(), result);
+  if constexpr (kExtras) {
+    result.delay_s = x[L::kDelay];
+    result.friction = x[L::kFriction];
+  }
+  const bool finite = std::isfinite(result.final_cost) &&
+                      std::all_of(x.begin(), x.end(), [](double e) { return std::isfinite(e); });
+  if (!finite) {
+    result.status = MatchStatus::not_converged;
+    result.converged = false;
+    result.message = how + "; the solution is not finite";
+    return;
+  }
+  error_figures(lines, made, x.data(), result);
+  if (!result.converged) {
+    result.status = MatchStatus::not_converged;
+    result.message = how;
+    return;
+  }
+  result.status = MatchStatus::ok;
+  result.message = how + "; rms log error " + frf::format_double(result.rms_log_error);
+  standard_deviations<M, kExtras>(*cost, x, p, v.free_index, lines.size(), result);
 }
 
 extern template void solve<ModelType::two_mass, false>(const FitLines&,

@@ -43,21 +43,18 @@ InverseModel parse_inverse_model(const std::string& text, const std::string& nam
   }
   const frf::PlantModel plant = frf::parse_plant_model(text, name);
   const frf::Chain& c = plant.chain;
-  InverseModel out;
-  out.model = *model_type_from_string(plant.model);
-  if (out.model == ModelType::two_mass) {
-    out.two_mass = {c.inertias[0], c.inertias[1], c.stiffnesses[0], c.dampings[0]};
-  } else {
-    ThreeMassParams& p = out.three_mass;
-    p.J_m = c.inertias[0];
-    p.J_g = c.inertias[1];
-    p.J_l = c.inertias[2];
-    p.k_g = c.stiffnesses[0];
-    p.k_l = c.stiffnesses[1];
-    p.d_g = c.dampings[0];
-    p.d_l = c.dampings[1];
+  if (*model_type_from_string(plant.model) == ModelType::two_mass) {
+    return TwoMassParams{c.inertias[0], c.inertias[1], c.stiffnesses[0], c.dampings[0]};
   }
-  return out;
+  ThreeMassParams p;
+  p.J_m = c.inertias[0];
+  p.J_g = c.inertias[1];
+  p.J_l = c.inertias[2];
+  p.k_g = c.stiffnesses[0];
+  p.k_l = c.stiffnesses[1];
+  p.d_g = c.dampings[0];
+  p.d_l = c.dampings[1];
+  return p;
 }
 
 InverseModel read_inverse_model(const std::string& path) {
@@ -70,29 +67,15 @@ InverseModel read_inverse_model(const std::string& path) {
   return parse_inverse_model(text.str(), path);
 }
 
-std::vector<std::pair<std::string, double>> named_parameters(const InverseModel& m) {
-  if (m.model == ModelType::two_mass) {
-    const TwoMassParams& p = m.two_mass;
-    return {{"J_m", p.J_m}, {"J_g", p.J_g}, {"k_g", p.k_g}, {"d_g", p.d_g}};
-  }
-  const ThreeMassParams& p = m.three_mass;
-  return {{"J_m", p.J_m}, {"J_g", p.J_g}, {"J_l", p.J_l}, {"k_g", p.k_g},
-          {"k_l", p.k_l}, {"d_g", p.d_g}, {"d_l", p.d_l}};
-}
-
 void write_model_file(const std::string& path, const ModelFile& m) {
   try {
-    if (m.model.model == ModelType::two_mass) {
-      m.model.two_mass.validate();
-    } else {
-      m.model.three_mass.validate();
-    }
+    validate(m.model);
   } catch (const frf::InputError& e) {
     throw frf::InputError(path, 0, "parameters." + e.field(), e.reason());
   }
   ordered_json j;
   j["format"] = "frfkit.model/1";
-  j["model"] = std::string(to_string(m.model.model));
+  j["model"] = std::string(to_string(model_type(m.model)));
   ordered_json params = ordered_json::object();
   for (const auto& [key, value] : named_parameters(m.model)) params[key] = value;
   j["parameters"] = params;

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <numbers>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "frf/error.hpp"
@@ -28,7 +29,6 @@ constexpr std::array<std::pair<Method, std::string_view>, 4> kMethods{{
 /// dampings d = β k with β the mean of 2ζ/ω over the four sections: every mode of such a chain,
 /// and of its motor-clamped part (the zeros), has ζ = βω/2.
 void closed_form(const frf::Features& feat, const MatchOptions& o, MatchOutcome& out) {
-  out.model.model = o.model;
   if (o.model == ModelType::two_mass) {
     TwoMassMatch m = match_two_mass(feat, o.strategy);
     out.strategy = std::string(to_string(o.strategy));
@@ -39,11 +39,11 @@ void closed_form(const frf::Features& feat, const MatchOptions& o, MatchOutcome&
     }
     out.status = m.status;
     out.message = m.message;
-    out.model.two_mass = m.params;
+    out.fit.model = m.params;
     out.zeros_rad_s = {m.omega_z};
     out.poles_rad_s = {m.omega_p};
     out.dc_gain = m.dc_gain;
-    out.iterations = m.iterations;
+    out.fit.iterations = m.iterations;
     out.two_mass_start = std::move(m);
     return;
   }
@@ -66,7 +66,7 @@ void closed_form(const frf::Features& feat, const MatchOptions& o, MatchOutcome&
       m.params.d_l = beta * m.params.k_l;
     }
   }
-  out.model.three_mass = m.params;
+  out.fit.model = m.params;
   out.three_mass_start = std::move(m);
 }
 
@@ -88,16 +88,12 @@ Errors model_errors(const frf::Frf& frf, const InverseModel& model, double lo, d
   }
   if (omega.empty()) return {};
   const FitOptions o = options_for(frf);
-  const bool two = model.model == ModelType::two_mass;
   std::vector<std::complex<double>> G;
   if (o.hold == frf::Hold::zoh && o.sample_rate_hz > 0.0) {
     const double T = 1.0 / o.sample_rate_hz;
-    G = two ? zoh_motor_frf(model.two_mass, omega, T) : zoh_motor_frf(model.three_mass, omega, T);
+    G = std::visit([&](const auto& p) { return zoh_motor_frf(p, omega, T); }, model);
   } else {
-    for (const double w : omega) {
-      const std::complex<double> s(0.0, w);
-      G.push_back(two ? model.two_mass.motor_frf(s) : model.three_mass.motor_frf(s));
-    }
+    for (const double w : omega) G.push_back(motor_frf(model, {0.0, w}));
   }
   double sum_log = 0.0, sum_db = 0.0, sum_deg = 0.0;
   for (std::size_t i = 0; i < omega.size(); ++i) {
@@ -131,6 +127,47 @@ std::pair<double, double> strategy_band(const frf::Features& feat, Strategy s) {
 }
 
 std::string num(double v) { return frf::format_double(v); }
+
+/// The closed form's (or Appendix E's) parameters as the final result: start "features", the rms
+/// errors on the features' band.
+void closed_form_result(const frf::Frf& frf, MatchOutcome& out) {
+  FitResult& r = out.fit;
+  const Errors e = model_errors(frf, r.model, r.band_lo_hz, r.band_hi_hz);
+  r.rms_log_error = e.log;
+  r.rms_db = e.db;
+  r.rms_deg = e.deg;
+}
+
+/// The full-FRF fit from the closed form, strategy-aware for a two-mass model on several pairs
+/// (header note); its status replaces the outcome's when it is not ok.
+void fit_from_closed_form(const frf::Frf& frf, const MatchOptions& options, MatchOutcome& out) {
+  const frf::Features& feat = out.features;
+  FitOptions base;
+  base.method = options.method == Method::ceres ? FitMethod::ceres : FitMethod::nlopt;
+  base.band_lo_hz = feat.band_lo_hz;
+  base.band_hi_hz = feat.band_hi_hz;
+  base.delay = options.delay;
+  base.friction = options.friction;
+  const bool two = options.model == ModelType::two_mass;
+  out.strategy_fit = two && feat.resonances.size() >= 2;
+  std::string note;
+  if (out.strategy_fit) {
+    base.fit_all = false;
+    std::tie(base.band_lo_hz, base.band_hi_hz) = strategy_band(feat, options.strategy);
+    note = std::to_string(feat.resonances.size()) + " pairs in the features: " + out.strategy +
+           " fit of the damping only (frequencies and inertias held at the closed form) in " +
+           num(base.band_lo_hz) + "-" + num(base.band_hi_hz) + " Hz";
+  }
+  const FitOptions fit_options = options_for(frf, base);
+  FitResult fit = two ? fit_two_mass(frf, std::get<TwoMassParams>(out.fit.model), fit_options)
+                      : fit_three_mass(frf, std::get<ThreeMassParams>(out.fit.model), fit_options);
+  out.fit_message = note.empty() ? fit.message : note + "; " + fit.message;
+  if (fit.status != MatchStatus::ok) {
+    out.status = fit.status;
+    out.message = out.fit_message;
+  }
+  out.fit = std::move(fit);
+}
 
 }  // namespace
 
@@ -168,88 +205,49 @@ MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
   fo.min_coherence = options.min_coherence;
   out.features = frf::extract_features(frf, fo);
   const frf::Features& feat = out.features;
-  out.band_lo_hz = feat.band_lo_hz;
-  out.band_hi_hz = feat.band_hi_hz;
+  out.fit.start = "features";
+  out.fit.band_lo_hz = feat.band_lo_hz;
+  out.fit.band_hi_hz = feat.band_hi_hz;
   if (feat.status != frf::Features::Status::ok) {
     out.status = MatchStatus::no_pair_in_band;
     out.message = feat.message;
-    return out;
+  } else {
+    closed_form(feat, options, out);
   }
-  closed_form(feat, options, out);
+  out.fit.status = out.status;
+  out.fit.message = out.message;
+  out.fit.converged = out.status == MatchStatus::ok;
   if (out.status != MatchStatus::ok) return out;
-
-  if (!options.is_fit()) {
-    out.start = "features";
-    const Errors e = model_errors(frf, out.model, feat.band_lo_hz, feat.band_hi_hz);
-    out.rms_log_error = e.log;
-    out.rms_db = e.db;
-    out.rms_deg = e.deg;
-    return out;
+  if (options.is_fit()) {
+    fit_from_closed_form(frf, options, out);
+  } else {
+    closed_form_result(frf, out);
   }
-
-  FitOptions base;
-  base.method = options.method == Method::ceres ? FitMethod::ceres : FitMethod::nlopt;
-  base.band_lo_hz = feat.band_lo_hz;
-  base.band_hi_hz = feat.band_hi_hz;
-  base.delay = options.delay;
-  base.friction = options.friction;
-  const bool two = options.model == ModelType::two_mass;
-  out.strategy_fit = two && feat.resonances.size() >= 2;
-  std::string note;
-  if (out.strategy_fit) {
-    base.fit_all = false;
-    std::tie(base.band_lo_hz, base.band_hi_hz) = strategy_band(feat, options.strategy);
-    note = std::to_string(feat.resonances.size()) + " pairs in the features: " + out.strategy +
-           " fit of the damping only (frequencies and inertias held at the closed form) in " +
-           num(base.band_lo_hz) + "-" + num(base.band_hi_hz) + " Hz";
-  }
-  const FitOptions fit_options = options_for(frf, base);
-  FitResult fit = two ? fit_two_mass(frf, out.model.two_mass, fit_options)
-                      : fit_three_mass(frf, out.model.three_mass, fit_options);
-  out.fit_message = note.empty() ? fit.message : note + "; " + fit.message;
-  if (fit.status != MatchStatus::ok) {
-    out.status = fit.status;
-    out.message = out.fit_message;
-    out.fit = std::move(fit);
-    return out;
-  }
-  out.model.two_mass = fit.two_mass;
-  out.model.three_mass = fit.three_mass;
-  out.std = fit.std;
-  out.start = fit.start;
-  out.rms_log_error = fit.rms_log_error;
-  out.rms_db = fit.rms_db;
-  out.rms_deg = fit.rms_deg;
-  out.iterations = fit.iterations;
-  out.band_lo_hz = fit.band_lo_hz;
-  out.band_hi_hz = fit.band_hi_hz;
-  out.delay_s = fit.delay_s;
-  out.friction = fit.friction;
-  out.fit = std::move(fit);
   return out;
 }
 
 ModelFile model_file(const MatchOutcome& outcome, const MatchOptions& options) {
+  const FitResult& r = outcome.fit;
   ModelFile file;
-  file.model = outcome.model;
+  file.model = r.model;
   file.strategy = outcome.strategy;
   file.anti_resonances_rad_s = outcome.zeros_rad_s;
   file.resonances_rad_s = outcome.poles_rad_s;
   file.dc_gain = outcome.dc_gain;
   file.method = to_string(options.method);
-  file.std = outcome.std;
-  file.start = outcome.start;
-  file.rms_log_error = outcome.rms_log_error;
-  file.rms_db = outcome.rms_db;
-  file.rms_deg = outcome.rms_deg;
-  file.iterations = outcome.iterations;
-  file.band_lo_hz = outcome.band_lo_hz;
-  file.band_hi_hz = outcome.band_hi_hz;
+  file.std = r.std;
+  file.start = r.start;
+  file.rms_log_error = r.rms_log_error;
+  file.rms_db = r.rms_db;
+  file.rms_deg = r.rms_deg;
+  file.iterations = r.iterations;
+  file.band_lo_hz = r.band_lo_hz;
+  file.band_hi_hz = r.band_hi_hz;
   if (options.is_fit()) {
     file.has_delay = options.delay;
-    file.delay_s = outcome.delay_s;
+    file.delay_s = r.delay_s;
     file.has_friction = options.friction;
-    file.friction = outcome.friction;
+    file.friction = r.friction;
   }
   return file;
 }

@@ -84,6 +84,92 @@ struct Run {
   Calibration calibration;
 };
 
+/// The state bounds of a run (docs/FORMATS.md §6): the rigid-body nominal run's, widened once by
+/// a second nominal run, the plant open loop under this run's own feed-forward torque. A
+/// feed-forward that excites modes the rigid-body torque leaves alone (a compensated inverse steps
+/// its torque where the trajectory's highest derivative jumps) is not an instability. The second
+/// run is made only once a state leaves the first bound: the torques are known for the whole run,
+/// so the bound is the same as if it had been run first.
+class StateBound {
+ public:
+  StateBound(const SampledPlant& plant, const std::vector<MotorReference>& mid)
+      : plant_(plant), mid_(mid), bound_(plant.bound) {}
+
+  /// |v| within kUnstableFactor × the bound of state i.
+  bool within(Eigen::Index i, double v) {
+    if (std::abs(v) <= kUnstableFactor * bound_(i)) return true;
+    if (with_feedforward_) return false;
+    std::vector<double> tau_ff(mid_.size());
+    for (std::size_t k = 0; k < mid_.size(); ++k) tau_ff[k] = mid_[k].torque;
+    bound_ = bound_.cwiseMax(open_loop_bound(plant_.d, tau_ff));
+    with_feedforward_ = true;
+    return std::abs(v) <= kUnstableFactor * bound_(i);
+  }
+  double operator()(Eigen::Index i) const { return bound_(i); }
+
+ private:
+  const SampledPlant& plant_;
+  const std::vector<MotorReference>& mid_;
+  Eigen::VectorXd bound_;
+  bool with_feedforward_ = false;
+};
+
+void reserve(Run& run, std::size_t samples, bool calibrate, bool record) {
+  if (calibrate) {
+    for (auto* v : {&run.calibration.c, &run.calibration.delta, &run.calibration.c_rate,
+                    &run.calibration.delta_rate}) {
+      v->reserve(samples);
+    }
+  }
+  ValidationSeries& s = run.result.series;
+  if (record) {
+    for (auto* v : {&s.t, &s.pos_l_ref, &s.pos_l, &s.vel_l_ref, &s.vel_l, &s.acc_l_ref, &s.acc_l,
+                    &s.pos_m_ref, &s.pos_m, &s.tau_ff, &s.tau_m}) {
+      v->reserve(samples);
+    }
+  }
+}
+
+using Outputs = Eigen::Matrix<double, 5, 1>;
+
+/// The link's tracking errors at one sample into the maxima and the sums of squares.
+void add_errors(const MotorReference& link, const Outputs& y, TrackingErrors& max,
+                TrackingErrors& sq) {
+  const double e_pos = link.position - y(kOutPosL);
+  const double e_vel = link.velocity - y(kOutVelL);
+  const double e_acc = link.acceleration - y(kOutAccL);
+  max.angle_rad = std::max(max.angle_rad, std::abs(e_pos));
+  max.speed_rad_s = std::max(max.speed_rad_s, std::abs(e_vel));
+  max.acceleration_rad_s2 = std::max(max.acceleration_rad_s2, std::abs(e_acc));
+  sq.angle_rad += e_pos * e_pos;
+  sq.speed_rad_s += e_vel * e_vel;
+  sq.acceleration_rad_s2 += e_acc * e_acc;
+}
+
+/// What the calibration fit reads at one sample: c, ċ and the errors Δ = −e, Δ̇ = −ė.
+void add_calibration(const MotorReference& ref, const MotorReference& link, const Outputs& y,
+                     Calibration& cal) {
+  cal.c.push_back(ref.compliance);
+  cal.delta.push_back(-(link.position - y(kOutPosL)));
+  cal.c_rate.push_back(ref.compliance_rate);
+  cal.delta_rate.push_back(-(link.velocity - y(kOutVelL)));
+}
+
+void add_series(double t, const MotorReference& ref, const MotorReference& link, double tau_ff,
+                const Outputs& y, double u, ValidationSeries& s) {
+  s.t.push_back(t);
+  s.pos_l_ref.push_back(link.position);
+  s.pos_l.push_back(y(kOutPosL));
+  s.vel_l_ref.push_back(link.velocity);
+  s.vel_l.push_back(y(kOutVelL));
+  s.acc_l_ref.push_back(link.acceleration);
+  s.acc_l.push_back(y(kOutAccL));
+  s.pos_m_ref.push_back(ref.position);
+  s.pos_m.push_back(y(kOutPosM));
+  s.tau_ff.push_back(tau_ff);
+  s.tau_m.push_back(u);
+}
+
 Run run_loop(const SampledPlant& plant, const Trajectory& traj, const Feedforward& ff,
              const ValidationOptions& o, std::size_t samples, bool calibrate) {
   const double T = o.servo.period_s();
@@ -97,41 +183,13 @@ Run run_loop(const SampledPlant& plant, const Trajectory& traj, const Feedforwar
   ValidationResult& r = run.result;
   r.sample_rate_hz = o.servo.sample_rate_hz;
   r.duration_s = static_cast<double>(samples) * T;
-  ValidationSeries& s = r.series;
-  if (calibrate) {
-    for (auto* v : {&run.calibration.c, &run.calibration.delta, &run.calibration.c_rate,
-                    &run.calibration.delta_rate}) {
-      v->reserve(samples);
-    }
-  }
-  if (o.record) {
-    for (auto* v : {&s.t, &s.pos_l_ref, &s.pos_l, &s.vel_l_ref, &s.vel_l, &s.acc_l_ref, &s.acc_l,
-                    &s.pos_m_ref, &s.pos_m, &s.tau_ff, &s.tau_m}) {
-      v->reserve(samples);
-    }
-  }
-
+  reserve(run, samples, calibrate, o.record);
   const frf::DiscreteStateSpace& d = plant.d;
-  // The second nominal run: the plant open loop under this run's own feed-forward torque. A
-  // feed-forward that excites modes the rigid-body torque leaves alone (a compensated inverse
-  // steps its torque where the trajectory's highest derivative jumps) is not an instability.
-  // Run only once a state leaves the first bound: the torques are known for the whole run, so
-  // the bound is the same as if it had been run first.
-  Eigen::VectorXd bound = plant.bound;
-  bool with_feedforward = false;
-  const auto within = [&](Eigen::Index i, double v) {
-    if (std::abs(v) <= kUnstableFactor * bound(i)) return true;
-    if (with_feedforward) return false;
-    std::vector<double> tau_ff(samples);
-    for (std::size_t k = 0; k < samples; ++k) tau_ff[k] = mid[k].torque;
-    bound = bound.cwiseMax(open_loop_bound(plant.d, tau_ff));
-    with_feedforward = true;
-    return std::abs(v) <= kUnstableFactor * bound(i);
-  };
+  StateBound bound(plant, mid);
   Servo servo(o.servo);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(d.Phi.rows());
   Eigen::VectorXd next(x.size());
-  Eigen::Matrix<double, 5, 1> y;
+  Outputs y;
   TrackingErrors sq;
   for (std::size_t k = 0; k < samples; ++k) {
     y.noalias() = d.C * x;
@@ -139,40 +197,16 @@ Run run_loop(const SampledPlant& plant, const Trajectory& traj, const Feedforwar
     const double u =
         servo.step(ref.position, ref.velocity, y(kOutPosM), y(kOutVelM), mid[k].torque);
     y += d.D * u;
-    const double e_pos = link[k].position - y(kOutPosL);
-    const double e_vel = link[k].velocity - y(kOutVelL);
-    const double e_acc = link[k].acceleration - y(kOutAccL);
-    r.max_error.angle_rad = std::max(r.max_error.angle_rad, std::abs(e_pos));
-    r.max_error.speed_rad_s = std::max(r.max_error.speed_rad_s, std::abs(e_vel));
-    r.max_error.acceleration_rad_s2 = std::max(r.max_error.acceleration_rad_s2, std::abs(e_acc));
-    sq.angle_rad += e_pos * e_pos;
-    sq.speed_rad_s += e_vel * e_vel;
-    sq.acceleration_rad_s2 += e_acc * e_acc;
-    if (calibrate) {
-      run.calibration.c.push_back(ref.compliance);
-      run.calibration.delta.push_back(-e_pos);
-      run.calibration.c_rate.push_back(ref.compliance_rate);
-      run.calibration.delta_rate.push_back(-e_vel);
-    }
-    if (o.record) {
-      s.t.push_back(static_cast<double>(k) * T);
-      s.pos_l_ref.push_back(link[k].position);
-      s.pos_l.push_back(y(kOutPosL));
-      s.vel_l_ref.push_back(link[k].velocity);
-      s.vel_l.push_back(y(kOutVelL));
-      s.acc_l_ref.push_back(link[k].acceleration);
-      s.acc_l.push_back(y(kOutAccL));
-      s.pos_m_ref.push_back(ref.position);
-      s.pos_m.push_back(y(kOutPosM));
-      s.tau_ff.push_back(mid[k].torque);
-      s.tau_m.push_back(u);
-    }
+    add_errors(link[k], y, r.max_error, sq);
+    if (calibrate) add_calibration(ref, link[k], y, run.calibration);
+    if (o.record)
+      add_series(static_cast<double>(k) * T, ref, link[k], mid[k].torque, y, u, r.series);
     next.noalias() = d.Phi * x;
     next += d.Gamma0 * u;
     x.swap(next);
     r.samples = k + 1;
     for (Eigen::Index i = 0; i < x.size(); ++i) {
-      if (!within(i, x(i))) {
+      if (!bound.within(i, x(i))) {
         r.status = ValidationStatus::unstable;
         r.reason = "state " + std::to_string(i) + " reached " + frf::format_double(x(i)) +
                    " (nominal bound " + frf::format_double(bound(i)) +
@@ -250,7 +284,7 @@ void ValidationOptions::validate() const {
 }
 
 ValidationResult validate_tracking(const frf::StateSpace& plant,
-                                   const std::optional<InverseParams>& inverse,
+                                   const std::optional<InverseModel>& inverse,
                                    const ValidationOptions& options) {
   options.validate();
   if (options.feedforward != FeedforwardKind::none && !inverse) {
@@ -263,7 +297,7 @@ ValidationResult validate_tracking(const frf::StateSpace& plant,
   const auto samples =
       static_cast<std::size_t>(std::llround((traj.duration() + options.trajectory.settle_s) / T));
   const SampledPlant sampled = sample_plant(plant, traj, T, samples);
-  const InverseParams model = inverse.value_or(TwoMassParams{});
+  const InverseModel model = inverse.value_or(TwoMassParams{});
   FeedforwardOptions ff_options{.kind = options.feedforward, .omega_c = options.omega_c};
 
   if (options.compensation == CompensationMode::none) {

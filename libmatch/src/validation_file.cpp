@@ -112,11 +112,9 @@ TrajectoryOptions read_trajectory_file(const std::string& path) {
   return parse_trajectory(read_text(path), path);
 }
 
-std::optional<InverseParams> read_validation_inverse(const std::string& path) {
+std::optional<InverseModel> read_validation_inverse(const std::string& path) {
   if (path == "none") return std::nullopt;
-  const InverseModel m = read_inverse_model(path);
-  if (m.model == ModelType::two_mass) return m.two_mass;
-  return m.three_mass;
+  return read_inverse_model(path);
 }
 
 ServoGains thesis_gains(const std::string& plant_model) {
@@ -124,9 +122,9 @@ ServoGains thesis_gains(const std::string& plant_model) {
                                                                   : ServoGains::thesis_multi_mass();
 }
 
-std::string inverse_name(const std::optional<InverseParams>& inverse) {
+std::string inverse_name(const std::optional<InverseModel>& inverse) {
   if (!inverse) return "none";
-  return std::holds_alternative<TwoMassParams>(*inverse) ? "two_mass" : "three_mass";
+  return std::string(to_string(model_type(*inverse)));
 }
 
 std::string validation_result_json(const ValidationReport& report) {

@@ -4,19 +4,15 @@
 #include <optional>
 #include <span>
 #include <string_view>
-#include <variant>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "match/inverse_model.hpp"
 #include "match/params.hpp"
 #include "match/trajectory.hpp"
 
 namespace match {
-
-/// The parameters of an inverse model (docs/FORMATS.md §4), two-mass or three-mass, for the
-/// feed-forward; model_file.hpp's InverseModel is the same read from a file.
-using InverseParams = std::variant<TwoMassParams, ThreeMassParams>;
 
 /// How the feed-forward is formed (docs/FORMATS.md §6 `feedforward`).
 enum class FeedforwardKind {
@@ -88,7 +84,7 @@ class Feedforward {
  public:
   /// Throws frf::InputError for invalid options or parameters, or a trajectory with too few
   /// continuous derivatives (field "extra_smoothing"). kind none ignores `model`.
-  Feedforward(const Trajectory& trajectory, const InverseParams& model,
+  Feedforward(const Trajectory& trajectory, const InverseModel& model,
               const FeedforwardOptions& options);
 
   /// The reference at t [s], exact; O(m³) for m filter states (a matrix exponential).
@@ -101,8 +97,10 @@ class Feedforward {
   Eigen::Index states() const { return A_.rows(); }
   const FeedforwardOptions& options() const { return options_; }
 
- private:
+  /// The outputs of a MotorReference: position, velocity, acceleration, torque, c, ċ.
   static constexpr int kOutputs = 6;
+
+ private:
   FeedforwardOptions options_;
   std::vector<double> breaks_;  ///< 0 = b_0 < … < b_N = duration
   int orders_ = 0;              ///< n + 1: Φ = (φ⁽⁰⁾ … φ⁽ⁿ⁾)
@@ -114,6 +112,8 @@ class Feedforward {
   Eigen::Matrix<double, kOutputs, Eigen::Dynamic> C_, E_;  ///< y = C z + E Φ + constant
   Eigen::Matrix<double, kOutputs, 1> constant_;
 
+  /// homogeneous_ from A_, W_, taylor_ and breaks_ (z continuous, z(0) = 0).
+  void homogeneous_solutions();
   /// Index of the interval holding t: −1 before the move, N after it.
   int interval(double t) const;
   /// Φ(t) within interval i (at rest outside).

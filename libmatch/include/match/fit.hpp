@@ -12,6 +12,7 @@
 #include "frf/frf.hpp"
 #include "frf/hold.hpp"
 #include "match/closed_form.hpp"
+#include "match/inverse_model.hpp"
 #include "match/params.hpp"
 
 namespace match {
@@ -64,9 +65,7 @@ FitOptions options_for(const frf::Frf& frf, FitOptions base = {});
 struct FitResult {
   MatchStatus status = MatchStatus::not_converged;
   std::string message;
-  ModelType model = ModelType::two_mass;
-  TwoMassParams two_mass;      ///< the result when model is two_mass
-  ThreeMassParams three_mass;  ///< the result when model is three_mass
+  InverseModel model;  ///< the parameters found
   /// Standard deviation of each fitted parameter, in docs/FORMATS.md §4's names and order (only the
   /// dampings with fit_all = false), then "delay_s" and "d_m" when those extras are fitted:
   /// the covariance (JᵀJ)⁻¹ of the weighted residuals at the solution in log θ (computed from

@@ -5,17 +5,9 @@
 #include <utility>
 #include <vector>
 
-#include "match/params.hpp"
+#include "match/inverse_model.hpp"
 
 namespace match {
-
-/// An inverse model: a two- or three-mass model's parameters (docs/FORMATS.md §4 `model`,
-/// `parameters`).
-struct InverseModel {
-  ModelType model = ModelType::two_mass;
-  TwoMassParams two_mass;      ///< the parameters when model is two_mass
-  ThreeMassParams three_mass;  ///< the parameters when model is three_mass
-};
 
 /// Reads a `frfkit.model/1` file as an inverse model. The file is checked by
 /// frf::read_plant_model (format, model, every parameter, with FILE:LINE: KEY errors); a
@@ -58,9 +50,5 @@ struct ModelFile {
 /// same double. Throws frf::InputError naming the parameter when the parameters do not validate
 /// (nothing is written) and when the file cannot be written.
 void write_model_file(const std::string& path, const ModelFile& m);
-
-/// The parameters as (name, value) in docs/FORMATS.md §4's order: J_m, J_g, k_g, d_g, or J_m, J_g,
-/// J_l, k_g, k_l, d_g, d_l.
-std::vector<std::pair<std::string, double>> named_parameters(const InverseModel& m);
 
 }  // namespace match

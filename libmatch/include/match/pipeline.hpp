@@ -59,20 +59,15 @@ struct MatchOutcome {
   std::string strategy;         ///< "lowest_pair" … for two_mass, "lowest_pairs" for three_mass
   TwoMassMatch two_mass_start;  ///< the closed form (or Appendix E) when model is two_mass
   ThreeMassMatch three_mass_start;  ///< the closed form (with d = βk) when model is three_mass
-  std::optional<FitResult> fit;     ///< with a fit method, when the closed form was ok
-  bool strategy_fit = false;        ///< the fit held frequencies and inertias (see the header note)
-
-  /// The final parameters (fit, or closed form) and their quality, as docs/FORMATS.md §4 writes
-  /// them.
-  InverseModel model;
   std::vector<double> zeros_rad_s, poles_rad_s;  ///< the pair(s) matched
   double dc_gain = 0.0;
-  std::vector<std::pair<std::string, double>> std;
-  std::string start = "features";  ///< what the final parameters started from
-  double rms_log_error = 0.0, rms_db = 0.0, rms_deg = 0.0;
-  int iterations = 0;
-  double band_lo_hz = 0.0, band_hi_hz = 0.0;  ///< the band of the final parameters [Hz]
-  double delay_s = 0.0, friction = 0.0;
+  bool strategy_fit = false;  ///< the fit held frequencies and inertias (see the header note)
+  /// The final parameters and their quality, as docs/FORMATS.md §4 writes them. With a fit
+  /// method (once the closed form was ok) the full-FRF fit's result, whatever its status.
+  /// Otherwise the closed form's (or Appendix E's) as a result: its status and message (converged
+  /// when ok), start "features", no std, Appendix E.1's iterations (0 for the closed form), the rms
+  /// errors on the features' band (zero without a match), and that band.
+  FitResult fit;
 };
 
 /// Matches `frf` (motor acceleration over torque) by `options`. Statuses other than ok (no

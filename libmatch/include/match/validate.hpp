@@ -109,7 +109,7 @@ struct ValidationResult {
 /// feed-through; std::invalid_argument for inconsistent dimensions. Thread safe (no shared
 /// state); cost O(samples · n²) for n plant states, twice with compensation.
 ValidationResult validate_tracking(const frf::StateSpace& plant,
-                                   const std::optional<InverseParams>& inverse,
+                                   const std::optional<InverseModel>& inverse,
                                    const ValidationOptions& options);
 
 }  // namespace match

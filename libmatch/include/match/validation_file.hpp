@@ -24,7 +24,7 @@ TrajectoryOptions parse_trajectory(const std::string& text, const std::string& n
 
 /// `validate --inverse`: std::nullopt for "none", else read_inverse_model(path) (plant-only
 /// models refused with "p.json:3: model: multi_mass is a plant-only model, …").
-std::optional<InverseParams> read_validation_inverse(const std::string& path);
+std::optional<InverseModel> read_validation_inverse(const std::string& path);
 
 /// The thesis's servo gains for a plant of model type `plant_model` (docs/FORMATS.md §4 `model`):
 /// Eq. 4.1 (0.75, 1.5, 0.25) for two_mass and three_mass, Eq. 4.2 (0.3, 0.3, 3) for multi_mass
@@ -32,7 +32,7 @@ std::optional<InverseParams> read_validation_inverse(const std::string& path);
 ServoGains thesis_gains(const std::string& plant_model);
 
 /// "two_mass", "three_mass", or "none" for no inverse.
-std::string inverse_name(const std::optional<InverseParams>& inverse);
+std::string inverse_name(const std::optional<InverseModel>& inverse);
 
 /// What a validation result file records besides the run itself.
 struct ValidationReport {

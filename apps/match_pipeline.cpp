@@ -93,41 +93,12 @@ Outcome failure(const MatchSource& source, const match::MatchOptions& c, const M
   return out;
 }
 
-}  // namespace
-
-void add_match_options(CLI::App& app, MatchFlags& flags) {
-  app.add_option("--model", flags.model, "Inverse model: two_mass or three_mass")->required();
-  app.add_option("--strategy", flags.strategy,
-                 "Pair a two_mass model is matched to: lowest_pair (default), terminal_pair, "
-                 "highest_pair");
-  app.add_option("--method", flags.method,
-                 "closed_form, appendix_e (the thesis's), ceres or nlopt (full-FRF fit from the "
-                 "closed form)")
-      ->capture_default_str();
-  app.add_option("--band", flags.band, "Band LO:HI [Hz] of features and fit (default: whole FRF)");
-  app.add_option("--extras", flags.extras, "Also fit delay, friction or both (delay,friction)");
-  app.add_option("--min-coherence", flags.min_coherence,
-                 "Lines below it are not used for the features")
-      ->capture_default_str();
-}
-
-void validate(const MatchFlags& flags) { static_cast<void>(choose(flags)); }
-
-Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const MatchSource& source,
-                        const std::string& out_file) {
-  match::MatchOptions c = choose(flags);
-  std::tie(c.band_lo_hz, c.band_hi_hz) = band_option(flags.band, frf);
-  const match::MatchOutcome r = match::match_frf(frf, c);
-  if (r.status != match::MatchStatus::ok) return failure(source, c, flags, r.status, r.message);
+/// The summary and the human text of an ok match `r` written as `file` to `out_file`.
+Outcome success(const MatchSource& source, const match::MatchOptions& c, const MatchFlags& flags,
+                const match::MatchOutcome& r, const match::ModelFile& file,
+                const std::string& out_file) {
   const frf::Features& feat = r.features;
-
-  match::ModelFile file = match::model_file(r, c);
   const std::string& fit_message = r.fit_message;
-  file.source_file = source.file;
-  file.source_sha256 = match::sha256_file(source.file);
-  file.generator = "frfkit " FRFKIT_VERSION;
-  match::write_model_file(out_file, file);
-
   Outcome out;
   nlohmann::json params = nlohmann::json::object();
   std::ostringstream lines;
@@ -171,6 +142,40 @@ Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const Matc
   for (const auto& w : feat.warnings) human << "  warning: " << w << "\n";
   out.human = human.str();
   return out;
+}
+
+}  // namespace
+
+void add_match_options(CLI::App& app, MatchFlags& flags) {
+  app.add_option("--model", flags.model, "Inverse model: two_mass or three_mass")->required();
+  app.add_option("--strategy", flags.strategy,
+                 "Pair a two_mass model is matched to: lowest_pair (default), terminal_pair, "
+                 "highest_pair");
+  app.add_option("--method", flags.method,
+                 "closed_form, appendix_e (the thesis's), ceres or nlopt (full-FRF fit from the "
+                 "closed form)")
+      ->capture_default_str();
+  app.add_option("--band", flags.band, "Band LO:HI [Hz] of features and fit (default: whole FRF)");
+  app.add_option("--extras", flags.extras, "Also fit delay, friction or both (delay,friction)");
+  app.add_option("--min-coherence", flags.min_coherence,
+                 "Lines below it are not used for the features")
+      ->capture_default_str();
+}
+
+void validate(const MatchFlags& flags) { static_cast<void>(choose(flags)); }
+
+Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const MatchSource& source,
+                        const std::string& out_file) {
+  match::MatchOptions c = choose(flags);
+  std::tie(c.band_lo_hz, c.band_hi_hz) = band_option(flags.band, frf);
+  const match::MatchOutcome r = match::match_frf(frf, c);
+  if (r.status != match::MatchStatus::ok) return failure(source, c, flags, r.status, r.message);
+  match::ModelFile file = match::model_file(r, c);
+  file.source_file = source.file;
+  file.source_sha256 = match::sha256_file(source.file);
+  file.generator = "frfkit " FRFKIT_VERSION;
+  match::write_model_file(out_file, file);
+  return success(source, c, flags, r, file, out_file);
 }
 
 }  // namespace frfkit::cli

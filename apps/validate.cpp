@@ -45,15 +45,13 @@ std::string errors_line(const char* what, const match::TrackingErrors& e) {
          frf::format_double(e.acceleration_rad_s2) + " rad/s²\n";
 }
 
-Outcome validate(const ValidateFlags& f, bool json) {
+/// The flags as validation options for a plant of model type `plant_model` (the thesis's gains
+/// unless given). Throws InputError naming the flag.
+match::ValidationOptions validation_options(const ValidateFlags& f, const std::string& plant_model,
+                                            bool has_inverse) {
   using frf::InputError;
-  check_output(f.out_file, json);
-  if (f.series == "-") throw InputError("", 0, "--series", "needs a file (stdout is the summary)");
-  const frf::PlantModel plant = frf::read_plant_model(f.plant);
-  const std::optional<match::InverseParams> inverse = match::read_validation_inverse(f.inverse);
-
   match::ValidationOptions options;
-  if (!inverse) {
+  if (!has_inverse) {
     if (f.feedforward_given) {
       throw InputError("", 0, "--feedforward",
                        "needs an inverse model (--inverse none is PID only)");
@@ -64,7 +62,7 @@ Outcome validate(const ValidateFlags& f, bool json) {
   }
   options.compensation = *match::compensation_mode_from_string(f.compensation);
   match::ServoGains& g = options.servo.gains;
-  g = match::thesis_gains(plant.model);
+  g = match::thesis_gains(plant_model);
   if (!std::isnan(f.k_p)) g.k_p = f.k_p;
   if (!std::isnan(f.k_v)) g.k_v = f.k_v;
   if (!std::isnan(f.T_i)) g.T_i = f.T_i;
@@ -76,13 +74,14 @@ Outcome validate(const ValidateFlags& f, bool json) {
   } catch (const InputError& e) {
     throw InputError("", 0, flag_of(e.field()), e.reason());
   }
+  return options;
+}
 
-  const match::ValidationReport report{plant.model, match::inverse_name(inverse), options,
-                                       match::validate_tracking(plant.system, inverse, options)};
+/// The summary and the human text of a run that `report` records.
+Outcome summarise(const ValidateFlags& f, const match::ValidationReport& report, bool has_inverse) {
   const match::ValidationResult& r = report.result;
-  match::write_validation_result(f.out_file, report);
-  if (!f.series.empty()) match::write_validation_series(f.series, r);
-
+  const match::ValidationOptions& options = report.options;
+  const match::ServoGains& g = options.servo.gains;
   Outcome out;
   out.summary = nlohmann::json::parse(match::validation_result_json(report));
   out.summary["command"] = "validate";
@@ -90,11 +89,12 @@ Outcome validate(const ValidateFlags& f, bool json) {
   out.summary["output"] = f.out_file;
   if (!f.series.empty()) out.summary["series"] = f.series;
   std::ostringstream human;
-  human << "frfkit validate: " << plant.model << " plant, "
-        << (inverse ? report.inverse + " inverse (" + std::string(to_string(options.feedforward)) +
-                          " feed-forward, compensation " +
-                          std::string(to_string(options.compensation)) + ")"
-                    : std::string("PID only"))
+  human << "frfkit validate: " << report.plant << " plant, "
+        << (has_inverse
+                ? report.inverse + " inverse (" + std::string(to_string(options.feedforward)) +
+                      " feed-forward, compensation " +
+                      std::string(to_string(options.compensation)) + ")"
+                : std::string("PID only"))
         << ", gains k_p " << frf::format_double(g.k_p) << " k_v " << frf::format_double(g.k_v)
         << " T_i " << frf::format_double(g.T_i) << ", " << frf::format_double(r.sample_rate_hz)
         << " Hz, " << frf::format_double(r.duration_s) << " s\n";
@@ -108,6 +108,21 @@ Outcome validate(const ValidateFlags& f, bool json) {
   if (!f.series.empty()) human << "  series -> " << f.series << "\n";
   out.human = human.str();
   return out;
+}
+
+Outcome validate(const ValidateFlags& f, bool json) {
+  check_output(f.out_file, json);
+  if (f.series == "-") {
+    throw frf::InputError("", 0, "--series", "needs a file (stdout is the summary)");
+  }
+  const frf::PlantModel plant = frf::read_plant_model(f.plant);
+  const std::optional<match::InverseModel> inverse = match::read_validation_inverse(f.inverse);
+  const match::ValidationOptions options = validation_options(f, plant.model, inverse.has_value());
+  const match::ValidationReport report{plant.model, match::inverse_name(inverse), options,
+                                       match::validate_tracking(plant.system, inverse, options)};
+  match::write_validation_result(f.out_file, report);
+  if (!f.series.empty()) match::write_validation_series(f.series, report.result);
+  return summarise(f, report, inverse.has_value());
 }
 
 }  // namespace

@@ -48,11 +48,10 @@ int execute(const Command& command) {
 }
 
 void add_output_option(CLI::App& app, std::string& file, const std::string& help,
-                       bool output_file_alias) {
-  app.add_option("-o,--output", file, help);
-  if (output_file_alias) {
-    app.add_option("--output-file", file, "Deprecated spelling of --output")->group("");
-  }
+                       bool output_alias) {
+  app.add_option("-o,--output-file", file, help);
+  if (output_alias)
+    app.add_option("--output", file, "Deprecated spelling of --output-file")->group("");
 }
 
 void check_output(const std::string& out_file, bool json) {

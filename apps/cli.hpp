@@ -39,11 +39,12 @@ struct Command {
 /// Adds `--json` to a subcommand.
 std::shared_ptr<bool> add_json_flag(CLI::App& app);
 
-/// Registers the output file flag, `-o,--output FILE` (docs/FORMATS.md §5). With
-/// `output_file_alias` the former spelling `--output-file` is accepted too, as a deprecated alias
-/// hidden from --help, for the commands that had it.
+/// Registers the output file flag, `-o,--output-file FILE`, the one spelling of every command
+/// (docs/FORMATS.md §5). With `output_alias` the former `--output` is accepted too, as a
+/// deprecated alias hidden from --help, in the commands that had it (where `--output` does not
+/// name an output column or signal).
 void add_output_option(CLI::App& app, std::string& file, const std::string& help,
-                       bool output_file_alias = false);
+                       bool output_alias = false);
 
 /// The checks of `-o FILE` every writing subcommand makes: throws InputError("-o") when no
 /// output file is given and ("--json") for `--json` with `-o -` (docs/FORMATS.md §5).

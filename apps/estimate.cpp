@@ -287,8 +287,7 @@ Command add_estimate(CLI::App& root) {
   app->add_option("LOG", flags->logs, "Time logs (docs/FORMATS.md §1) of one experiment")
       ->required();
   add_estimate_options(*app, flags->estimate);
-  app->add_option("-o,--output-file", flags->out_file,
-                  "Output FRF (docs/FORMATS.md §2), - for stdout");
+  add_output_option(*app, flags->out_file, "Output FRF (docs/FORMATS.md §2), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

@@ -18,7 +18,7 @@ Command add_excite(CLI::App& root) {
   auto flags = std::make_shared<Flags>();
   CLI::App* app = root.add_subcommand("excite", "Write the excitation alone (t, tau_m) as CSV");
   add_excitation_flags(*app, flags->excitation);
-  add_output_option(*app, flags->output, "Output CSV (docs/FORMATS.md §1), - for stdout");
+  add_output_option(*app, flags->output, "Output CSV (docs/FORMATS.md §1), - for stdout", true);
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

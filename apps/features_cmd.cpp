@@ -24,7 +24,8 @@ Command add_features(CLI::App& root) {
   app->add_option("--band", flags->band, "Band LO:HI [Hz] (default: the whole FRF)");
   app->add_option("--min-coherence", flags->min_coherence, "Lines below it are not used")
       ->capture_default_str();
-  add_output_option(*app, flags->out_file, "Output features (docs/FORMATS.md §3), - for stdout");
+  add_output_option(*app, flags->out_file, "Output features (docs/FORMATS.md §3), - for stdout",
+                    true);
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

@@ -22,8 +22,7 @@ Command add_identify(CLI::App& root) {
   app->add_option("LOG", flags->log, "Time log (docs/FORMATS.md §1)")->required();
   add_estimate_options(*app, flags->estimate);
   add_match_options(*app, flags->match);
-  app->add_option("-o,--output-file", flags->out_file,
-                  "Output model (docs/FORMATS.md §4), - for stdout");
+  add_output_option(*app, flags->out_file, "Output model (docs/FORMATS.md §4), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

@@ -22,7 +22,7 @@ Command add_match(CLI::App& root) {
                   "FRF file (docs/FORMATS.md §2), motor acceleration over torque")
       ->required();
   add_match_options(*app, flags->match);
-  add_output_option(*app, flags->out_file, "Output model (docs/FORMATS.md §4), - for stdout", true);
+  add_output_option(*app, flags->out_file, "Output model (docs/FORMATS.md §4), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

@@ -38,8 +38,7 @@ Command add_response(CLI::App& root) {
   app->add_option("--hold", flags->hold, "Hold of the sampled-data response")
       ->check(CLI::IsMember({"zoh", "foh"}))
       ->capture_default_str();
-  app->add_option("-o,--output-file", flags->output,
-                  "Output FRF (docs/FORMATS.md §2), - for stdout");
+  add_output_option(*app, flags->output, "Output FRF (docs/FORMATS.md §2), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

@@ -254,7 +254,7 @@ Command add_simulate(CLI::App& root) {
       ->delimiter(',');
   app->add_option("--digits", flags->digits,
                   "Significant digits of the data, 1-17 (default: shortest round trip)");
-  add_output_option(*app, flags->output, "Output log (docs/FORMATS.md §1), - for stdout");
+  add_output_option(*app, flags->output, "Output log (docs/FORMATS.md §1), - for stdout", true);
   auto json = add_json_flag(*app);
   return {app,
           [flags, json] {

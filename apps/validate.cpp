@@ -157,8 +157,7 @@ Command add_validate(CLI::App& root) {
   app->add_option("--series", flags->series,
                   "Also write the run's time series (CSV: t, link/motor references and "
                   "measurements, torques)");
-  add_output_option(*app, flags->out_file, "Output result (docs/FORMATS.md §6), - for stdout",
-                    true);
+  add_output_option(*app, flags->out_file, "Output result (docs/FORMATS.md §6), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
           [flags, json, feedforward] {

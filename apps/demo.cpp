@@ -310,8 +310,8 @@ Outcome run_demo(const std::string& out_dir) {
   }
   // The two-mass truth: the closed form of the plant's lowest pair (docs/FORMATS.md §8).
   const match::TwoMassParams lowest =
-      match::closed_form_two_mass(1.0 / plant.total_inertia, d.zeros[0].omega_rad_s,
-                                  d.poles[0].omega_rad_s)
+      match::closed_form_two_mass(
+          {1.0 / plant.total_inertia, d.zeros[0].omega_rad_s, d.poles[0].omega_rad_s})
           .params;
   d.models = match_models(d.frf, truth, lowest, d.log, out_dir);
   const frf::Features& feat = d.models[1].outcome.features;

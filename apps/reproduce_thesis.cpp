@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -12,6 +11,7 @@
 
 #include "cli.hpp"
 #include "frf/error.hpp"
+#include "frf/exact_frf.hpp"
 #include "frf/features.hpp"
 #include "frf/plant_model.hpp"
 #include "frf/state_space.hpp"
@@ -113,17 +113,8 @@ const std::vector<RowSpec> kRows = {
 // The plant's exact motor FRF, acc_m / τ_m, 0.05–50 Hz on 1500 log-spaced lines, and its
 // features (docs/MATH.md §7).
 frf::Features exact_features(const frf::StateSpace& plant) {
-  constexpr int kLines = 1500;
-  std::vector<double> omega(kLines);
-  frf::Frf frf;
-  for (int i = 0; i < kLines; ++i) {
-    const double f = 0.05 * std::pow(1000.0, i / (kLines - 1.0));
-    frf.freq_hz.push_back(f);
-    omega[static_cast<std::size_t>(i)] = 2.0 * std::numbers::pi * f;
-  }
-  const Eigen::MatrixXcd G = frf::frequency_response(plant, omega);
-  for (int i = 0; i < kLines; ++i) frf.G.push_back(G(2, i));  // row acc_m
-  return frf::extract_features(frf, {});
+  return frf::extract_features(
+      frf::exact_frf(plant, {.f0_hz = 0.05, .f1_hz = 50.0, .points = 1500}), {});
 }
 
 // The row's inverse model, and what it was matched from.

@@ -108,12 +108,12 @@ BENCHMARK(BM_NloptThreeMassFit)->Unit(benchmark::kMillisecond);
 
 void BM_ClosedFormTwoMass(benchmark::State& state) {
   const std::array<double, 3> in{27.78, 12.91, 31.62};  // Fig 2.7's DC gain and pair
-  if (match::closed_form_two_mass(in[0], in[1], in[2]).status != match::MatchStatus::ok) {
+  if (match::closed_form_two_mass({in[0], in[1], in[2]}).status != match::MatchStatus::ok) {
     state.SkipWithError("no two-mass solution");
   }
   for (auto _ : state) {
     benchmark::DoNotOptimize(in.data());
-    const match::TwoMassMatch m = match::closed_form_two_mass(in[0], in[1], in[2]);
+    const match::TwoMassMatch m = match::closed_form_two_mass({in[0], in[1], in[2]});
     benchmark::DoNotOptimize(m.params.J_m);
   }
 }
@@ -121,14 +121,14 @@ BENCHMARK(BM_ClosedFormTwoMass);
 
 void BM_ClosedFormThreeMass(benchmark::State& state) {
   const std::array<double, 5> in{1.0 / 0.096, 6.0446, 19.497, 14.650, 32.177};  // Fig 2.10
-  if (match::closed_form_three_mass(in[0], in[1], in[2], in[3], in[4]).status !=
+  if (match::closed_form_three_mass({in[0], in[1], in[2], in[3], in[4]}).status !=
       match::MatchStatus::ok) {
     state.SkipWithError("no three-mass solution");
   }
   for (auto _ : state) {
     benchmark::DoNotOptimize(in.data());
     const match::ThreeMassMatch m =
-        match::closed_form_three_mass(in[0], in[1], in[2], in[3], in[4]);
+        match::closed_form_three_mass({in[0], in[1], in[2], in[3], in[4]});
     benchmark::DoNotOptimize(m.params.J_m);
   }
 }

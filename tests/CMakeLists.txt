@@ -46,4 +46,17 @@ add_custom_command(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/examples.cpp"
   COMMENT "Collecting the header and README examples")
 add_executable(frfkit_examples "${CMAKE_CURRENT_BINARY_DIR}/examples.cpp")
 target_link_libraries(frfkit_examples PRIVATE frfkit::frf frfkit::match frfkit_warnings)
+# An example shows a value it does not go on to use.
+target_compile_options(frfkit_examples PRIVATE -Wno-unused-variable -Wno-unused-but-set-variable)
 add_test(NAME examples_compile COMMAND frfkit_examples)
+
+# No function of the libraries or the command line is longer than 80 lines (docs/DESIGN.md), and
+# the check can fail.
+file(GLOB_RECURSE FRFKIT_CODE CONFIGURE_DEPENDS
+  "${PROJECT_SOURCE_DIR}/libfrf/*.[ch]pp" "${PROJECT_SOURCE_DIR}/libmatch/*.[ch]pp"
+  "${PROJECT_SOURCE_DIR}/apps/*.[ch]pp")
+add_test(NAME function_lengths COMMAND Python3::Interpreter
+  "${PROJECT_SOURCE_DIR}/scripts/function_lengths.py" --max 80 ${FRFKIT_CODE})
+add_test(NAME function_lengths_detects COMMAND bash
+  "${CMAKE_CURRENT_SOURCE_DIR}/function_lengths_detects.sh"
+  "${PROJECT_SOURCE_DIR}/scripts/function_lengths.py")

@@ -50,7 +50,7 @@ TEST(ClosedForm, TwoMassFromUndampedFrequenciesOfTheThesisSets) {
     undamped_pairs(truth.chain(), z, p);
     ASSERT_EQ(z.size(), 1U);
     const match::TwoMassMatch m =
-        match::closed_form_two_mass(1.0 / truth.total_inertia(), z[0].omega, p[0].omega);
+        match::closed_form_two_mass({1.0 / truth.total_inertia(), z[0].omega, p[0].omega});
     ASSERT_EQ(m.status, match::MatchStatus::ok) << m.message;
     const std::string what = "k_g " + std::to_string(k_g);
     expect_relative(m.params.J_m, truth.J_m, 1e-9, what + " J_m");
@@ -70,7 +70,7 @@ TEST(ClosedForm, ThreeMassFromUndampedFrequenciesOfTheThesisSets) {
     undamped_pairs(truth.chain(), z, p);
     ASSERT_EQ(z.size(), 2U);
     const match::ThreeMassMatch m = match::closed_form_three_mass(
-        1.0 / truth.total_inertia(), z[0].omega, z[1].omega, p[0].omega, p[1].omega);
+        {1.0 / truth.total_inertia(), z[0].omega, z[1].omega, p[0].omega, p[1].omega});
     ASSERT_EQ(m.status, match::MatchStatus::ok) << m.message;
     const std::string what = "k_g " + std::to_string(k_g);
     expect_relative(m.params.J_m, truth.J_m, 1e-9, what + " J_m");
@@ -87,27 +87,27 @@ TEST(ClosedForm, DampingFromTheAntiResonanceZetaInvertsMathSection2) {
   const double wz = std::sqrt(truth.k_g / truth.J_g);
   const double wp = std::sqrt(truth.k_g * truth.total_inertia() / (truth.J_m * truth.J_g));
   const match::TwoMassMatch m =
-      match::closed_form_two_mass(1.0 / truth.total_inertia(), wz, wp, zeta_z);
+      match::closed_form_two_mass({1.0 / truth.total_inertia(), wz, wp, zeta_z});
   ASSERT_EQ(m.status, match::MatchStatus::ok);
   expect_relative(m.params.d_g, truth.d_g, 1e-12, "d_g");
 }
 
 TEST(ClosedForm, NonInterlacingPairsAndNoPositiveSolutionAreStatuses) {
-  const match::TwoMassMatch swapped = match::closed_form_two_mass(27.0, 30.0, 12.0);
+  const match::TwoMassMatch swapped = match::closed_form_two_mass({27.0, 30.0, 12.0});
   EXPECT_EQ(swapped.status, match::MatchStatus::not_interlacing);
   EXPECT_NE(swapped.message.find("must lie below the resonance"), std::string::npos)
       << swapped.message;
-  const match::TwoMassMatch no_dc = match::closed_form_two_mass(-1.0, 12.0, 30.0);
+  const match::TwoMassMatch no_dc = match::closed_form_two_mass({-1.0, 12.0, 30.0});
   EXPECT_EQ(no_dc.status, match::MatchStatus::no_positive_solution);
 
   const match::ThreeMassMatch crossed =
-      match::closed_form_three_mass(10.0, 10.0, 20.0, 25.0, 40.0);  // ω_z2 < ω_p1
+      match::closed_form_three_mass({10.0, 10.0, 20.0, 25.0, 40.0});  // ω_z2 < ω_p1
   EXPECT_EQ(crossed.status, match::MatchStatus::not_interlacing);
   EXPECT_EQ(crossed.message,
             "the pairs 1.59155 Hz / 3.97887 Hz and 3.1831 Hz / 6.3662 Hz do not interlace "
             "(ω_z1 < ω_p1 < ω_z2 < ω_p2)");
 
-  const match::ThreeMassMatch no_dc3 = match::closed_form_three_mass(0.0, 10.0, 20.0, 15.0, 40.0);
+  const match::ThreeMassMatch no_dc3 = match::closed_form_three_mass({0.0, 10.0, 20.0, 15.0, 40.0});
   EXPECT_EQ(no_dc3.status, match::MatchStatus::no_positive_solution);
   EXPECT_EQ(no_dc3.message, "the DC gain 0 is not positive: no total inertia");
 }
@@ -123,7 +123,7 @@ TEST(ClosedForm, EveryInterlacingSetGivesAChainWithThosePairs) {
     const double p1 = z1 * std::exp(step(gen));
     const double z2 = p1 * std::exp(step(gen));
     const double p2 = z2 * std::exp(step(gen));
-    const match::ThreeMassMatch m = match::closed_form_three_mass(7.0, z1, z2, p1, p2);
+    const match::ThreeMassMatch m = match::closed_form_three_mass({7.0, z1, z2, p1, p2});
     ASSERT_EQ(m.status, match::MatchStatus::ok) << m.message;
     std::vector<Truth> z;
     std::vector<Truth> p;
@@ -144,7 +144,7 @@ TEST(AppendixE1, ConvergesToTheClosedFormWhenJgExceedsJm) {
   std::vector<Truth> p;
   undamped_pairs(truth.chain(), z, p);
   const match::TwoMassMatch m =
-      match::appendix_e1(1.0 / truth.total_inertia(), z[0].omega, p[0].omega);
+      match::appendix_e1({1.0 / truth.total_inertia(), z[0].omega, p[0].omega});
   ASSERT_EQ(m.status, match::MatchStatus::ok) << m.message;
   expect_relative(m.params.J_m, truth.J_m, 1e-9, "J_m");
   expect_relative(m.params.J_g, truth.J_g, 1e-9, "J_g");
@@ -161,12 +161,12 @@ TEST(AppendixE1, ReportsDivergenceWhenJgIsBelowJm) {
   std::vector<Truth> p;
   undamped_pairs(truth.chain(), z, p);
   const match::TwoMassMatch m =
-      match::appendix_e1(1.0 / truth.total_inertia(), z[0].omega, p[0].omega);
+      match::appendix_e1({1.0 / truth.total_inertia(), z[0].omega, p[0].omega});
   EXPECT_EQ(m.status, match::MatchStatus::diverged);
   EXPECT_NE(m.message.find("r = ω_z²/(ω_p² − ω_z²) = 5"), std::string::npos) << m.message;
   // The closed form has no such limit.
   const match::TwoMassMatch c =
-      match::closed_form_two_mass(1.0 / truth.total_inertia(), z[0].omega, p[0].omega);
+      match::closed_form_two_mass({1.0 / truth.total_inertia(), z[0].omega, p[0].omega});
   ASSERT_EQ(c.status, match::MatchStatus::ok);
   expect_relative(c.params.J_m, truth.J_m, 1e-9, "J_m");
 }

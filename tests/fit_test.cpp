@@ -99,7 +99,7 @@ TwoMassParams damped_start(const TwoMassParams& p) {
   const double J_tot = p.total_inertia();
   const auto z = natural_frequencies({p.k_g, p.d_g, p.J_g});
   const auto q = natural_frequencies({J_tot * p.k_g, J_tot * p.d_g, p.J_m * p.J_g});
-  const auto m = match::closed_form_two_mass(1.0 / J_tot, z.at(0), q.at(0));
+  const auto m = match::closed_form_two_mass({1.0 / J_tot, z.at(0), q.at(0)});
   EXPECT_EQ(m.status, MatchStatus::ok) << m.message;
   return m.params;
 }
@@ -118,7 +118,7 @@ ThreeMassParams damped_start(const ThreeMassParams& p) {
       p.J_m * p.J_g * p.J_l};
   const auto z = natural_frequencies(n);
   const auto q = natural_frequencies(d);
-  const auto m = match::closed_form_three_mass(1.0 / Jt, z.at(0), z.at(1), q.at(0), q.at(1));
+  const auto m = match::closed_form_three_mass({1.0 / Jt, z.at(0), z.at(1), q.at(0), q.at(1)});
   EXPECT_EQ(m.status, MatchStatus::ok) << m.message;
   return m.params;
 }

@@ -291,7 +291,7 @@ TEST_F(MatchCli, LowestPairOfTheThreeMassPlantIsItsClosedForm) {
   const double wz = std::sqrt(lower_root(Jg * Jl, -(Jg * kl + Jl * kg + Jl * kl), kg * kl));
   const double wp = std::sqrt(lower_root(
       Jm * Jg * Jl, -(Jg * Jl * kg + Jm * Jg * kl + Jm * Jl * kg + Jm * Jl * kl), Jt * kg * kl));
-  const match::TwoMassMatch want = match::closed_form_two_mass(1.0 / Jt, wz, wp, 0.003 * wz);
+  const match::TwoMassMatch want = match::closed_form_two_mass({1.0 / Jt, wz, wp, 0.003 * wz});
   ASSERT_EQ(want.status, match::MatchStatus::ok);
   const fs::path log = simulated_log("thesis_fig_2_10", "foh");
   const auto model = model_from("identify " + log.string() +

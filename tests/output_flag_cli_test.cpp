@@ -33,7 +33,7 @@ TEST_F(OutputFlagCli, EveryCommandListsOutputFileAndNotTheDeprecatedSpelling) {
 }
 
 TEST_F(OutputFlagCli, SimulateWritesTheSameLogThroughEverySpelling) {
-  const std::string base = "simulate --plant " + kPlant + " --duration 1 ";
+  const std::string base = "simulate --plant " + kPlant + " --duration 1 --fade 0.1 ";
   for (const std::string flag : {"-o", "--output-file", "--output"}) {
     const fs::path out = path("log" + std::to_string(flag.size()) + ".csv");
     const CliRun r = run(base + flag + " " + out.string());

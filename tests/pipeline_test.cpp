@@ -48,7 +48,7 @@ TEST(Pipeline, TwoMassLowestPairFitOnAThreeMassPlantIsTheClosedFormOfItsLowestPa
   ASSERT_EQ(zeros.size(), 2U);
   ASSERT_EQ(poles.size(), 2U);
   const match::TwoMassMatch want =
-      match::closed_form_two_mass(1.0 / kFig210.total_inertia(), zeros[0].omega, poles[0].omega);
+      match::closed_form_two_mass({1.0 / kFig210.total_inertia(), zeros[0].omega, poles[0].omega});
   ASSERT_EQ(want.status, match::MatchStatus::ok);
 
   match::MatchOptions o;  // method ceres by default

@@ -40,11 +40,14 @@ namespace frf {
 ///
 /// Cost per sample: two short lines through pipes; in steady state no allocation.
 ///
-///     frf::ExternalPlant plant("python3 my_plant.py", {.sample_rate_hz = 1000});
-///     std::vector<double> tau = frf::chirp(opts), acc(tau.size());
-///     frf::OutputBlock out;
-///     out.acc_m = acc;
-///     plant.step(tau, out);
+/// ```cpp
+/// frf::ExternalPlant plant("python3 my_plant.py", {.sample_rate_hz = 1000});
+/// const std::vector<double> tau = frf::chirp({}, 1000.0);
+/// std::vector<double> acc(tau.size());
+/// frf::OutputBlock out;
+/// out.acc_m = acc;
+/// plant.step(tau, out);
+/// ```
 class ExternalPlant final : public Plant {
  public:
   struct Options {

@@ -70,7 +70,11 @@ struct LpmOptions {
 /// factorisations per output line with no allocation per line. Thread safe: the library
 /// serialises its FFTW planning (with WelchSpectra's) internally.
 ///
-///     const frf::Frf g = frf::lpm(tau, acc, 1000.0, {.f0_hz = 0.2, .f1_hz = 20.0});
+/// ```cpp
+/// const frf::TimeLog log = frf::read_log("log.csv");
+/// const frf::Frf g = frf::lpm(log.column("tau_m"), log.column("acc_m"), 1000.0,
+///                             {.f0_hz = 0.2, .f1_hz = 20.0});
+/// ```
 Frf lpm(std::span<const double> u, std::span<const double> y, double sample_rate_hz,
         const LpmOptions& options);
 

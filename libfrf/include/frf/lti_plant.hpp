@@ -17,9 +17,12 @@ namespace frf {
 /// rigid-body double integrator) densely. Give a chain as decoupled_state_space() so
 /// that its rigid-body mode stands apart and the rest is modal.
 ///
-///     const frf::Chain chain = frf::two_mass_chain({.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g =
-///     30e-3}); frf::LtiPlant plant(frf::decoupled_state_space(chain), frf::kChainOutputs,
-///                         {.sample_rate_hz = 1000.0, .hold = frf::Hold::zoh});
+/// ```cpp
+/// const frf::Chain chain =
+///     frf::two_mass_chain({.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3});
+/// frf::LtiPlant plant(frf::decoupled_state_space(chain), frf::kChainOutputs,
+///                     {.sample_rate_hz = 1000.0, .hold = frf::Hold::zoh});
+/// ```
 class LtiPlant final : public Plant {
  public:
   struct Options {

@@ -27,12 +27,15 @@ struct OutputBlock {
 /// the direct response to tau[k] (acc_m[k] = C x(t_k) + D tau[k]). A new or reset
 /// plant is at rest at t_0 = 0.
 ///
-///     const frf::Chain chain = frf::two_mass_chain(6e-3, 30e-3, 5.0, 30e-3);
-///     frf::LtiPlant plant(frf::decoupled_state_space(chain), frf::kChainOutputs,
-///                         {.sample_rate_hz = 1000.0});
-///     const std::vector<double> tau = frf::chirp(frf::ChirpOptions{}, plant.sample_rate_hz());
-///     std::vector<double> acc(tau.size());
-///     plant.step(tau, {.acc_m = acc});
+/// ```cpp
+/// const frf::Chain chain =
+///     frf::two_mass_chain({.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3});
+/// frf::LtiPlant plant(frf::decoupled_state_space(chain), frf::kChainOutputs,
+///                     {.sample_rate_hz = 1000.0});
+/// const std::vector<double> tau = frf::chirp(frf::ChirpOptions{}, plant.sample_rate_hz());
+/// std::vector<double> acc(tau.size());
+/// plant.step(tau, {.acc_m = acc});
+/// ```
 class Plant {
  public:
   virtual ~Plant() = default;

@@ -17,8 +17,10 @@ namespace frf {
 /// sample. Units are SI, motor side (`t` [s], `tau_m` [N·m], `acc_m` [rad/s²], …); columns with
 /// other names are kept as they are.
 ///
-///     frf::TimeLog log = frf::read_log("log.csv");
-///     const std::vector<double>& tau = log.column("tau_m");
+/// ```cpp
+/// const frf::TimeLog log = frf::read_log("log.csv");
+/// const std::vector<double>& tau = log.column("tau_m");
+/// ```
 struct TimeLog {
   /// "# key: value" lines in file order (`format` first once written), keys unique.
   Metadata metadata;

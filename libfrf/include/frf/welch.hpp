@@ -65,9 +65,13 @@ struct WelchOptions {
 /// with scaling='density', average='mean') of an input u, an output y and optionally an
 /// instrument r (the closed-loop reference), over every segment of every record added.
 ///
-///     frf::WelchSpectra s(1000.0, {.segment_samples = 8192}, u.size());
-///     s.add_record(u, y);
-///     frf::Frf h = frf::estimate_frf(s, frf::Estimator::h1);
+/// ```cpp
+/// const frf::TimeLog log = frf::read_log("log.csv");
+/// const std::vector<double>& u = log.column("tau_m");
+/// frf::WelchSpectra s(1000.0, {.segment_samples = 8192}, u.size());
+/// s.add_record(u, log.column("acc_m"));
+/// const frf::Frf h = frf::estimate_frf(s, frf::Estimator::h1);
+/// ```
 ///
 /// The FFTW plan (real to complex, FFTW_ESTIMATE: a measured plan transforms about 5 % faster
 /// but costs 0.3 s to make at 8192 points, more than all the transforms of a 1e7-sample log)

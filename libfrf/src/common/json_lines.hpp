@@ -8,6 +8,13 @@
 
 namespace frf {
 
+/// A JSON text and the name its errors give it (the file's path): what the readers of plant,
+/// model and trajectory files take, one argument so that the two strings cannot be swapped.
+struct JsonSource {
+  const std::string& text;
+  std::string name;
+};
+
 /// The line (from 1) of byte `pos` of `text` (the last line for pos past the end).
 std::size_t line_at(const std::string& text, std::size_t pos);
 

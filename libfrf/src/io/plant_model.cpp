@@ -19,14 +19,9 @@ namespace {
 using nlohmann::json;
 
 /// A plant file's JSON text and the name its errors give.
-struct PlantText {
-  const std::string& text;
-  std::string name;
-};
-
 class Reader {
  public:
-  explicit Reader(PlantText source) : text_(source.text), name_(std::move(source.name)) {}
+  explicit Reader(JsonSource source) : text_(source.text), name_(std::move(source.name)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& parent,
                          const std::string& reason) const {

@@ -53,13 +53,27 @@ struct ThreeMassMatch {
   double omega_z1 = 0.0, omega_z2 = 0.0, omega_p1 = 0.0, omega_p2 = 0.0;  ///< [rad/s]
 };
 
+/// A two-mass model's pair as measured (docs/MATH.md §8).
+struct TwoMassPair {
+  double dc_gain = 0.0;  ///< 1/J_tot [(rad/s²)/(N·m)]
+  double omega_z = 0.0;  ///< anti-resonance [rad/s]
+  double omega_p = 0.0;  ///< resonance [rad/s]
+  double zeta_z = 0.0;   ///< the anti-resonance's damping ratio; 0 gives d_g = 0
+};
+
+/// A three-mass model's two pairs as measured (docs/MATH.md §8).
+struct ThreeMassPairs {
+  double dc_gain = 0.0;                   ///< 1/J_tot [(rad/s²)/(N·m)]
+  double omega_z1 = 0.0, omega_z2 = 0.0;  ///< anti-resonances [rad/s]
+  double omega_p1 = 0.0, omega_p2 = 0.0;  ///< resonances [rad/s]
+};
+
 /// docs/MATH.md §8, two-mass: J_tot = 1/dc_gain, J_m = J_tot ω_z²/ω_p², J_g = J_tot − J_m,
 /// k_g = J_g ω_z², and d_g = 2 ζ_z √(J_g k_g) (docs/MATH.md §2; 0 by default). Status
 /// not_interlacing unless 0 < ω_z < ω_p, no_positive_solution for a non-positive or
 /// non-finite dc_gain. Exact for the undamped frequencies; O(1) and allocation-free apart
 /// from the message.
-TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p,
-                                  double zeta_z = 0.0);
+TwoMassMatch closed_form_two_mass(const TwoMassPair& pair);
 
 /// docs/MATH.md §8, three-mass, with a₁ = ω_z1² + ω_z2², a₀ = ω_z1² ω_z2², b₁, b₀ likewise:
 /// J_m = J_tot a₀/b₀, k_g = J_m (b₁ − a₁), J_g = k_g / (a₁ − a₀ (J_tot − J_m)/k_g),
@@ -67,8 +81,7 @@ TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p
 /// status not_interlacing unless 0 < ω_z1 < ω_p1 < ω_z2 < ω_p2, no_positive_solution (naming
 /// the parameter) when J_g, J_l or k_l is not positive. This is also Appendix E.2 (the
 /// thesis's "symbolic solver" solution of the same four equations).
-ThreeMassMatch closed_form_three_mass(double dc_gain, double omega_z1, double omega_z2,
-                                      double omega_p1, double omega_p2);
+ThreeMassMatch closed_form_three_mass(const ThreeMassPairs& pairs);
 
 /// Options of the thesis's Appendix E.1 iteration.
 struct AppendixE1Options {
@@ -83,8 +96,7 @@ struct AppendixE1Options {
 /// otherwise. Status diverged (with r in the message) when r ≥ 1 or an iterate leaves
 /// (0, J_tot); not_converged after max_iterations; otherwise the closed form's parameters
 /// (d_g = 0) and the iteration count.
-TwoMassMatch appendix_e1(double dc_gain, double omega_z, double omega_p,
-                         const AppendixE1Options& options = {});
+TwoMassMatch appendix_e1(const TwoMassPair& pair, const AppendixE1Options& options = {});
 
 /// The two-mass match of features by a strategy: the pair it names (natural frequencies),
 /// the features' DC gain, and d_g from the anti-resonance's ζ. Status no_pair_in_band when

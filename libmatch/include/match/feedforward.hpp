@@ -73,11 +73,15 @@ struct MotorReference {
 /// integration error. The trajectory must be smooth enough: the exact two-mass inverse needs
 /// φ_l⁽⁴⁾ (φ_l⁽⁵⁾ if d_g = 0), the three-mass φ_l⁽⁴⁾…⁽⁶⁾; otherwise the constructor throws.
 ///
-///     match::Trajectory traj({});
-///     match::Feedforward ff(traj, match::ThreeMassParams{...}, {});
-///     const match::MotorReference r = ff.evaluate(0.7);   // any t
-///     std::vector<match::MotorReference> held(6000);
-///     ff.sample(0.0005, 0.001, held);                     // mid-interval torques, 1 kHz
+/// ```cpp
+/// const match::Trajectory traj({});
+/// const match::ThreeMassParams plant{.J_m = 6e-3, .J_g = 0.03, .J_l = 0.06,
+///                                    .k_g = 5, .k_l = 5, .d_g = 0.03, .d_l = 0.03};
+/// const match::Feedforward ff(traj, plant, {});
+/// const match::MotorReference r = ff.evaluate(0.7);  // any t
+/// std::vector<match::MotorReference> held(6000);
+/// ff.sample(0.0005, 0.001, held);  // mid-interval torques, 1 kHz
+/// ```
 ///
 /// Immutable after construction, so one instance may be shared between threads.
 class Feedforward {

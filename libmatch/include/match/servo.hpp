@@ -25,6 +25,14 @@ struct ServoOptions {
   double period_s() const { return 1.0 / sample_rate_hz; }
 };
 
+/// What the servo takes at one sample t_k: the motor references, the measurements, and the
+/// feed-forward torque.
+struct ServoInput {
+  double pos_ref = 0.0, vel_ref = 0.0;  ///< φ_m,ref [rad], φ̇_m,ref [rad/s]
+  double pos_m = 0.0, vel_m = 0.0;      ///< φ_m [rad], φ̇_m [rad/s]
+  double torque_ff = 0.0;               ///< τ_ffw [N·m]
+};
+
 /// The sampled servo of docs/MATH.md §11 on the motor side:
 ///
 ///     e_v = k_p (φ_m,ref − φ_m) + φ̇_m,ref − φ̇_m,   τ = τ_ffw + k_v (e_v + I/T_i),
@@ -37,10 +45,10 @@ class Servo {
   /// Validates the options (throws frf::InputError).
   explicit Servo(const ServoOptions& options);
 
-  double step(double pos_ref, double vel_ref, double pos_m, double vel_m, double torque_ff) {
-    const double e_v = k_p_ * (pos_ref - pos_m) + vel_ref - vel_m;
+  double step(const ServoInput& in) {
+    const double e_v = k_p_ * (in.pos_ref - in.pos_m) + in.vel_ref - in.vel_m;
     integral_ += period_ * e_v;
-    return torque_ff + k_v_ * (e_v + integral_ / T_i_);
+    return in.torque_ff + k_v_ * (e_v + integral_ / T_i_);
   }
   void reset() { integral_ = 0.0; }
 

@@ -12,10 +12,12 @@ namespace match {
 /// SHA-256 (FIPS 180-4), for the `source.sha256` of a model file (docs/FORMATS.md §4): which log or
 /// FRF the parameters came from.
 ///
-///     match::Sha256 h;
-///     h.update(chunk1);
-///     h.update(chunk2);
-///     std::string hex = h.hex();  // 64 lower-case hex digits
+/// ```cpp
+/// match::Sha256 h;
+/// h.update("first chunk");
+/// h.update("second chunk");
+/// const std::string hex = h.hex();  // 64 lower-case hex digits
+/// ```
 ///
 /// Streaming: O(n) time, O(1) memory; not constant-time (no secrets are hashed here).
 class Sha256 {

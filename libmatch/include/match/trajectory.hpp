@@ -43,9 +43,11 @@ struct TrajectoryMaxima {
 /// derivatives vanish and the antiderivatives are polynomials in the moments of the windows),
 /// so no difference of large powers is ever taken, long moves with short windows included.
 ///
-///     match::Trajectory traj({});      // the thesis's move: 1.5 s, 7 windows
-///     std::array<double, 7> d;
-///     traj.evaluate(0.4, d);           // q, q̇, q̈, …, q⁽⁶⁾ at t = 0.4 s
+/// ```cpp
+/// const match::Trajectory traj({});  // the thesis's move: 1.5 s, 7 windows
+/// std::array<double, 7> d{};
+/// traj.evaluate(0.4, d);  // q, q̇, q̈, …, q⁽⁶⁾ at t = 0.4 s
+/// ```
 class Trajectory {
  public:
   /// Validates the options (throws frf::InputError).

@@ -100,9 +100,14 @@ struct ValidationResult {
 /// angle_speed; γ = α for angle) by least squares, and the reported run feeds the corrected
 /// reference into the inverse model (match::Feedforward, CompensationRelation).
 ///
-///     const frf::StateSpace plant = frf::decoupled_state_space(three_mass.chain());
-///     const match::ValidationResult r = match::validate_tracking(plant, two_mass_inverse, {});
-///     if (r.status == match::ValidationStatus::ok) use(r.max_error.angle_rad);
+/// ```cpp
+/// const match::ThreeMassParams truth{.J_m = 6e-3, .J_g = 0.03, .J_l = 0.06,
+///                                    .k_g = 5, .k_l = 5, .d_g = 0.03, .d_l = 0.03};
+/// const match::TwoMassParams two_mass{.J_m = 6e-3, .J_g = 0.09, .k_g = 2.9, .d_g = 0.03};
+/// const frf::StateSpace plant = frf::decoupled_state_space(truth.chain());
+/// const match::ValidationResult r = match::validate_tracking(plant, two_mass, {});
+/// const double angle_rad = r.max_error.angle_rad;  // when r.status is ValidationStatus::ok
+/// ```
 ///
 /// Throws frf::InputError for invalid options or inverse parameters, a missing inverse with a
 /// feed-forward, or a plant without the four output rows or without a positive acc_m

@@ -194,8 +194,11 @@ Run run_loop(const SampledPlant& plant, const Trajectory& traj, const Feedforwar
   for (std::size_t k = 0; k < samples; ++k) {
     y.noalias() = d.C * x;
     const MotorReference& ref = at_sample[k];
-    const double u =
-        servo.step(ref.position, ref.velocity, y(kOutPosM), y(kOutVelM), mid[k].torque);
+    const double u = servo.step({.pos_ref = ref.position,
+                                 .vel_ref = ref.velocity,
+                                 .pos_m = y(kOutPosM),
+                                 .vel_m = y(kOutVelM),
+                                 .torque_ff = mid[k].torque});
     y += d.D * u;
     add_errors(link[k], y, r.max_error, sq);
     if (calibrate) add_calibration(ref, link[k], y, run.calibration);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <ostream>
 #include <sstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -24,7 +25,7 @@ using nlohmann::ordered_json;
 
 class Reader {
  public:
-  Reader(const std::string& text, const std::string& name) : text_(text), name_(name) {}
+  explicit Reader(frf::JsonSource source) : text_(source.text), name_(std::move(source.name)) {}
 
   // `field` may be indexed ("limits[2]"): the line is that of its key.
   [[noreturn]] void fail(const std::string& field, const std::string& reason) const {
@@ -46,7 +47,7 @@ class Reader {
 
  private:
   const std::string& text_;
-  const std::string& name_;
+  std::string name_;
 };
 
 std::string read_text(const std::string& path) {
@@ -75,7 +76,7 @@ TrajectoryOptions parse_trajectory(const std::string& text, const std::string& n
     frf::throw_json_syntax_error(name, text, e.byte, e.what());
   }
   if (!doc.is_object()) throw frf::InputError(name, 1, "json", "a trajectory is a JSON object");
-  const Reader r(text, name);
+  const Reader r({.text = text, .name = name});
   const json& format = r.get(doc, "format");
   if (!format.is_string() || format.get<std::string>() != "frfkit.trajectory/1") {
     r.fail("format", "expected \"frfkit.trajectory/1\", got " + format.dump());

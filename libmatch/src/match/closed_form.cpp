@@ -74,7 +74,8 @@ std::optional<Strategy> strategy_from_string(std::string_view name) {
   return std::nullopt;
 }
 
-TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p, double zeta_z) {
+TwoMassMatch closed_form_two_mass(const TwoMassPair& pair) {
+  const auto [dc_gain, omega_z, omega_p, zeta_z] = pair;
   TwoMassMatch m;
   m.dc_gain = dc_gain;
   m.omega_z = omega_z;
@@ -103,8 +104,8 @@ TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p
   return m;
 }
 
-ThreeMassMatch closed_form_three_mass(double dc_gain, double omega_z1, double omega_z2,
-                                      double omega_p1, double omega_p2) {
+ThreeMassMatch closed_form_three_mass(const ThreeMassPairs& pairs) {
+  const auto [dc_gain, omega_z1, omega_z2, omega_p1, omega_p2] = pairs;
   ThreeMassMatch m;
   m.dc_gain = dc_gain;
   m.omega_z1 = omega_z1;
@@ -156,9 +157,10 @@ ThreeMassMatch closed_form_three_mass(double dc_gain, double omega_z1, double om
   return m;
 }
 
-TwoMassMatch appendix_e1(double dc_gain, double omega_z, double omega_p,
-                         const AppendixE1Options& options) {
-  TwoMassMatch m = closed_form_two_mass(dc_gain, omega_z, omega_p);
+TwoMassMatch appendix_e1(const TwoMassPair& pair, const AppendixE1Options& options) {
+  const double dc_gain = pair.dc_gain, omega_z = pair.omega_z, omega_p = pair.omega_p;
+  TwoMassMatch m =
+      closed_form_two_mass({.dc_gain = dc_gain, .omega_z = omega_z, .omega_p = omega_p});
   if (m.status != MatchStatus::ok) return m;
   const double J_tot = 1.0 / dc_gain;
   const double wz2 = omega_z * omega_z;
@@ -212,7 +214,10 @@ TwoMassMatch match_two_mass(const frf::Features& features, Strategy strategy) {
                                                              : features.anti_resonances[0];
   const frf::Section& p =
       strategy == Strategy::lowest_pair ? features.resonances[0] : features.resonances[n - 1];
-  TwoMassMatch m = closed_form_two_mass(features.dc_gain, z.omega_rad_s, p.omega_rad_s, z.zeta);
+  TwoMassMatch m = closed_form_two_mass({.dc_gain = features.dc_gain,
+                                         .omega_z = z.omega_rad_s,
+                                         .omega_p = p.omega_rad_s,
+                                         .zeta_z = z.zeta});
   if (m.status == MatchStatus::ok) m.message += " (" + std::string(to_string(strategy)) + ")";
   return m;
 }
@@ -227,10 +232,11 @@ ThreeMassMatch match_three_mass(const frf::Features& features) {
         std::to_string(std::min(features.anti_resonances.size(), features.resonances.size()));
     return m;
   }
-  return closed_form_three_mass(features.dc_gain, features.anti_resonances[0].omega_rad_s,
-                                features.anti_resonances[1].omega_rad_s,
-                                features.resonances[0].omega_rad_s,
-                                features.resonances[1].omega_rad_s);
+  return closed_form_three_mass({.dc_gain = features.dc_gain,
+                                 .omega_z1 = features.anti_resonances[0].omega_rad_s,
+                                 .omega_z2 = features.anti_resonances[1].omega_rad_s,
+                                 .omega_p1 = features.resonances[0].omega_rad_s,
+                                 .omega_p2 = features.resonances[1].omega_rad_s});
 }
 
 }  // namespace match

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -211,18 +210,21 @@ void FitOptions::validate() const {
 }
 
 FitOptions options_for(const frf::Frf& frf, FitOptions base) {
-  if (const auto hold = frf::find_meta(frf.metadata, "hold")) {
+  const frf::Metadata& meta = frf.metadata;
+  if (const auto hold = frf::find_meta(meta, "hold")) {
     const auto h = frf::hold_from_string(*hold);
-    if (!h) fail("hold", "unknown hold '" + *hold + "' (zoh or foh)");
+    if (!h) {
+      throw frf::InputError(meta.file, meta.line("hold"), "hold",
+                            "unknown hold '" + *hold + "' (zoh or foh)");
+    }
     base.hold = *h;
   }
-  if (const auto rate = frf::find_meta(frf.metadata, "sample_rate_hz")) {
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(rate->data(), rate->data() + rate->size(), v);
-    if (ec != std::errc() || end != rate->data() + rate->size() || !(std::isfinite(v) && v > 0.0)) {
-      fail("sample_rate_hz", "must be a positive number, got '" + *rate + "'");
+  if (const auto rate = frf::meta_number(meta, "sample_rate_hz")) {
+    if (!(*rate > 0.0)) {
+      throw frf::InputError(meta.file, meta.line("sample_rate_hz"), "sample_rate_hz",
+                            "must be positive, got " + num(*rate));
     }
-    base.sample_rate_hz = v;
+    base.sample_rate_hz = *rate;
   }
   return base;
 }

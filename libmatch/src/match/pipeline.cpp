@@ -34,7 +34,7 @@ void closed_form(const frf::Features& feat, const MatchOptions& o, MatchOutcome&
     out.strategy = std::string(to_string(o.strategy));
     if (m.status == MatchStatus::ok && o.method == Method::appendix_e) {
       const double d_g = m.params.d_g;  // E.1 leaves damping to be tuned: keep the closed form's
-      m = appendix_e1(m.dc_gain, m.omega_z, m.omega_p);
+      m = appendix_e1({m.dc_gain, m.omega_z, m.omega_p});
       if (m.status == MatchStatus::ok) m.params.d_g = d_g;
     }
     out.status = m.status;

@@ -184,12 +184,19 @@ std::string in_folder(const std::string& dir, const std::string& name) {
   return (std::filesystem::path(dir) / name).string();
 }
 
+/// Where the demo reads its log and writes its files.
+struct DemoFiles {
+  std::string log;      ///< the bundled log, the model files' source
+  std::string out_dir;  ///< the folder of every file written
+};
+
 /// The two_mass (lowest pair) and three_mass matches of `frf`, each written to
 /// OUT/MODEL.json when ok. `truth` holds the plant's parameters, `lowest` the closed form of
 /// its lowest pair: the two-mass truth, whose damping has no true value.
 std::vector<Matched> match_models(const frf::Frf& frf, const match::InverseModel& truth,
-                                  const match::TwoMassParams& lowest, const std::string& log,
-                                  const std::string& out_dir) {
+                                  const match::TwoMassParams& lowest, const DemoFiles& files) {
+  const std::string& log = files.log;
+  const std::string& out_dir = files.out_dir;
   std::vector<Matched> models(2);
   models[0].label = "two_mass (lowest pair)";
   models[0].options.model = match::ModelType::two_mass;
@@ -313,7 +320,7 @@ Outcome run_demo(const std::string& out_dir) {
       match::closed_form_two_mass(
           {1.0 / plant.total_inertia, d.zeros[0].omega_rad_s, d.poles[0].omega_rad_s})
           .params;
-  d.models = match_models(d.frf, truth, lowest, d.log, out_dir);
+  d.models = match_models(d.frf, truth, lowest, {.log = d.log, .out_dir = out_dir});
   const frf::Features& feat = d.models[1].outcome.features;
   if (feat.status == frf::Features::Status::ok) {
     frf::write_features(in_folder(out_dir, "features.json"), feat, d.frf);

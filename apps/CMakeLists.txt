@@ -4,6 +4,7 @@ file(GLOB FRFKIT_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_library(frfkit_app_settings INTERFACE)
 target_link_libraries(frfkit_app_settings INTERFACE frfkit::frf frfkit::match
   nlohmann_json::nlohmann_json CLI11::CLI11 frfkit_warnings)
+target_include_directories(frfkit_app_settings INTERFACE ${PROJECT_SOURCE_DIR}/libfrf/src)
 target_compile_definitions(frfkit_app_settings INTERFACE
   FRFKIT_VERSION="${PROJECT_VERSION}"
   FRFKIT_SOURCE_DATASETS="${FRFKIT_SOURCE_DATASETS}"

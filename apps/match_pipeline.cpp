@@ -2,10 +2,10 @@
 #include "match_pipeline.hpp"
 
 #include <cstddef>
-#include <iomanip>
 #include <sstream>
 #include <tuple>
 
+#include "common/text.hpp"
 #include "frf/error.hpp"
 #include "frf/features.hpp"
 #include "match/closed_form.hpp"
@@ -73,12 +73,6 @@ match::MatchOptions choose(const MatchFlags& f) {
   return c;
 }
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(6) << v;
-  return s.str();
-}
-
 Outcome failure(const MatchSource& source, const match::MatchOptions& c, const MatchFlags& f,
                 match::MatchStatus status, const std::string& message) {
   Outcome out;
@@ -104,9 +98,9 @@ Outcome success(const MatchSource& source, const match::MatchOptions& c, const M
   std::ostringstream lines;
   for (const auto& [name, value] : match::named_parameters(file.model)) {
     params[name] = value;
-    lines << "  " << name << " " << num(value);
+    lines << "  " << name << " " << frf::num(value);
     for (const auto& [sname, sd] : file.std) {
-      if (sname == name) lines << " ± " << num(sd);
+      if (sname == name) lines << " ± " << frf::num(sd);
     }
     lines << "\n";
   }
@@ -133,8 +127,8 @@ Outcome success(const MatchSource& source, const match::MatchOptions& c, const M
   human << "frfkit " << source.command << ": " << match::to_string(c.model) << " by "
         << flags.method
         << (file.iterations > 0 ? " (" + std::to_string(file.iterations) + " iterations)" : "")
-        << ", rms " << num(file.rms_db) << " dB / " << num(file.rms_deg) << " deg in "
-        << num(file.band_lo_hz) << "-" << num(file.band_hi_hz) << " Hz -> "
+        << ", rms " << frf::num(file.rms_db) << " dB / " << frf::num(file.rms_deg) << " deg in "
+        << frf::num(file.band_lo_hz) << "-" << frf::num(file.band_hi_hz) << " Hz -> "
         << (out_file == "-" ? "stdout" : out_file) << "\n"
         << "  matched: " << r.message << "\n";
   if (!fit_message.empty()) human << "  fit: " << fit_message << "\n";

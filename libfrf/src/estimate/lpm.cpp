@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <Eigen/QR>
 
+#include "common/text.hpp"
 #include "fftw_r2c.hpp"
 #include "frf/error.hpp"
 #include "frf/sensor.hpp"
@@ -45,10 +46,6 @@ using Regressor =
     Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows, kMaxCols>;
 using Column = Eigen::Matrix<cd, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxRows, 1>;
 using Params = Eigen::Matrix<cd, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxCols, 1>;
-
-[[noreturn]] void fail(const std::string& field, const std::string& reason) {
-  throw InputError("", 0, field, reason);
-}
 
 void check_record(const char* field, std::span<const double> x) {
   for (std::size_t i = 0; i < x.size(); ++i) {

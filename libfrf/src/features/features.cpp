@@ -6,7 +6,6 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
-#include <iomanip>
 #include <limits>
 #include <numbers>
 #include <ostream>
@@ -19,6 +18,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
+#include "common/enum_names.hpp"
+#include "common/text.hpp"
 #include "frf/error.hpp"
 #include "frf/metadata.hpp"
 
@@ -28,7 +29,6 @@ namespace {
 using Complex = std::complex<double>;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kMaxPairsLimit = 10;
-constexpr double kBandTolerance = 1e-9;  // relative slack at the FRF's first and last line
 constexpr double kCancelOmega = 1e-3;    // |ω_z − ω_p|/ω_p below this: a cancelling pair
 constexpr double kCancelZeta = 0.5;      // … with |ζ_z − ζ_p| ≤ this · max(ζ_z, ζ_p)
 constexpr double kCloseSections = 0.05;  // neighbouring sections closer than 5 %: a warning
@@ -39,8 +39,6 @@ constexpr double kZetaDefault = 0.05;  // start when the half-power width is not
 constexpr int kMaxIterations = 200;
 constexpr std::size_t kMinLines = 6;     // fewer gated lines in band: nothing to pick
 constexpr std::size_t kMinFrfLines = 3;  // check_frf: fewer lines is not an FRF to look at
-// docs/MATH.md §8: the weight γ²/(1 − min(γ², kMaxWeightCoherence)) stays finite at γ² = 1.
-constexpr double kMaxWeightCoherence = 0.999;
 // Half-power ζ (docs/MATH.md §7): the crossing is looked for within this factor in ω of the
 // extremum, and the ζ found is kept in [kHalfPowerZetaMin, kHalfPowerZetaMax] (a start value:
 // a crossing next to the extremum, or none within reach, must not start the fit at ζ ≈ 0 or ≫ 1).
@@ -72,17 +70,6 @@ constexpr double kMinWeightedDispersion = 1.0;
 // frequency f: twice its half-power half-width, at least 2 %.
 constexpr double kNearZetas = 2.0;
 constexpr double kNearMin = 0.02;
-
-[[noreturn]] void fail(const std::string& field, const std::string& reason) {
-  throw InputError("", 0, field, reason);
-}
-
-/// Six significant digits, for messages.
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(6) << v;
-  return s.str();
-}
 
 /// A line used for picking and fitting: ω [rad/s], the measured G, its weight (docs/MATH.md §8).
 struct Line {
@@ -490,8 +477,6 @@ std::string why_rejected(const Model& m, double omega_lo, double omega_hi) {
   return {};
 }
 
-std::string band_text(double lo, double hi) { return num(lo) + "–" + num(hi) + " Hz"; }
-
 /// The band's limits with kBandTolerance slack: the lines extract_features looks at.
 struct Band {
   double lo;
@@ -516,7 +501,7 @@ GatedLines gate_lines(const Frf& frf, const Band& band, double min_coherence) {
     if (!frf.coherence.empty()) {
       const double c = frf.coherence[i];
       if (c < min_coherence) continue;
-      w = c / (1.0 - std::min(c, kMaxWeightCoherence));
+      w = coherence_weight(c);
     }
     out.lines.push_back({kTwoPi * f, frf.G[i], w});
   }
@@ -792,14 +777,13 @@ void FeatureOptions::validate() const {
   }
 }
 
-std::string_view to_string(Features::Status s) {
-  return s == Features::Status::ok ? "ok" : "no_pair_in_band";
-}
+constexpr frfkit::EnumNames<Features::Status, 2> kStatusNames{
+    {{{Features::Status::ok, "ok"}, {Features::Status::no_pair_in_band, "no_pair_in_band"}}}};
+
+std::string_view to_string(Features::Status s) { return kStatusNames.name(s); }
 
 std::optional<Features::Status> features_status_from_string(std::string_view name) {
-  if (name == "ok") return Features::Status::ok;
-  if (name == "no_pair_in_band") return Features::Status::no_pair_in_band;
-  return std::nullopt;
+  return kStatusNames.value(name);
 }
 
 Features extract_features(const Frf& frf, const FeatureOptions& options) {

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <string>
 
+#include "common/text.hpp"
 #include "frf/error.hpp"
 
 namespace match {
@@ -25,9 +26,7 @@ constexpr std::array<double, 18> kInverseFactorial = [] {
   return f;
 }();
 
-[[noreturn]] void fail(const std::string& field, const std::string& reason) {
-  throw frf::InputError("", 0, field, reason);
-}
+using frf::fail;
 
 }  // namespace
 

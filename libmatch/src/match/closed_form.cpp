@@ -2,24 +2,19 @@
 #include "match/closed_form.hpp"
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <string>
 #include <utility>
+
+#include "common/enum_names.hpp"
+#include "common/text.hpp"
 
 namespace match {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
 
-/// Six significant digits, for messages (std::to_chars: no stream, no locale, so that a
-/// match's message costs little beside its arithmetic).
-std::string num(double v) {
-  std::array<char, 32> buf{};
-  const auto r =
-      std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general, 6);
-  return {buf.data(), r.ptr};
-}
+using frf::num;
 
 std::string hz(double omega) {
   std::string out = num(omega / kTwoPi);
@@ -29,49 +24,31 @@ std::string hz(double omega) {
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
-constexpr std::array<std::pair<MatchStatus, std::string_view>, 6> kStatusNames{{
-    {MatchStatus::ok, "ok"},
-    {MatchStatus::no_pair_in_band, "no_pair_in_band"},
-    {MatchStatus::not_interlacing, "not_interlacing"},
-    {MatchStatus::no_positive_solution, "no_positive_solution"},
-    {MatchStatus::diverged, "diverged"},
-    {MatchStatus::not_converged, "not_converged"},
-}};
+constexpr frfkit::EnumNames<MatchStatus, 6> kStatusNames{
+    {{{MatchStatus::ok, "ok"},
+      {MatchStatus::no_pair_in_band, "no_pair_in_band"},
+      {MatchStatus::not_interlacing, "not_interlacing"},
+      {MatchStatus::no_positive_solution, "no_positive_solution"},
+      {MatchStatus::diverged, "diverged"},
+      {MatchStatus::not_converged, "not_converged"}}}};
 
-constexpr std::array<std::pair<Strategy, std::string_view>, 3> kStrategyNames{{
-    {Strategy::lowest_pair, "lowest_pair"},
-    {Strategy::terminal_pair, "terminal_pair"},
-    {Strategy::highest_pair, "highest_pair"},
-}};
+constexpr frfkit::EnumNames<Strategy, 3> kStrategyNames{
+    {{{Strategy::lowest_pair, "lowest_pair"},
+      {Strategy::terminal_pair, "terminal_pair"},
+      {Strategy::highest_pair, "highest_pair"}}}};
 
 }  // namespace
 
-std::string_view to_string(MatchStatus s) {
-  for (const auto& [v, name] : kStatusNames) {
-    if (v == s) return name;
-  }
-  return "unknown";
-}
+std::string_view to_string(MatchStatus s) { return kStatusNames.name(s); }
 
 std::optional<MatchStatus> match_status_from_string(std::string_view name) {
-  for (const auto& [v, n] : kStatusNames) {
-    if (n == name) return v;
-  }
-  return std::nullopt;
+  return kStatusNames.value(name);
 }
 
-std::string_view to_string(Strategy s) {
-  for (const auto& [v, name] : kStrategyNames) {
-    if (v == s) return name;
-  }
-  return "unknown";
-}
+std::string_view to_string(Strategy s) { return kStrategyNames.name(s); }
 
 std::optional<Strategy> strategy_from_string(std::string_view name) {
-  for (const auto& [v, n] : kStrategyNames) {
-    if (n == name) return v;
-  }
-  return std::nullopt;
+  return kStrategyNames.value(name);
 }
 
 TwoMassMatch closed_form_two_mass(double dc_gain, double omega_z, double omega_p, double zeta_z) {

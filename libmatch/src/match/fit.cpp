@@ -18,6 +18,8 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include "common/enum_names.hpp"
+#include "common/text.hpp"
 #include "fit_model.hpp"
 #include "fit_solve.hpp"
 #include "frf/error.hpp"
@@ -30,22 +32,15 @@ using Complex = std::complex<double>;
 using detail::Api;
 using detail::FitLines;
 
-constexpr double kZetaStart = 0.02;      // damping ratio of a damping that starts at 0
-constexpr double kBandTolerance = 1e-9;  // relative slack at the FRF's first and last line
-constexpr double kWeightCap = 0.999;     // docs/MATH.md §8: w = γ²/(1 − min(γ², 0.999))
+using frf::band_text;
+using frf::fail;
+using frf::kBandTolerance;
+using frf::num;
 
-[[noreturn]] void fail(const std::string& field, const std::string& reason) {
-  throw frf::InputError("", 0, field, reason);
-}
+constexpr double kZetaStart = 0.02;  // damping ratio of a damping that starts at 0
 
-std::string num(double v) { return frf::format_double(v); }
-
-std::string band_text(double lo, double hi) { return num(lo) + "–" + num(hi) + " Hz"; }
-
-constexpr std::array<std::pair<FitMethod, std::string_view>, 2> kMethodNames{{
-    {FitMethod::ceres, "ceres"},
-    {FitMethod::nlopt, "nlopt"},
-}};
+constexpr frfkit::EnumNames<FitMethod, 2> kMethodNames{
+    {{{FitMethod::ceres, "ceres"}, {FitMethod::nlopt, "nlopt"}}}};
 
 /// The weighted lines of the band (docs/MATH.md §8), after checking the FRF and the band.
 FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parameters,
@@ -65,7 +60,7 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
     double w = 1.0;
     if (!frf.coherence.empty()) {
       const double c = frf.coherence[i];
-      w = c / (1.0 - std::min(c, kWeightCap));
+      w = frf::coherence_weight(c);
     }
     if (!(w > 0.0)) continue;  // coherence 0: the line carries nothing
     const double omega = detail::kTwoPi * f;
@@ -186,18 +181,10 @@ bool inverse_normal_matrix(const ceres::CostFunction& cost, const double* x, int
 
 }  // namespace detail
 
-std::string_view to_string(FitMethod m) {
-  for (const auto& [v, name] : kMethodNames) {
-    if (v == m) return name;
-  }
-  return "unknown";
-}
+std::string_view to_string(FitMethod m) { return kMethodNames.name(m); }
 
 std::optional<FitMethod> fit_method_from_string(std::string_view name) {
-  for (const auto& [v, n] : kMethodNames) {
-    if (n == name) return v;
-  }
-  return std::nullopt;
+  return kMethodNames.value(name);
 }
 
 void FitOptions::validate() const {

@@ -18,6 +18,7 @@
 #include <ceres/ceres.h>
 #include <Eigen/Core>
 
+#include "common/text.hpp"
 #include "fit_model.hpp"
 #include "frf/error.hpp"
 #include "match/fit.hpp"
@@ -195,10 +196,10 @@ inline void error_figures(const FitLines& lines, const Cost& cost, const double*
     sum_re += re * re;
     sum_im += im * im;
   }
-  const auto kd = static_cast<double>(k);
-  result.rms_log_error = std::sqrt((sum_re + sum_im) / kd);
-  result.rms_db = 20.0 / std::numbers::ln10 * std::sqrt(sum_re / kd);
-  result.rms_deg = 180.0 / std::numbers::pi * std::sqrt(sum_im / kd);
+  const frf::RmsFigures e = frf::rms_figures(sum_re, sum_im, k);
+  result.rms_log_error = e.log;
+  result.rms_db = e.db;
+  result.rms_deg = e.deg;
 }
 
 /// Standard deviations: the covariance (J^T J)^{-1} of the weighted residuals at the solution x,

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "match/pipeline.hpp"
 
-#include <array>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -10,6 +9,8 @@
 #include <variant>
 #include <vector>
 
+#include "common/enum_names.hpp"
+#include "common/text.hpp"
 #include "frf/error.hpp"
 #include "frf/hold.hpp"
 
@@ -18,12 +19,10 @@ namespace {
 
 using Method = MatchOptions::Method;
 
-constexpr std::array<std::pair<Method, std::string_view>, 4> kMethods{{
-    {Method::closed_form, "closed_form"},
-    {Method::appendix_e, "appendix_e"},
-    {Method::ceres, "ceres"},
-    {Method::nlopt, "nlopt"},
-}};
+constexpr frfkit::EnumNames<Method, 4> kMethods{{{{Method::closed_form, "closed_form"},
+                                                  {Method::appendix_e, "appendix_e"},
+                                                  {Method::ceres, "ceres"},
+                                                  {Method::nlopt, "nlopt"}}}};
 
 /// docs/MATH.md §8's closed form, d_g from ζ_z1 and, for three masses, stiffness-proportional
 /// dampings d = β k with β the mean of 2ζ/ω over the four sections: every mode of such a chain,
@@ -70,14 +69,10 @@ void closed_form(const frf::Features& feat, const MatchOptions& o, MatchOutcome&
   out.three_mass_start = std::move(m);
 }
 
-struct Errors {
-  double log = 0.0, db = 0.0, deg = 0.0;
-};
-
 /// Unweighted rms errors of the model's FRF against `frf` on the lines in [lo, hi] (as the fit
 /// reports them): the sampled-data FRF when the FRF's hold is zoh at a known rate (docs/MATH.md
 /// §6), continuous otherwise.
-Errors model_errors(const frf::Frf& frf, const InverseModel& model, double lo, double hi) {
+frf::RmsFigures model_errors(const frf::Frf& frf, const InverseModel& model, double lo, double hi) {
   std::vector<double> omega;
   std::vector<std::complex<double>> measured;
   for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
@@ -95,17 +90,13 @@ Errors model_errors(const frf::Frf& frf, const InverseModel& model, double lo, d
   } else {
     for (const double w : omega) G.push_back(motor_frf(model, {0.0, w}));
   }
-  double sum_log = 0.0, sum_db = 0.0, sum_deg = 0.0;
+  double sum_re2 = 0.0, sum_im2 = 0.0;
   for (std::size_t i = 0; i < omega.size(); ++i) {
     const std::complex<double> e = std::log(G[i] / measured[i]);
-    sum_log += std::norm(e);
-    const double db = 20.0 * e.real() / std::numbers::ln10;
-    const double deg = e.imag() * 180.0 / std::numbers::pi;
-    sum_db += db * db;
-    sum_deg += deg * deg;
+    sum_re2 += e.real() * e.real();
+    sum_im2 += e.imag() * e.imag();
   }
-  const auto n = static_cast<double>(omega.size());
-  return {std::sqrt(sum_log / n), std::sqrt(sum_db / n), std::sqrt(sum_deg / n)};
+  return frf::rms_figures(sum_re2, sum_im2, omega.size());
 }
 
 /// The strategy-aware band [Hz] of a two-mass fit on features with ≥ 2 pairs (header note):
@@ -126,13 +117,11 @@ std::pair<double, double> strategy_band(const frf::Features& feat, Strategy s) {
   return {std::max(lo, feat.band_lo_hz), std::min(hi, feat.band_hi_hz)};
 }
 
-std::string num(double v) { return frf::format_double(v); }
-
 /// The closed form's (or Appendix E's) parameters as the final result: start "features", the rms
 /// errors on the features' band.
 void closed_form_result(const frf::Frf& frf, MatchOutcome& out) {
   FitResult& r = out.fit;
-  const Errors e = model_errors(frf, r.model, r.band_lo_hz, r.band_hi_hz);
+  const frf::RmsFigures e = model_errors(frf, r.model, r.band_lo_hz, r.band_hi_hz);
   r.rms_log_error = e.log;
   r.rms_db = e.db;
   r.rms_deg = e.deg;
@@ -156,7 +145,7 @@ void fit_from_closed_form(const frf::Frf& frf, const MatchOptions& options, Matc
     std::tie(base.band_lo_hz, base.band_hi_hz) = strategy_band(feat, options.strategy);
     note = std::to_string(feat.resonances.size()) + " pairs in the features: " + out.strategy +
            " fit of the damping only (frequencies and inertias held at the closed form) in " +
-           num(base.band_lo_hz) + "-" + num(base.band_hi_hz) + " Hz";
+           frf::num(base.band_lo_hz) + "-" + frf::num(base.band_hi_hz) + " Hz";
   }
   const FitOptions fit_options = options_for(frf, base);
   FitResult fit = two ? fit_two_mass(frf, std::get<TwoMassParams>(out.fit.model), fit_options)
@@ -182,18 +171,10 @@ void MatchOptions::validate() const {
   frf::check_band_option(band_lo_hz, band_hi_hz);
 }
 
-std::string_view to_string(MatchOptions::Method m) {
-  for (const auto& [k, n] : kMethods) {
-    if (k == m) return n;
-  }
-  return "?";
-}
+std::string_view to_string(MatchOptions::Method m) { return kMethods.name(m); }
 
 std::optional<MatchOptions::Method> match_method_from_string(std::string_view name) {
-  for (const auto& [k, n] : kMethods) {
-    if (n == name) return k;
-  }
-  return std::nullopt;
+  return kMethods.value(name);
 }
 
 MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include "common/enum_names.hpp"
 #include "fftw_r2c.hpp"
 #include "frf/error.hpp"
 
@@ -130,26 +131,14 @@ void require_sample_rate(double fs) {
 }  // namespace
 }  // namespace detail
 
-std::string_view to_string(Window w) {
-  switch (w) {
-    case Window::hann:
-      return "hann";
-    case Window::hamming:
-      return "hamming";
-    case Window::flattop:
-      return "flattop";
-    case Window::rectangular:
-      return "rectangular";
-  }
-  return "?";
-}
+constexpr frfkit::EnumNames<Window, 4> kWindowNames{{{{Window::hann, "hann"},
+                                                      {Window::hamming, "hamming"},
+                                                      {Window::flattop, "flattop"},
+                                                      {Window::rectangular, "rectangular"}}}};
 
-std::optional<Window> window_from_string(std::string_view name) {
-  for (Window w : {Window::hann, Window::hamming, Window::flattop, Window::rectangular}) {
-    if (name == to_string(w)) return w;
-  }
-  return std::nullopt;
-}
+std::string_view to_string(Window w) { return kWindowNames.name(w); }
+
+std::optional<Window> window_from_string(std::string_view name) { return kWindowNames.value(name); }
 
 std::vector<double> window_values(Window w, std::size_t n) {
   std::vector<double> out(n, 1.0);
@@ -180,44 +169,25 @@ std::vector<double> window_values(Window w, std::size_t n) {
   return out;
 }
 
-std::string_view to_string(Detrend d) {
-  switch (d) {
-    case Detrend::none:
-      return "none";
-    case Detrend::mean:
-      return "mean";
-    case Detrend::linear:
-      return "linear";
-  }
-  return "?";
-}
+constexpr frfkit::EnumNames<Detrend, 3> kDetrendNames{
+    {{{Detrend::none, "none"}, {Detrend::mean, "mean"}, {Detrend::linear, "linear"}}}};
+
+std::string_view to_string(Detrend d) { return kDetrendNames.name(d); }
 
 std::optional<Detrend> detrend_from_string(std::string_view name) {
-  for (Detrend d : {Detrend::none, Detrend::mean, Detrend::linear}) {
-    if (name == to_string(d)) return d;
-  }
-  return std::nullopt;
+  return kDetrendNames.value(name);
 }
 
-std::string_view to_string(Estimator e) {
-  switch (e) {
-    case Estimator::h1:
-      return "h1";
-    case Estimator::h2:
-      return "h2";
-    case Estimator::hv:
-      return "hv";
-    case Estimator::closed_loop:
-      return "closed_loop";
-  }
-  return "?";
-}
+constexpr frfkit::EnumNames<Estimator, 4> kEstimatorNames{
+    {{{Estimator::h1, "h1"},
+      {Estimator::h2, "h2"},
+      {Estimator::hv, "hv"},
+      {Estimator::closed_loop, "closed_loop"}}}};
+
+std::string_view to_string(Estimator e) { return kEstimatorNames.name(e); }
 
 std::optional<Estimator> estimator_from_string(std::string_view name) {
-  for (Estimator e : {Estimator::h1, Estimator::h2, Estimator::hv, Estimator::closed_loop}) {
-    if (name == to_string(e)) return e;
-  }
-  return std::nullopt;
+  return kEstimatorNames.value(name);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/enum_names.hpp"
 #include "frf/error.hpp"
 
 namespace frf {
@@ -102,13 +103,12 @@ double fade_weight(double t, double duration, double fade) {
 
 }  // namespace
 
-std::string_view to_string(Sweep s) { return s == Sweep::log ? "log" : "linear"; }
+constexpr frfkit::EnumNames<Sweep, 2> kSweepNames{
+    {{{Sweep::linear, "linear"}, {Sweep::log, "log"}}}};
 
-std::optional<Sweep> sweep_from_string(std::string_view name) {
-  if (name == "linear") return Sweep::linear;
-  if (name == "log") return Sweep::log;
-  return std::nullopt;
-}
+std::string_view to_string(Sweep s) { return kSweepNames.name(s); }
+
+std::optional<Sweep> sweep_from_string(std::string_view name) { return kSweepNames.value(name); }
 
 void ChirpOptions::validate(double sample_rate_hz) const {
   check_sample_rate(sample_rate_hz);

@@ -12,19 +12,19 @@
 #include <utility>
 #include <vector>
 
+#include "common/enum_names.hpp"
 #include "frf/error.hpp"
 #include "frf/sensor.hpp"
 
 namespace frf {
 
-std::string_view to_string(Injection i) {
-  return i == Injection::reference ? "reference" : "torque";
-}
+constexpr frfkit::EnumNames<Injection, 2> kInjectionNames{
+    {{{Injection::torque, "torque"}, {Injection::reference, "reference"}}}};
+
+std::string_view to_string(Injection i) { return kInjectionNames.name(i); }
 
 std::optional<Injection> injection_from_string(std::string_view name) {
-  if (name == "torque") return Injection::torque;
-  if (name == "reference") return Injection::reference;
-  return std::nullopt;
+  return kInjectionNames.value(name);
 }
 
 void RunOptions::validate() const {

@@ -1,27 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "frf/signal.hpp"
 
+#include "common/enum_names.hpp"
+
 namespace frf {
 
-std::string_view to_string(Signal s) {
-  switch (s) {
-    case Signal::pos_m:
-      return "pos_m";
-    case Signal::vel_m:
-      return "vel_m";
-    case Signal::acc_m:
-      return "acc_m";
-    case Signal::pos_l:
-      return "pos_l";
-  }
-  return "?";
-}
+constexpr frfkit::EnumNames<Signal, 4> kSignalNames{{{{Signal::pos_m, "pos_m"},
+                                                      {Signal::vel_m, "vel_m"},
+                                                      {Signal::acc_m, "acc_m"},
+                                                      {Signal::pos_l, "pos_l"}}}};
 
-std::optional<Signal> signal_from_string(std::string_view name) {
-  for (const Signal s : kAllSignals) {
-    if (to_string(s) == name) return s;
-  }
-  return std::nullopt;
-}
+std::string_view to_string(Signal s) { return kSignalNames.name(s); }
+
+std::optional<Signal> signal_from_string(std::string_view name) { return kSignalNames.value(name); }
 
 }  // namespace frf

@@ -12,6 +12,7 @@
 #include <Eigen/LU>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "common/enum_names.hpp"
 #include "frf/error.hpp"
 
 namespace match {
@@ -255,24 +256,15 @@ std::vector<Eigen::VectorXd> taylor_coefficients(const Trajectory& trajectory,
 
 }  // namespace
 
-std::string_view to_string(FeedforwardKind k) {
-  switch (k) {
-    case FeedforwardKind::none:
-      return "none";
-    case FeedforwardKind::exact:
-      return "exact";
-    case FeedforwardKind::thesis:
-      return "thesis";
-  }
-  return "?";
-}
+constexpr frfkit::EnumNames<FeedforwardKind, 3> kFeedforwardNames{
+    {{{FeedforwardKind::none, "none"},
+      {FeedforwardKind::exact, "exact"},
+      {FeedforwardKind::thesis, "thesis"}}}};
+
+std::string_view to_string(FeedforwardKind k) { return kFeedforwardNames.name(k); }
 
 std::optional<FeedforwardKind> feedforward_kind_from_string(std::string_view name) {
-  for (const FeedforwardKind k :
-       {FeedforwardKind::none, FeedforwardKind::exact, FeedforwardKind::thesis}) {
-    if (to_string(k) == name) return k;
-  }
-  return std::nullopt;
+  return kFeedforwardNames.value(name);
 }
 
 void FeedforwardOptions::validate() const {

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/enum_names.hpp"
 #include "frf/error.hpp"
 
 namespace match {
@@ -244,34 +245,24 @@ std::pair<double, double> fit_line(const std::vector<double>& x, const std::vect
 
 }  // namespace
 
-std::string_view to_string(CompensationMode m) {
-  switch (m) {
-    case CompensationMode::none:
-      return "none";
-    case CompensationMode::angle:
-      return "angle";
-    case CompensationMode::angle_speed:
-      return "angle_speed";
-  }
-  return "?";
-}
+constexpr frfkit::EnumNames<CompensationMode, 3> kCompensationNames{
+    {{{CompensationMode::none, "none"},
+      {CompensationMode::angle, "angle"},
+      {CompensationMode::angle_speed, "angle_speed"}}}};
+
+std::string_view to_string(CompensationMode m) { return kCompensationNames.name(m); }
 
 std::optional<CompensationMode> compensation_mode_from_string(std::string_view name) {
-  for (const CompensationMode m :
-       {CompensationMode::none, CompensationMode::angle, CompensationMode::angle_speed}) {
-    if (to_string(m) == name) return m;
-  }
-  return std::nullopt;
+  return kCompensationNames.value(name);
 }
 
-std::string_view to_string(ValidationStatus s) {
-  return s == ValidationStatus::ok ? "ok" : "unstable";
-}
+constexpr frfkit::EnumNames<ValidationStatus, 2> kValidationStatusNames{
+    {{{ValidationStatus::ok, "ok"}, {ValidationStatus::unstable, "unstable"}}}};
+
+std::string_view to_string(ValidationStatus s) { return kValidationStatusNames.name(s); }
 
 std::optional<ValidationStatus> validation_status_from_string(std::string_view name) {
-  if (name == "ok") return ValidationStatus::ok;
-  if (name == "unstable") return ValidationStatus::unstable;
-  return std::nullopt;
+  return kValidationStatusNames.value(name);
 }
 
 void ValidationOptions::validate() const {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "common/enum_names.hpp"
 #include "frf/error.hpp"
 
 namespace match {
@@ -39,14 +40,13 @@ Complex three_mass_denominator(const ThreeMassParams& p, Complex s) {
 
 }  // namespace
 
-std::string_view to_string(ModelType m) {
-  return m == ModelType::two_mass ? "two_mass" : "three_mass";
-}
+constexpr frfkit::EnumNames<ModelType, 2> kModelNames{
+    {{{ModelType::two_mass, "two_mass"}, {ModelType::three_mass, "three_mass"}}}};
+
+std::string_view to_string(ModelType m) { return kModelNames.name(m); }
 
 std::optional<ModelType> model_type_from_string(std::string_view name) {
-  if (name == "two_mass") return ModelType::two_mass;
-  if (name == "three_mass") return ModelType::three_mass;
-  return std::nullopt;
+  return kModelNames.value(name);
 }
 
 Complex TwoMassParams::motor_frf(Complex s) const {

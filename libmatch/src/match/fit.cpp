@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <complex>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <tuple>
@@ -204,12 +204,9 @@ FitOptions options_for(const frf::Frf& frf, FitOptions base) {
     base.hold = *h;
   }
   if (const auto rate = frf::find_meta(frf.metadata, "sample_rate_hz")) {
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(rate->data(), rate->data() + rate->size(), v);
-    if (ec != std::errc() || end != rate->data() + rate->size() || !(std::isfinite(v) && v > 0.0)) {
-      fail("sample_rate_hz", "must be a positive number, got '" + *rate + "'");
-    }
-    base.sample_rate_hz = v;
+    const std::optional<double> v = frf::parse_number(*rate);
+    if (!(v && *v > 0.0)) fail("sample_rate_hz", "must be a positive number, got '" + *rate + "'");
+    base.sample_rate_hz = *v;
   }
   return base;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/enum_names.hpp"
+#include "common/text.hpp"
 #include "frf/error.hpp"
 #include "frf/sensor.hpp"
 
@@ -28,9 +29,6 @@ std::optional<Injection> injection_from_string(std::string_view name) {
 }
 
 void RunOptions::validate() const {
-  auto fail = [](const char* flag, const std::string& reason) {
-    throw InputError("", 0, flag, reason);
-  };
   if (closed_loop) {
     if (!(servo_kp > 0.0) || !std::isfinite(servo_kp)) {
       fail("--servo-kp", "must be positive in closed loop, got " + format_double(servo_kp));

@@ -13,6 +13,7 @@
 #include <unordered_set>
 
 #include "common/atomic_file.hpp"
+#include "common/text.hpp"
 #include "csv_table.hpp"
 #include "frf/error.hpp"
 
@@ -209,9 +210,6 @@ TimeLog log_from_table(detail::CsvTable table, const std::string& file,
 }  // namespace
 
 void WriteLogOptions::validate(const TimeLog& log) const {
-  auto fail = [](const char* flag, const std::string& reason) {
-    throw InputError("", 0, flag, reason);
-  };
   const std::vector<std::string>& written = columns.empty() ? log.names : columns;
   // The names one option lists: each in the log, written, and given once.
   auto check_names = [&](const char* flag, const std::vector<std::string>& names) {

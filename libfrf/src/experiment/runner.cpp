@@ -12,25 +12,23 @@
 #include <utility>
 #include <vector>
 
+#include "common/enum_names.hpp"
+#include "common/text.hpp"
 #include "frf/error.hpp"
 #include "frf/sensor.hpp"
 
 namespace frf {
 
-std::string_view to_string(Injection i) {
-  return i == Injection::reference ? "reference" : "torque";
-}
+constexpr frfkit::EnumNames<Injection, 2> kInjectionNames{
+    {{{Injection::torque, "torque"}, {Injection::reference, "reference"}}}};
+
+std::string_view to_string(Injection i) { return kInjectionNames.name(i); }
 
 std::optional<Injection> injection_from_string(std::string_view name) {
-  if (name == "torque") return Injection::torque;
-  if (name == "reference") return Injection::reference;
-  return std::nullopt;
+  return kInjectionNames.value(name);
 }
 
 void RunOptions::validate() const {
-  auto fail = [](const char* flag, const std::string& reason) {
-    throw InputError("", 0, flag, reason);
-  };
   if (closed_loop) {
     if (!(servo_kp > 0.0) || !std::isfinite(servo_kp)) {
       fail("--servo-kp", "must be positive in closed loop, got " + format_double(servo_kp));

@@ -14,8 +14,10 @@ std::size_t line_at(const std::string& text, std::size_t pos) {
   return 1 + static_cast<std::size_t>(std::count(text.begin(), end, '\n'));
 }
 
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): the text, then the key path searched in it
 std::size_t line_of_key(const std::string& text, const std::string& key,
                         const std::string& parent) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   std::size_t from = 0;
   for (std::size_t begin = 0; begin < parent.size();) {
     const std::size_t end = std::min(parent.find('.', begin), parent.size());

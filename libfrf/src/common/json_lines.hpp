@@ -20,8 +20,10 @@ std::size_t line_at(const std::string& text, std::size_t pos);
 
 /// The line of the first `"key"` in `text`, after `parent` when given (a dotted path such as
 /// "parameters.damping", found one key after the other), or 0 when it is not there.
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): the text, then the key path searched in it
 std::size_t line_of_key(const std::string& text, const std::string& key,
                         const std::string& parent = "");
+// NOLINTEND(bugprone-easily-swappable-parameters)
 
 /// Throws the InputError for a JSON syntax error: `name`, the line of byte `byte` (as the
 /// parser reports it, one past the offending character), field "json", and the parser's

@@ -324,8 +324,10 @@ struct WelchSpectra::Impl {
     }
   }
   /// acc += conj(A) B.
+  // NOLINTBEGIN(bugprone-easily-swappable-parameters): conj(A) B: the formula's order
   static void add_cross(const std::complex<double>* A, const std::complex<double>* B,
                         std::vector<std::complex<double>>& acc) {
+    // NOLINTEND(bugprone-easily-swappable-parameters)
     for (std::size_t k = 0; k < acc.size(); ++k) {
       const double ar = A[k].real();
       const double ai = A[k].imag();

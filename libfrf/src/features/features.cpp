@@ -190,7 +190,10 @@ struct Model {
 };
 
 /// s²/ω_n² + 2ζ s/ω_n + 1 at s = jω.
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): ω, ω_n, ζ in the order of s²/ω_n² + 2ζ s/ω_n +
+// 1
 Complex section(double omega, double omega_n, double zeta) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   const double x = omega / omega_n;
   return {1.0 - x * x, 2.0 * zeta * x};
 }
@@ -663,7 +666,9 @@ Selection select_count(const std::vector<Candidate>& candidates, const Criterion
 using Sections = std::vector<std::pair<double, double>>;  // (ω, ζ) of zeros or of poles
 
 /// The warning for fitted sections that do not interlace.
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): zeros, then poles, as in every Features field
 std::string interlacing_warning(const Sections& zeros, const Sections& poles) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   std::ostringstream w;
   w << "not interlacing (a collocated chain has z1 < p1 < z2 < …): anti-resonances";
   for (const auto& z : zeros) w << ' ' << num(hz(z.first));

@@ -217,8 +217,10 @@ void check_smoothness(const Realisation& re, int n) {
 /// Particular solution of ż = A z + B Φ for polynomial Φ: z_p = −Σ_j A^−(j+1) B Φ⁽ʲ⁾, i.e.
 /// W[:, k] = Σ_{j ≤ k} M_j[:, k − j] with M_j = −A^−(j+1) B (A is triangular with the
 /// negative diagonal −k/d, so invertible).
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): A, B of the realisation ẋ = A x + B u
 Eigen::MatrixXd particular_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                     int orders) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(A.rows(), orders);
   if (A.rows() > 0) {
     const Eigen::MatrixXd A_inv = A.inverse();

@@ -148,8 +148,11 @@ void add_errors(const MotorReference& link, const Outputs& y, TrackingErrors& ma
 }
 
 /// What the calibration fit reads at one sample: c, ċ and the errors Δ = −e, Δ̇ = −ė.
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): the motor reference, then the link reference,
+// as the loop has them
 void add_calibration(const MotorReference& ref, const MotorReference& link, const Outputs& y,
                      Calibration& cal) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   cal.c.push_back(ref.compliance);
   cal.delta.push_back(-(link.position - y(kOutPosL)));
   cal.c_rate.push_back(ref.compliance_rate);

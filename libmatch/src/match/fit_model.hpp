@@ -46,7 +46,9 @@ struct Model<ModelType::two_mass> {
   static constexpr std::array<const char*, kParams> kNames{"J_m", "J_g", "k_g", "d_g"};
   static constexpr std::array<int, 1> kDampings{3};
   template <class T>
+  // NOLINTBEGIN(bugprone-easily-swappable-parameters): θ in, then N and D out (docs/MATH.md §2–§3)
   static void polynomials(const T* p, T* n, T* d) {
+    // NOLINTEND(bugprone-easily-swappable-parameters)
     const T& J_m = p[0];
     const T& J_g = p[1];
     const T& k_g = p[2];
@@ -69,7 +71,9 @@ struct Model<ModelType::three_mass> {
                                                            "k_l", "d_g", "d_l"};
   static constexpr std::array<int, 2> kDampings{5, 6};
   template <class T>
+  // NOLINTBEGIN(bugprone-easily-swappable-parameters): θ in, then N and D out (docs/MATH.md §2–§3)
   static void polynomials(const T* p, T* n, T* d) {
+    // NOLINTEND(bugprone-easily-swappable-parameters)
     const T& J_m = p[0];
     const T& J_g = p[1];
     const T& J_l = p[2];
@@ -310,9 +314,12 @@ class ContinuousCost final : public ceres::CostFunction {
   }
 
   /// The line factors X_f times √w (docs/MATH.md §8.1) of line values v at ω.
+  // NOLINTBEGIN(bugprone-easily-swappable-parameters): ω, then √w: the line and its weight
+  // (docs/MATH.md §8.1)
   static std::array<std::complex<double>, kFamilies> line_factors(const Coefficients& c,
                                                                   const LineValues& v, double omega,
                                                                   double sw) {
+    // NOLINTEND(bugprone-easily-swappable-parameters)
     const double sw_nb = sw * (1.0 / v.den2);
     const double sw_nn = sw * (1.0 / std::norm(v.n));
     const std::complex<double> inv_den(sw_nb * v.den.real(), -sw_nb * v.den.imag());

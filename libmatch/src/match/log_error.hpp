@@ -23,7 +23,10 @@ inline double wrap_shift(double a) {
 /// t Σ_{k=0}^{10} (−1)^k u^k/(2k + 1): atan t for u = t², atanh t for u = −t², to t²¹
 /// (truncation below 1e-21 relative for |t| ≤ 1/8), in Estrin's scheme (pairs, then u², u⁴, u⁸):
 /// a short dependency chain instead of Horner's ten.
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): t and u = ±t² of the series (docs/MATH.md
+// §8.2)
 inline double odd_series(double t, double u) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   const auto c = [](int k) { return (k % 2 == 0 ? 1.0 : -1.0) / (2.0 * k + 1.0); };
   const double u2 = u * u;
   const double u4 = u2 * u2;
@@ -62,7 +65,10 @@ inline double phase_of(double y, double x) {
 
 /// The magnitude error ln|num/den| − ln|Ĝ| from num2 = |num|², den2 = |den|², mag2 = |Ĝ|² and
 /// log_mag = ln|Ĝ|: half_log_ratio(num2, den2 mag2) where near_ratio, libm elsewhere.
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): |num|², |den|², |Ĝ|², ln|Ĝ| in the ratio's
+// order (docs/MATH.md §8.2)
 inline double log_magnitude_error(double num2, double den2, double mag2, double log_mag) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   const double b = den2 * mag2;
   if (near_ratio(num2, b)) return half_log_ratio(num2, b);
   return 0.5 * std::log(num2 * (1.0 / den2)) - log_mag;

@@ -45,8 +45,8 @@ TEST_F(OutputFlagCli, SimulateWritesTheSameLogThroughEverySpelling) {
 }
 
 TEST_F(OutputFlagCli, ValidateHasNoOutputAlias) {
-  const CliRun r = run("validate --plant " + kPlant + " --inverse none --output " +
-                       path("r.json").string());
+  const CliRun r =
+      run("validate --plant " + kPlant + " --inverse none --output " + path("r.json").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_FALSE(fs::exists(path("r.json")));
 }

@@ -69,13 +69,18 @@ std::size_t bytes_left(std::istream& in) {
 
 /// Splits a stream into lines (without '\n') through one large buffer that grows only for a
 /// line longer than itself. The text after the last '\n' is a line only if it is not empty.
+/// Bytes [begin, end) of a file.
+struct ByteRange {
+  std::size_t begin = 0;
+  std::size_t end = static_cast<std::size_t>(-1);
+};
+
 class LineReader {
  public:
-  /// Reads `in` from its position, which is byte `offset` of the file, up to byte `limit` (the
-  /// end of the stream at most).
-  LineReader(std::istream& in, const std::string& file, std::size_t offset = 0,
-             std::size_t limit = static_cast<std::size_t>(-1))
-      : in_(in), file_(file), buf_(kChunkBytes), offset_(offset), limit_(limit) {}
+  /// Reads `in` from its position, which is byte `range.begin` of the file, up to byte
+  /// `range.end` (the end of the stream at most).
+  LineReader(std::istream& in, const std::string& file, ByteRange range = {})
+      : in_(in), file_(file), buf_(kChunkBytes), offset_(range.begin), limit_(range.end) {}
 
   /// Bytes handed out so far, line ends included.
   std::size_t consumed() const { return offset_ + begin_; }
@@ -208,7 +213,7 @@ std::ifstream open_at(const std::string& path, std::size_t offset) {
 /// Byte offset after the first '\n' at or after byte `at` of the file, or `size` if none.
 std::size_t after_newline(const std::string& path, std::size_t at, std::size_t size) {
   std::ifstream in = open_at(path, at);
-  LineReader reader(in, path, at, size);
+  LineReader reader(in, path, {.begin = at, .end = size});
   std::string_view line;
   return reader.next(line) ? reader.consumed() : size;
 }
@@ -279,7 +284,7 @@ class TableParser {
       in.clear();
       in.seekg(static_cast<std::streamoff>(resume));
       if (!in) throw InputError(file_, 0, "file", "cannot read: seek failed");
-      LineReader reader(in, file_, resume);
+      LineReader reader(in, file_, {.begin = resume});
       read_lines(reader, false);
     }
     return finish();
@@ -379,7 +384,7 @@ class TableParser {
   /// is not a well-formed row passing the checks (the first row checked only if `check_first`).
   void read_chunk(Chunk& c, bool check_first) {
     std::ifstream in = open_at(file_, c.begin);
-    LineReader reader(in, file_, c.begin, c.end);
+    LineReader reader(in, file_, {.begin = c.begin, .end = c.end});
     std::vector<double> fields(table_.names.size());
     const std::size_t n = fields.size();
     std::size_t row = c.first_row;

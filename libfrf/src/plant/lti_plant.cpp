@@ -129,7 +129,9 @@ struct SampledMode {
   Complex h1;
 };
 
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): the mode's eigenvalue λ, then its input b
 SampledMode sample_mode(Complex lambda, Complex b, double T, bool foh) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   const Complex x = lambda * T;
   const Complex g0 = T * phi1(x) * b;
   const Complex g1 = foh ? T * phi2(x) * b : Complex(0.0);
@@ -137,8 +139,11 @@ SampledMode sample_mode(Complex lambda, Complex b, double T, bool foh) {
 }
 
 /// The dense block's Φ, h0 = Γ0 − Γ1, h1 = Γ1 and C, row-major, appended to the vectors.
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): Φ, h0, h1, C: the realisation's four row-major
+// arrays, in its order
 void flatten_dense(const DiscreteStateSpace& d, std::vector<double>& Phi, std::vector<double>& h0,
                    std::vector<double>& h1, std::vector<double>& C) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   const Eigen::Index n = d.Phi.rows();
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < n; ++j) Phi.push_back(d.Phi(i, j));

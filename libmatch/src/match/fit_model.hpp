@@ -456,8 +456,11 @@ std::vector<std::complex<double>> polynomial_roots(std::span<const double> c);
 /// G(s)/s = N(s)/Q(s) = Σ_i r_i/(s − p_i), Q = sD + d_m N (a pole at 0 when d_m = 0),
 /// r_i = N(p_i)/Q'(p_i), G_zoh(z) = (1 − z⁻¹) Σ_i r_i/(1 − e^{p_i T} z⁻¹). Writes `out` (one
 /// value per line); returns false when a value is not finite (repeated poles).
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): N then D of docs/MATH.md §2–§3, d_m then the
+// period T, as in §6's formula
 bool zoh_frf(std::span<const double> n, std::span<const double> d, double d_m, double period_s,
              std::span<const std::complex<double>> z_inv, std::span<std::complex<double>> out);
+// NOLINTEND(bugprone-easily-swappable-parameters)
 
 /// The residuals of ContinuousCost for the zero-order-hold sampled-data model (zoh_frf),
 /// times e^{−jωT_d} with the delay extra. Double only (numeric derivatives).

@@ -55,8 +55,11 @@ std::vector<Complex> polynomial_roots(std::span<const double> c) {
   return roots;
 }
 
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): N then D of docs/MATH.md §2–§3, d_m then the
+// period T, as in §6's formula
 bool zoh_frf(std::span<const double> n, std::span<const double> d, double d_m, double period_s,
              std::span<const Complex> z_inv, std::span<Complex> out) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   // Q = s D + d_m N, of degree m + 1.
   std::vector<double> q(d.size() + 1, 0.0);
   for (std::size_t j = 0; j < d.size(); ++j) {

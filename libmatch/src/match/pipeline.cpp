@@ -129,6 +129,27 @@ void closed_form_result(const frf::Frf& frf, MatchOutcome& out) {
 
 /// The full-FRF fit from the closed form, strategy-aware for a two-mass model on several pairs
 /// (header note); its status replaces the outcome's when it is not ok.
+/// How far (as a factor, either way) a fit may move a parameter from the closed form it started
+/// from and still be its refinement. The closed form is exact for the pairs (docs/MATH.md §8), so
+/// a fit that goes further has found a minimum the data do not determine (a rank-deficient
+/// Jacobian, a parameter running off to 1e59): a numerical failure, not a model.
+constexpr double kMaxFitMove = 1e3;
+
+/// Why `fit` is not a refinement of `start`, or empty.
+std::string implausible_move(const InverseModel& start, const InverseModel& fit) {
+  const auto from = named_parameters(start);
+  const auto to = named_parameters(fit);
+  for (std::size_t i = 0; i < from.size() && i < to.size(); ++i) {
+    const double ratio = to[i].second / from[i].second;
+    if (from[i].second > 0.0 && !(ratio < kMaxFitMove && ratio > 1.0 / kMaxFitMove)) {
+      return "the fit is not credible: " + from[i].first + " went from " +
+             frf::num(from[i].second) + " (closed form) to " + frf::num(to[i].second) +
+             ", more than " + frf::num(kMaxFitMove) + "x away";
+    }
+  }
+  return {};
+}
+
 void fit_from_closed_form(const frf::Frf& frf, const MatchOptions& options, MatchOutcome& out) {
   const frf::Features& feat = out.features;
   FitOptions base;
@@ -151,6 +172,11 @@ void fit_from_closed_form(const frf::Frf& frf, const MatchOptions& options, Matc
   FitResult fit = two ? fit_two_mass(frf, std::get<TwoMassParams>(out.fit.model), fit_options)
                       : fit_three_mass(frf, std::get<ThreeMassParams>(out.fit.model), fit_options);
   out.fit_message = note.empty() ? fit.message : note + "; " + fit.message;
+  if (const std::string why = implausible_move(out.fit.model, fit.model);
+      fit.status == MatchStatus::ok && !why.empty()) {
+    fit.status = MatchStatus::diverged;
+    out.fit_message += "; " + why;
+  }
   if (fit.status != MatchStatus::ok) {
     out.status = fit.status;
     out.message = out.fit_message;

@@ -46,17 +46,14 @@ inline void chain_pairs(const frf::Chain& c, std::vector<Truth>& zeros, std::vec
   Eigen::MatrixXd K = M;
   Eigen::MatrixXd D = M;
   for (Eigen::Index i = 0; i < N; ++i) M(i, i) = c.inertias[static_cast<std::size_t>(i)];
-  for (Eigen::Index i = 1; i < N; ++i) {
-    const double k = c.stiffnesses[static_cast<std::size_t>(i - 1)];
-    const double d = c.dampings[static_cast<std::size_t>(i - 1)];
-    K(i - 1, i - 1) += k;
-    K(i, i) += k;
-    K(i - 1, i) -= k;
-    K(i, i - 1) -= k;
-    D(i - 1, i - 1) += d;
-    D(i, i) += d;
-    D(i - 1, i) -= d;
-    D(i, i - 1) -= d;
+  // Spring i joins inertias i and i+1: K = Σ k_i e_i e_iᵀ with the incidence vector
+  // e_i = u_i − u_{i+1} (a weighted graph Laplacian), not chain.cpp's entry-by-entry stamps.
+  for (std::size_t i = 0; i + 1 < c.inertias.size(); ++i) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(N);
+    e(static_cast<Eigen::Index>(i)) = 1.0;
+    e(static_cast<Eigen::Index>(i) + 1) = -1.0;
+    K += c.stiffnesses[i] * e * e.transpose();
+    D += c.dampings[i] * e * e.transpose();
   }
   poles = modes(M, K, D);
   zeros = modes(M.bottomRightCorner(N - 1, N - 1), K.bottomRightCorner(N - 1, N - 1),

@@ -51,17 +51,26 @@ std::optional<Strategy> strategy_from_string(std::string_view name) {
   return kStrategyNames.value(name);
 }
 
+namespace {
+
+/// Whether 1/dc_gain is a total inertia; else `m` says why not (no_positive_solution).
+template <class Match>
+bool has_total_inertia(double dc_gain, Match& m) {
+  if (finite_positive(dc_gain)) return true;
+  m.status = MatchStatus::no_positive_solution;
+  m.message = "the DC gain " + num(dc_gain) + " is not positive: no total inertia";
+  return false;
+}
+
+}  // namespace
+
 TwoMassMatch closed_form_two_mass(const TwoMassPair& pair) {
   const auto [dc_gain, omega_z, omega_p, zeta_z] = pair;
   TwoMassMatch m;
   m.dc_gain = dc_gain;
   m.omega_z = omega_z;
   m.omega_p = omega_p;
-  if (!finite_positive(dc_gain)) {
-    m.status = MatchStatus::no_positive_solution;
-    m.message = "the DC gain " + num(dc_gain) + " is not positive: no total inertia";
-    return m;
-  }
+  if (!has_total_inertia(dc_gain, m)) return m;
   if (!(finite_positive(omega_z) && omega_z < omega_p && std::isfinite(omega_p))) {
     m.status = MatchStatus::not_interlacing;
     m.message = "the anti-resonance " + hz(omega_z) + " must lie below the resonance " +
@@ -89,11 +98,7 @@ ThreeMassMatch closed_form_three_mass(const ThreeMassPairs& pairs) {
   m.omega_z2 = omega_z2;
   m.omega_p1 = omega_p1;
   m.omega_p2 = omega_p2;
-  if (!finite_positive(dc_gain)) {
-    m.status = MatchStatus::no_positive_solution;
-    m.message = "the DC gain " + num(dc_gain) + " is not positive: no total inertia";
-    return m;
-  }
+  if (!has_total_inertia(dc_gain, m)) return m;
   if (!(finite_positive(omega_z1) && omega_z1 < omega_p1 && omega_p1 < omega_z2 &&
         omega_z2 < omega_p2 && std::isfinite(omega_p2))) {
     m.status = MatchStatus::not_interlacing;

@@ -20,10 +20,10 @@
 #include "estimate.hpp"
 #include "frf/error.hpp"
 #include "frf/features.hpp"
+#include "frf/model_file.hpp"
 #include "frf/modes.hpp"
-#include "frf/plant_model.hpp"
 #include "match/closed_form.hpp"
-#include "match/model_file.hpp"
+#include "match/inverse_model.hpp"
 #include "match/pipeline.hpp"
 #include "match/sha256.hpp"
 #include "match/validate.hpp"
@@ -70,7 +70,7 @@ struct Matched {
 struct Tracking {
   std::string label;
   std::optional<match::InverseModel> inverse;
-  match::ValidationResult result;
+  match::ffw::ValidationResult result;
   std::string file;
 };
 
@@ -154,14 +154,15 @@ void print_model(std::ostringstream& out, nlohmann::json& summary, const Matched
 void print_tracking(std::ostringstream& out, nlohmann::json& summary,
                     const std::vector<Tracking>& runs) {
   out << "  tracking the thesis's move, max error   angle [rad]   speed [rad/s]\n";
-  const match::TrackingErrors& pid = runs.front().result.max_error;
+  const match::ffw::TrackingErrors& pid = runs.front().result.max_error;
   nlohmann::json rows = nlohmann::json::array();
   for (const Tracking& t : runs) {
-    const match::ValidationResult& v = t.result;
+    const match::ffw::ValidationResult& v = t.result;
     out << "    " << format("%-36s", t.label.c_str());
-    nlohmann::json j{
-        {"name", t.label}, {"status", std::string(match::to_string(v.status))}, {"file", t.file}};
-    if (v.status != match::ValidationStatus::ok) {
+    nlohmann::json j{{"name", t.label},
+                     {"status", std::string(match::ffw::to_string(v.status))},
+                     {"file", t.file}};
+    if (v.status != match::ffw::ValidationStatus::ok) {
       out << "unstable: " << v.reason << "\n";
       rows.push_back(j);
       continue;
@@ -208,11 +209,11 @@ std::vector<Matched> match_models(const frf::Frf& frf, const match::InverseModel
     m.outcome = match::match_frf(frf, m.options);
     if (m.outcome.status != match::MatchStatus::ok) continue;
     m.file = in_folder(out_dir, std::string(match::to_string(m.options.model)) + ".json");
-    match::ModelFile file = match::model_file(m.outcome, m.options);
+    frf::ModelFile file = match::model_file(m.outcome, m.options);
     file.source_file = log;
     file.source_sha256 = match::sha256_file(log);
     file.generator = "frfkit " FRFKIT_VERSION;
-    match::write_model_file(m.file, file);
+    frf::write_model_file(m.file, file);
   }
   return models;
 }
@@ -232,13 +233,14 @@ std::vector<Tracking> track(const frf::PlantModel& plant, const match::InverseMo
                     {},
                     in_folder(out_dir, "validation_" + name + ".json")});
   }
-  match::ValidationOptions options;
-  options.servo.gains = match::thesis_gains(plant.model);
+  match::ffw::ValidationOptions options;
+  options.servo.gains = match::ffw::thesis_gains(plant.model);
   for (Tracking& t : runs) {
-    options.feedforward = t.inverse ? match::FeedforwardKind::exact : match::FeedforwardKind::none;
-    t.result = match::validate_tracking(plant.system, t.inverse, options);
-    match::write_validation_result(
-        t.file, {plant.model, match::inverse_name(t.inverse), options, t.result});
+    options.feedforward =
+        t.inverse ? match::ffw::FeedforwardKind::exact : match::ffw::FeedforwardKind::none;
+    t.result = match::ffw::validate_tracking(plant.system, t.inverse, options);
+    match::ffw::write_validation_result(
+        t.file, {plant.model, match::ffw::inverse_name(t.inverse), options, t.result});
   }
   return runs;
 }

@@ -9,7 +9,7 @@
 #include "frf/error.hpp"
 #include "frf/features.hpp"
 #include "match/closed_form.hpp"
-#include "match/model_file.hpp"
+#include "match/inverse_model.hpp"
 #include "match/pipeline.hpp"
 #include "match/sha256.hpp"
 
@@ -89,14 +89,14 @@ Outcome failure(const MatchSource& source, const match::MatchOptions& c, const M
 
 /// The summary and the human text of an ok match `r` written as `file` to `out_file`.
 Outcome success(const MatchSource& source, const match::MatchOptions& c, const MatchFlags& flags,
-                const match::MatchOutcome& r, const match::ModelFile& file,
+                const match::MatchOutcome& r, const frf::ModelFile& file,
                 const std::string& out_file) {
   const frf::Features& feat = r.features;
   const std::string& fit_message = r.fit_message;
   Outcome out;
   nlohmann::json params = nlohmann::json::object();
   std::ostringstream lines;
-  for (const auto& [name, value] : match::named_parameters(file.model)) {
+  for (const auto& [name, value] : file.parameters) {
     params[name] = value;
     lines << "  " << name << " " << frf::num(value);
     for (const auto& [sname, sd] : file.std) {
@@ -164,11 +164,11 @@ Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const Matc
   std::tie(c.band_lo_hz, c.band_hi_hz) = frf::parse_band_option(flags.band, frf);
   const match::MatchOutcome r = match::match_frf(frf, c);
   if (r.status != match::MatchStatus::ok) return failure(source, c, flags, r.status, r.message);
-  match::ModelFile file = match::model_file(r, c);
+  frf::ModelFile file = match::model_file(r, c);
   file.source_file = source.file;
   file.source_sha256 = match::sha256_file(source.file);
   file.generator = "frfkit " FRFKIT_VERSION;
-  match::write_model_file(out_file, file);
+  frf::write_model_file(out_file, file);
   return success(source, c, flags, r, file, out_file);
 }
 

@@ -13,7 +13,7 @@
 #include "frf/error.hpp"
 #include "frf/exact_frf.hpp"
 #include "frf/features.hpp"
-#include "frf/plant_model.hpp"
+#include "frf/model_file.hpp"
 #include "frf/state_space.hpp"
 #include "match/closed_form.hpp"
 #include "match/validate.hpp"
@@ -38,12 +38,12 @@ struct RowSpec {
   const char* plant_file;  // in datasets/plants/
   const char* controller;
   Inverse inverse;
-  match::CompensationMode compensation;
+  match::ffw::CompensationMode compensation;
   const char* thesis;  // the thesis's max angle / speed error
   const char* note;    // why frfkit's numbers differ
 };
 
-using match::CompensationMode;
+using match::ffw::CompensationMode;
 constexpr CompensationMode kNone = CompensationMode::none;
 constexpr CompensationMode kAngle = CompensationMode::angle;
 
@@ -155,25 +155,26 @@ std::optional<match::InverseModel> inverse_of(const RowSpec& row, const frf::Pla
 struct Row {
   const RowSpec* spec;
   std::string source;
-  std::string extra;                                      // what the run had to change
-  match::ValidationResult thesis_variant, exact_variant;  // PID only: both the same run
+  std::string extra;                                           // what the run had to change
+  match::ffw::ValidationResult thesis_variant, exact_variant;  // PID only: both the same run
 };
 
 // A run; a feed-forward that needs more continuous derivatives than the thesis's move has
 // (the thesis variant's filtered compensation) is rerun on the least smoother move it runs on:
-// extra_smoothing counts up from the options' own while match::Feedforward refuses the move
+// extra_smoothing counts up from the options' own while match::ffw::Feedforward refuses the move
 // ("extra_smoothing"); TrajectoryOptions::validate ends the count at its largest.
-match::ValidationResult run(const frf::StateSpace& plant,
-                            const std::optional<match::InverseModel>& inverse,
-                            match::ValidationOptions o, std::string& extra) {
+match::ffw::ValidationResult run(const frf::StateSpace& plant,
+                                 const std::optional<match::InverseModel>& inverse,
+                                 match::ffw::ValidationOptions o, std::string& extra) {
   std::string first_reason;
   for (;;) {
     o.trajectory.validate();
     try {
-      match::ValidationResult r = match::validate_tracking(plant, inverse, o);
+      match::ffw::ValidationResult r = match::ffw::validate_tracking(plant, inverse, o);
       if (!first_reason.empty()) {
-        extra = "; " + std::string(match::to_string(o.feedforward)) + " ff on extra_smoothing " +
-                std::to_string(o.trajectory.extra_smoothing) + " (" + first_reason + ")";
+        extra = "; " + std::string(match::ffw::to_string(o.feedforward)) +
+                " ff on extra_smoothing " + std::to_string(o.trajectory.extra_smoothing) + " (" +
+                first_reason + ")";
       }
       return r;
     } catch (const frf::InputError& e) {
@@ -184,15 +185,15 @@ match::ValidationResult run(const frf::StateSpace& plant,
   }
 }
 
-std::string cell(const match::ValidationResult& r) {
-  if (r.status != match::ValidationStatus::ok) return "unstable";
+std::string cell(const match::ffw::ValidationResult& r) {
+  if (r.status != match::ffw::ValidationStatus::ok) return "unstable";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.4f / %.4f", r.max_error.angle_rad, r.max_error.speed_rad_s);
   return buf;
 }
 
-nlohmann::json errors(const match::ValidationResult& r) {
-  if (r.status != match::ValidationStatus::ok)
+nlohmann::json errors(const match::ffw::ValidationResult& r) {
+  if (r.status != match::ffw::ValidationStatus::ok)
     return {{"status", "unstable"}, {"reason", r.reason}};
   return {{"status", "ok"},
           {"angle_rad", r.max_error.angle_rad},
@@ -226,14 +227,15 @@ Outcome reproduce(double fs) {
     const frf::PlantModel plant = frf::read_plant_model(dir + spec.plant_file + ".json");
     Row row{&spec, "", "", {}, {}};
     const std::optional<match::InverseModel> inverse = inverse_of(spec, plant, row.source);
-    match::ValidationOptions o;
-    o.servo.gains = match::thesis_gains(plant.model);
+    match::ffw::ValidationOptions o;
+    o.servo.gains = match::ffw::thesis_gains(plant.model);
     o.servo.sample_rate_hz = fs;
     o.compensation = spec.compensation;
-    o.feedforward = inverse ? match::FeedforwardKind::thesis : match::FeedforwardKind::none;
+    o.feedforward =
+        inverse ? match::ffw::FeedforwardKind::thesis : match::ffw::FeedforwardKind::none;
     row.thesis_variant = run(plant.system, inverse, o, row.extra);
     if (inverse) {
-      o.feedforward = match::FeedforwardKind::exact;
+      o.feedforward = match::ffw::FeedforwardKind::exact;
       row.exact_variant = run(plant.system, inverse, o, row.extra);
     } else {
       row.exact_variant = row.thesis_variant;
@@ -277,7 +279,7 @@ Outcome reproduce(double fs) {
                     {"plant_type", s.plant_type},
                     {"plant", s.plant_file},
                     {"controller", s.controller},
-                    {"compensation", std::string(match::to_string(s.compensation))},
+                    {"compensation", std::string(match::ffw::to_string(s.compensation))},
                     {"inverse_from", r.source},
                     {"thesis", s.thesis},
                     {"frfkit_thesis_ff", errors(r.thesis_variant)},

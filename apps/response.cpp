@@ -9,7 +9,7 @@
 #include "frf/error.hpp"
 #include "frf/exact_frf.hpp"
 #include "frf/frf.hpp"
-#include "frf/plant_model.hpp"
+#include "frf/model_file.hpp"
 
 namespace frfkit::cli {
 

@@ -9,7 +9,7 @@
 
 #include "cli.hpp"
 #include "frf/error.hpp"
-#include "frf/plant_model.hpp"
+#include "frf/model_file.hpp"
 #include "match/validate.hpp"
 #include "match/validation_file.hpp"
 
@@ -39,7 +39,7 @@ std::string flag_of(const std::string& field) {
   return it == flags.end() ? field : it->second;
 }
 
-std::string errors_line(const char* what, const match::TrackingErrors& e) {
+std::string errors_line(const char* what, const match::ffw::TrackingErrors& e) {
   return std::string("  ") + what + ": angle " + frf::format_double(e.angle_rad) + " rad, speed " +
          frf::format_double(e.speed_rad_s) + " rad/s, acceleration " +
          frf::format_double(e.acceleration_rad_s2) + " rad/s²\n";
@@ -47,27 +47,27 @@ std::string errors_line(const char* what, const match::TrackingErrors& e) {
 
 /// The flags as validation options for a plant of model type `plant_model` (the thesis's gains
 /// unless given). Throws InputError naming the flag.
-match::ValidationOptions validation_options(const ValidateFlags& f, const std::string& plant_model,
-                                            bool has_inverse) {
+match::ffw::ValidationOptions validation_options(const ValidateFlags& f,
+                                                 const std::string& plant_model, bool has_inverse) {
   using frf::InputError;
-  match::ValidationOptions options;
+  match::ffw::ValidationOptions options;
   if (!has_inverse) {
     if (f.feedforward_given) {
       throw InputError("", 0, "--feedforward",
                        "needs an inverse model (--inverse none is PID only)");
     }
-    options.feedforward = match::FeedforwardKind::none;
+    options.feedforward = match::ffw::FeedforwardKind::none;
   } else {
-    options.feedforward = *match::feedforward_kind_from_string(f.feedforward);
+    options.feedforward = *match::ffw::feedforward_kind_from_string(f.feedforward);
   }
-  options.compensation = *match::compensation_mode_from_string(f.compensation);
-  match::ServoGains& g = options.servo.gains;
-  g = match::thesis_gains(plant_model);
+  options.compensation = *match::ffw::compensation_mode_from_string(f.compensation);
+  match::ffw::ServoGains& g = options.servo.gains;
+  g = match::ffw::thesis_gains(plant_model);
   if (!std::isnan(f.k_p)) g.k_p = f.k_p;
   if (!std::isnan(f.k_v)) g.k_v = f.k_v;
   if (!std::isnan(f.T_i)) g.T_i = f.T_i;
   options.servo.sample_rate_hz = f.fs;
-  if (!f.trajectory.empty()) options.trajectory = match::read_trajectory_file(f.trajectory);
+  if (!f.trajectory.empty()) options.trajectory = match::ffw::read_trajectory_file(f.trajectory);
   options.record = !f.series.empty();
   try {
     options.validate();
@@ -78,12 +78,13 @@ match::ValidationOptions validation_options(const ValidateFlags& f, const std::s
 }
 
 /// The summary and the human text of a run that `report` records.
-Outcome summarise(const ValidateFlags& f, const match::ValidationReport& report, bool has_inverse) {
-  const match::ValidationResult& r = report.result;
-  const match::ValidationOptions& options = report.options;
-  const match::ServoGains& g = options.servo.gains;
+Outcome summarise(const ValidateFlags& f, const match::ffw::ValidationReport& report,
+                  bool has_inverse) {
+  const match::ffw::ValidationResult& r = report.result;
+  const match::ffw::ValidationOptions& options = report.options;
+  const match::ffw::ServoGains& g = options.servo.gains;
   Outcome out;
-  out.summary = nlohmann::json::parse(match::validation_result_json(report));
+  out.summary = nlohmann::json::parse(match::ffw::validation_result_json(report));
   out.summary["command"] = "validate";
   out.summary["samples"] = r.samples;
   out.summary["output"] = f.out_file;
@@ -98,7 +99,7 @@ Outcome summarise(const ValidateFlags& f, const match::ValidationReport& report,
         << ", gains k_p " << frf::format_double(g.k_p) << " k_v " << frf::format_double(g.k_v)
         << " T_i " << frf::format_double(g.T_i) << ", " << frf::format_double(r.sample_rate_hz)
         << " Hz, " << frf::format_double(r.duration_s) << " s\n";
-  if (r.status == match::ValidationStatus::ok) {
+  if (r.status == match::ffw::ValidationStatus::ok) {
     human << errors_line("max error", r.max_error) << errors_line("rms error", r.rms_error);
   } else {
     human << "  unstable: " << r.reason << " (stopped after " << r.samples << " samples)\n";
@@ -116,12 +117,14 @@ Outcome validate(const ValidateFlags& f, bool json) {
     throw frf::InputError("", 0, "--series", "needs a file (stdout is the summary)");
   }
   const frf::PlantModel plant = frf::read_plant_model(f.plant);
-  const std::optional<match::InverseModel> inverse = match::read_validation_inverse(f.inverse);
-  const match::ValidationOptions options = validation_options(f, plant.model, inverse.has_value());
-  const match::ValidationReport report{plant.model, match::inverse_name(inverse), options,
-                                       match::validate_tracking(plant.system, inverse, options)};
-  match::write_validation_result(f.out_file, report);
-  if (!f.series.empty()) match::write_validation_series(f.series, report.result);
+  const std::optional<match::InverseModel> inverse = match::ffw::read_validation_inverse(f.inverse);
+  const match::ffw::ValidationOptions options =
+      validation_options(f, plant.model, inverse.has_value());
+  const match::ffw::ValidationReport report{
+      plant.model, match::ffw::inverse_name(inverse), options,
+      match::ffw::validate_tracking(plant.system, inverse, options)};
+  match::ffw::write_validation_result(f.out_file, report);
+  if (!f.series.empty()) match::ffw::write_validation_series(f.series, report.result);
   return summarise(f, report, inverse.has_value());
 }
 

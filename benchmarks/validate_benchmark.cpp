@@ -20,11 +20,11 @@ const match::ThreeMassParams kFig210{
 void BM_ValidateThreeMassExact(benchmark::State& state) {
   const frf::StateSpace plant = frf::decoupled_state_space(kFig210.chain());
   const std::optional<match::InverseModel> inverse = kFig210;
-  match::ValidationOptions options;
+  match::ffw::ValidationOptions options;
   options.trajectory.settle_s = static_cast<double>(state.range(0)) - 1.5;
-  match::ValidationResult r;
+  match::ffw::ValidationResult r;
   for (auto _ : state) {
-    r = match::validate_tracking(plant, inverse, options);
+    r = match::ffw::validate_tracking(plant, inverse, options);
     benchmark::DoNotOptimize(r);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(r.samples));

@@ -24,7 +24,7 @@
 #include "frf/features.hpp"
 #include "frf/lpm.hpp"
 #include "frf/lti_plant.hpp"
-#include "frf/plant_model.hpp"
+#include "frf/model_file.hpp"
 #include "frf/sensor.hpp"
 #include "frf/state_space.hpp"
 

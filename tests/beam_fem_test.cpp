@@ -22,7 +22,7 @@
 #include "cli_fixture.hpp"
 #include "frf/chain.hpp"
 #include "frf/error.hpp"
-#include "frf/plant_model.hpp"
+#include "frf/model_file.hpp"
 #include "frf/state_space.hpp"
 
 namespace {

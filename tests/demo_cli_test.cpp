@@ -17,7 +17,7 @@
 
 #include "cli_fixture.hpp"
 #include "frf/frf.hpp"
-#include "match/model_file.hpp"
+#include "match/inverse_model.hpp"
 
 namespace {
 

@@ -76,11 +76,11 @@ TEST(EnumNames, Libfrf) {
 }
 
 TEST(EnumNames, Libmatch) {
-  using match::FeedforwardKind;
+  using match::ffw::FeedforwardKind;
   expect_names<FeedforwardKind>({{FeedforwardKind::none, "none"},
                                  {FeedforwardKind::exact, "exact"},
                                  {FeedforwardKind::thesis, "thesis"}},
-                                match::feedforward_kind_from_string);
+                                match::ffw::feedforward_kind_from_string);
   using match::MatchStatus;
   expect_names<MatchStatus>({{MatchStatus::ok, "ok"},
                              {MatchStatus::no_pair_in_band, "no_pair_in_band"},
@@ -97,15 +97,15 @@ TEST(EnumNames, Libmatch) {
   expect_names<match::FitMethod>(
       {{match::FitMethod::ceres, "ceres"}, {match::FitMethod::nlopt, "nlopt"}},
       match::fit_method_from_string);
-  using match::CompensationMode;
+  using match::ffw::CompensationMode;
   expect_names<CompensationMode>({{CompensationMode::none, "none"},
                                   {CompensationMode::angle, "angle"},
                                   {CompensationMode::angle_speed, "angle_speed"}},
-                                 match::compensation_mode_from_string);
-  using match::ValidationStatus;
+                                 match::ffw::compensation_mode_from_string);
+  using match::ffw::ValidationStatus;
   expect_names<ValidationStatus>(
       {{ValidationStatus::ok, "ok"}, {ValidationStatus::unstable, "unstable"}},
-      match::validation_status_from_string);
+      match::ffw::validation_status_from_string);
   using Method = match::MatchOptions::Method;
   expect_names<Method>({{Method::closed_form, "closed_form"},
                         {Method::appendix_e, "appendix_e"},

@@ -16,7 +16,7 @@
 
 #include "frf/chain.hpp"
 #include "frf/error.hpp"
-#include "frf/plant_model.hpp"
+#include "frf/model_file.hpp"
 #include "frf/state_space.hpp"
 
 namespace {

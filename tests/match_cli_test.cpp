@@ -15,7 +15,7 @@
 #include "cli_fixture.hpp"
 #include "frf/error.hpp"
 #include "match/closed_form.hpp"
-#include "match/model_file.hpp"
+#include "match/inverse_model.hpp"
 #include "match/sha256.hpp"
 
 namespace {

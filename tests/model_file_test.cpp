@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Reading and writing inverse-model files (docs/FORMATS.md §4).
-#include "match/model_file.hpp"
+#include "frf/model_file.hpp"
+#include "match/inverse_model.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -19,9 +20,12 @@ namespace {
 using frfkit::test::slurp;
 
 // Doubles whose shortest text is long, or that are near a rounding boundary.
-match::ModelFile two_mass_file() {
-  match::ModelFile f;
-  f.model = match::TwoMassParams{0.1 + 0.2, 1.0 / 3.0, std::nextafter(5.0, 6.0), 2.0 / 70.0};
+const match::TwoMassParams kTwoMass{0.1 + 0.2, 1.0 / 3.0, std::nextafter(5.0, 6.0), 2.0 / 70.0};
+
+frf::ModelFile two_mass_file() {
+  frf::ModelFile f;
+  f.model = "two_mass";
+  f.parameters = match::named_parameters(kTwoMass);
   f.strategy = "lowest_pair";
   f.anti_resonances_rad_s = {12.909944487358056};
   f.resonances_rad_s = {31.622776601683793};
@@ -52,27 +56,29 @@ std::string read_error(const std::string& path) {
 
 TEST(ModelFile, TwoMassRoundTripIsBitForBit) {
   const frfkit::test::TempDir dir;
-  const match::ModelFile f = two_mass_file();
-  match::write_model_file(dir.file("m.json"), f);
+  const frf::ModelFile f = two_mass_file();
+  frf::write_model_file(dir.file("m.json"), f);
   const match::InverseModel back = match::read_inverse_model(dir.file("m.json"));
   ASSERT_EQ(match::model_type(back), match::ModelType::two_mass);
-  EXPECT_EQ(std::get<match::TwoMassParams>(back).J_m, std::get<match::TwoMassParams>(f.model).J_m);
-  EXPECT_EQ(std::get<match::TwoMassParams>(back).J_g, std::get<match::TwoMassParams>(f.model).J_g);
-  EXPECT_EQ(std::get<match::TwoMassParams>(back).k_g, std::get<match::TwoMassParams>(f.model).k_g);
-  EXPECT_EQ(std::get<match::TwoMassParams>(back).d_g, std::get<match::TwoMassParams>(f.model).d_g);
+  EXPECT_EQ(std::get<match::TwoMassParams>(back).J_m, kTwoMass.J_m);
+  EXPECT_EQ(std::get<match::TwoMassParams>(back).J_g, kTwoMass.J_g);
+  EXPECT_EQ(std::get<match::TwoMassParams>(back).k_g, kTwoMass.k_g);
+  EXPECT_EQ(std::get<match::TwoMassParams>(back).d_g, kTwoMass.d_g);
 }
 
 TEST(ModelFile, ThreeMassRoundTripIsBitForBit) {
   const frfkit::test::TempDir dir;
-  match::ModelFile f = two_mass_file();
-  f.model =
-      match::ThreeMassParams{1.0 / 7.0, 0.1 + 0.7, 6e-3 * 3.0, std::sqrt(2.0), 1e300, 0.0, 5e-324};
+  frf::ModelFile f = two_mass_file();
+  const match::ThreeMassParams three{1.0 / 7.0, 0.1 + 0.7, 6e-3 * 3.0, std::sqrt(2.0),
+                                     1e300,     0.0,       5e-324};
+  f.model = "three_mass";
+  f.parameters = match::named_parameters(three);
   f.strategy = "lowest_pairs";
   f.std.clear();
-  match::write_model_file(dir.file("m.json"), f);
+  frf::write_model_file(dir.file("m.json"), f);
   const match::InverseModel back = match::read_inverse_model(dir.file("m.json"));
   ASSERT_EQ(match::model_type(back), match::ModelType::three_mass);
-  const auto want = match::named_parameters(f.model);
+  const auto want = match::named_parameters(three);
   const auto got = match::named_parameters(back);
   ASSERT_EQ(got.size(), 7U);
   for (std::size_t i = 0; i < want.size(); ++i) {
@@ -83,7 +89,7 @@ TEST(ModelFile, ThreeMassRoundTripIsBitForBit) {
 
 TEST(ModelFile, EveryKeyOfFormatsSection4IsWritten) {
   const frfkit::test::TempDir dir;
-  match::write_model_file(dir.file("m.json"), two_mass_file());
+  frf::write_model_file(dir.file("m.json"), two_mass_file());
   const auto j = nlohmann::json::parse(slurp(dir.file("m.json")));
   EXPECT_EQ(j["format"], "frfkit.model/1");
   EXPECT_EQ(j["model"], "two_mass");
@@ -111,22 +117,45 @@ TEST(ModelFile, EveryKeyOfFormatsSection4IsWritten) {
 
 TEST(ModelFile, NoStdObjectWithoutStandardDeviations) {
   const frfkit::test::TempDir dir;
-  match::ModelFile f = two_mass_file();
+  frf::ModelFile f = two_mass_file();
   f.std.clear();
-  match::write_model_file(dir.file("m.json"), f);
+  frf::write_model_file(dir.file("m.json"), f);
   EXPECT_FALSE(nlohmann::json::parse(slurp(dir.file("m.json"))).contains("std"));
 }
 
 TEST(ModelFile, InvalidParametersAreRefusedAndNothingIsWritten) {
   const frfkit::test::TempDir dir;
-  match::ModelFile f = two_mass_file();
-  std::get<match::TwoMassParams>(f.model).k_g = -1.0;
+  frf::ModelFile f = two_mass_file();
+  f.parameters[2].second = -1.0;  // k_g
   try {
-    match::write_model_file(dir.file("m.json"), f);
+    frf::write_model_file(dir.file("m.json"), f);
     FAIL() << "no error";
   } catch (const frf::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               dir.file("m.json") + ": parameters.k_g: must be positive, got -1");
+  }
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(ModelFile, TheWriterChecksByTheReadersRulesAMissingParameterAndAPlantOnlyModel) {
+  const frfkit::test::TempDir dir;
+  frf::ModelFile f = two_mass_file();
+  f.parameters.pop_back();  // d_g
+  try {
+    frf::write_model_file(dir.file("m.json"), f);
+    FAIL() << "no error";
+  } catch (const frf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.file("m.json") + ": parameters.d_g: missing");
+  }
+  f = two_mass_file();
+  f.model = "multi_mass";
+  try {
+    frf::write_model_file(dir.file("m.json"), f);
+    FAIL() << "no error";
+  } catch (const frf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.file("m.json") +
+                                         ": model: an inverse model is two_mass or three_mass, got "
+                                         "'multi_mass'");
   }
   EXPECT_TRUE(dir.entries().empty());
 }

@@ -119,7 +119,7 @@ TEST(Pipeline, AClosedFormMatchIsAResultWithoutIterations) {
   EXPECT_EQ(r.fit.band_lo_hz, r.features.band_lo_hz);
   EXPECT_EQ(r.fit.band_hi_hz, r.features.band_hi_hz);
   EXPECT_GT(r.fit.rms_db, 0.05);
-  const match::ModelFile file = match::model_file(r, o);
+  const frf::ModelFile file = match::model_file(r, o);
   EXPECT_EQ(file.start, "features");
   EXPECT_EQ(file.method, "closed_form");
   EXPECT_EQ(file.rms_db, r.fit.rms_db);

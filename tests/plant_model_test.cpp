@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Model files read as plants (docs/FORMATS.md §4).
-#include "frf/plant_model.hpp"
+#include "frf/model_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -17,13 +17,13 @@
 namespace {
 
 TEST(Trajectory, ThesisMoveHasTheSevenWindowsAndTheRealisedMaximaOfMath10) {
-  const match::Trajectory traj({});
+  const match::ffw::Trajectory traj({});
   const std::vector<double> want{1.0, 0.2, 0.1, 0.05, 0.05, 0.05, 0.05};
   ASSERT_EQ(traj.windows().size(), want.size());
   for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(traj.windows()[i], want[i], 1e-15);
   EXPECT_NEAR(traj.duration(), 1.5, 1e-15);
   EXPECT_EQ(traj.continuous_derivatives(), 6);
-  const match::TrajectoryMaxima m = traj.realised_maxima();
+  const match::ffw::TrajectoryMaxima m = traj.realised_maxima();
   // docs/MATH.md §10: v 1, a 4.958, j 45.8, s 666.7.
   EXPECT_NEAR(m.velocity, 1.0, 5e-4);
   EXPECT_NEAR(m.acceleration, 4.958, 5e-4);
@@ -32,7 +32,7 @@ TEST(Trajectory, ThesisMoveHasTheSevenWindowsAndTheRealisedMaximaOfMath10) {
 }
 
 TEST(Trajectory, RestsAtTheEndsAndReachesQ1) {
-  const match::Trajectory traj({.q0 = 0.3, .q1 = -0.9});
+  const match::ffw::Trajectory traj({.q0 = 0.3, .q1 = -0.9});
   std::array<double, 7> d{};
   for (const double t : {-1.0, 0.0}) {
     traj.evaluate(t, d);
@@ -54,10 +54,10 @@ TEST(Trajectory, RestsAtTheEndsAndReachesQ1) {
 // q⁽ᵏ⁾ ≈ (q⁽ᵏ⁻¹⁾(t + h) − q⁽ᵏ⁻¹⁾(t − h)) / 2h with error h² q⁽ᵏ⁺²⁾/6; for the highest orders,
 // whose next derivatives jump, only away from the breakpoints.
 TEST(Trajectory, DerivativesMatchCentralDifferencesOfTheAnalyticLowerDerivative) {
-  for (const match::TrajectoryOptions& o :
-       {match::TrajectoryOptions{}, match::TrajectoryOptions{.q0 = 0.0, .q1 = 0.2},
-        match::TrajectoryOptions{.q0 = 1.0, .q1 = -2.0, .limits = {2.0, 3.0, 100.0, 500.0}}}) {
-    const match::Trajectory traj(o);
+  for (const match::ffw::TrajectoryOptions& o :
+       {match::ffw::TrajectoryOptions{}, match::ffw::TrajectoryOptions{.q0 = 0.0, .q1 = 0.2},
+        match::ffw::TrajectoryOptions{.q0 = 1.0, .q1 = -2.0, .limits = {2.0, 3.0, 100.0, 500.0}}}) {
+    const match::ffw::Trajectory traj(o);
     const int n = traj.continuous_derivatives() + 1;
     const double h = 1e-5 * traj.duration();
     for (int i = 1; i < 200; ++i) {
@@ -81,9 +81,9 @@ TEST(Trajectory, EveryLimitHoldsOverASweepOfMovesAndLimitsShortMovesIncluded) {
   for (const auto& limits : limit_sets) {
     for (const double dq : {1e-3, 0.02, 0.2, 1.0, 5.0, -3.0}) {
       for (const int extra : {0, 3}) {
-        const match::Trajectory traj(
+        const match::ffw::Trajectory traj(
             {.q0 = 0.1, .q1 = 0.1 + dq, .limits = limits, .extra_smoothing = extra});
-        const match::TrajectoryMaxima m = traj.realised_maxima();
+        const match::ffw::TrajectoryMaxima m = traj.realised_maxima();
         const std::string what = "dq " + std::to_string(dq) + " v " + std::to_string(limits[0]) +
                                  " extra " + std::to_string(extra);
         EXPECT_LE(m.velocity, limits[0] * (1 + 1e-9)) << what;
@@ -98,8 +98,8 @@ TEST(Trajectory, EveryLimitHoldsOverASweepOfMovesAndLimitsShortMovesIncluded) {
 
 TEST(Trajectory, FourWindowsMeetEachLimitExactlyWhenEveryWindowIsLongEnough) {
   // T = 1, 0.2, 0.1, 0.05: each at least the sum of the later ones, so every peak is its limit.
-  const match::Trajectory traj({.extra_smoothing = 0});
-  const match::TrajectoryMaxima m = traj.realised_maxima();
+  const match::ffw::Trajectory traj({.extra_smoothing = 0});
+  const match::ffw::TrajectoryMaxima m = traj.realised_maxima();
   EXPECT_NEAR(m.velocity, 1.0, 1e-9);
   EXPECT_NEAR(m.acceleration, 5.0, 1e-9);
   EXPECT_NEAR(m.jerk, 50.0, 1e-6);
@@ -108,14 +108,14 @@ TEST(Trajectory, FourWindowsMeetEachLimitExactlyWhenEveryWindowIsLongEnough) {
 
 TEST(Trajectory, ShortMoveLengthensItsWindowsFromTheLastOneUp) {
   // Δq = 0.2: T₁ = 0.2 would be shorter than T₂ + T₃ + T₄ = 0.35 (docs/MATH.md §10).
-  const match::Trajectory traj({.q0 = 0.0, .q1 = 0.2, .extra_smoothing = 0});
+  const match::ffw::Trajectory traj({.q0 = 0.0, .q1 = 0.2, .extra_smoothing = 0});
   ASSERT_EQ(traj.windows().size(), 4U);
   EXPECT_NEAR(traj.windows()[0], 0.35, 1e-15);
   EXPECT_NEAR(traj.windows()[1], 0.2, 1e-15);
 }
 
 TEST(Trajectory, DerivativesBelowTheLastAreContinuousAtTheBreakpoints) {
-  const match::Trajectory traj({});
+  const match::ffw::Trajectory traj({});
   const int n = traj.continuous_derivatives() + 1;
   // Breakpoints: every subset sum of the windows; check a few inside the move.
   for (const double t : {1.0, 1.2, 0.05, 0.3, 1.35}) {
@@ -128,9 +128,9 @@ TEST(Trajectory, DerivativesBelowTheLastAreContinuousAtTheBreakpoints) {
   }
 }
 
-std::string error_of(const match::TrajectoryOptions& o) {
+std::string error_of(const match::ffw::TrajectoryOptions& o) {
   try {
-    const match::Trajectory traj(o);
+    const match::ffw::Trajectory traj(o);
   } catch (const frf::InputError& e) {
     return e.what();
   }

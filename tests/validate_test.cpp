@@ -20,7 +20,7 @@
 #include "frf/chain.hpp"
 #include "frf/error.hpp"
 #include "frf/features.hpp"
-#include "frf/plant_model.hpp"
+#include "frf/model_file.hpp"
 #include "match/closed_form.hpp"
 
 namespace {
@@ -40,10 +40,10 @@ frf::StateSpace plant(const match::ThreeMassParams& p) {
   return frf::decoupled_state_space(p.chain());
 }
 
-match::ValidationResult run(const frf::StateSpace& sys,
-                            const std::optional<match::InverseModel>& inv,
-                            match::FeedforwardKind kind) {
-  return match::validate_tracking(sys, inv, {.feedforward = kind});
+match::ffw::ValidationResult run(const frf::StateSpace& sys,
+                                 const std::optional<match::InverseModel>& inv,
+                                 match::ffw::FeedforwardKind kind) {
+  return match::ffw::validate_tracking(sys, inv, {.feedforward = kind});
 }
 
 // docs/MATH.md §11: the faithful reproduction's PID-only figures, max angle / speed error.
@@ -58,8 +58,9 @@ TEST(Validate, PidOnlyErrorsAreWithin3PercentOfMath11OnItsFourPlants) {
                                 {"App B k_g 32", plant(kAppB32), 0.0210, 0.134},
                                 {"App C k_g 32 k_l 20", plant(kAppC32), 0.0813, 0.433}};
   for (const Case& c : cases) {
-    const match::ValidationResult r = run(c.sys, std::nullopt, match::FeedforwardKind::none);
-    ASSERT_EQ(r.status, match::ValidationStatus::ok) << c.name << ": " << r.reason;
+    const match::ffw::ValidationResult r =
+        run(c.sys, std::nullopt, match::ffw::FeedforwardKind::none);
+    ASSERT_EQ(r.status, match::ffw::ValidationStatus::ok) << c.name << ": " << r.reason;
     EXPECT_NEAR(r.max_error.angle_rad, c.angle, 0.03 * c.angle) << c.name;
     EXPECT_NEAR(r.max_error.speed_rad_s, c.speed, 0.03 * c.speed) << c.name;
     EXPECT_EQ(r.samples, 6000U);
@@ -70,11 +71,12 @@ TEST(Validate, PidOnlyErrorsAreWithin3PercentOfMath11OnItsFourPlants) {
 
 // docs/MATH.md §13 / Table 4.1: 0.004 rad two-on-two and three-on-three with the thesis's inverse.
 TEST(Validate, ThesisFeedforwardVariantReproducesTheThesisAngleErrorsWithin1Point5) {
-  const match::ValidationResult two = run(plant(kFig27), kFig27, match::FeedforwardKind::thesis);
-  const match::ValidationResult three =
-      run(plant(kFig210), kFig210, match::FeedforwardKind::thesis);
+  const match::ffw::ValidationResult two =
+      run(plant(kFig27), kFig27, match::ffw::FeedforwardKind::thesis);
+  const match::ffw::ValidationResult three =
+      run(plant(kFig210), kFig210, match::ffw::FeedforwardKind::thesis);
   for (const auto* r : {&two, &three}) {
-    ASSERT_EQ(r->status, match::ValidationStatus::ok) << r->reason;
+    ASSERT_EQ(r->status, match::ffw::ValidationStatus::ok) << r->reason;
     EXPECT_GE(r->max_error.angle_rad, 0.004 / 1.5);
     EXPECT_LE(r->max_error.angle_rad, 0.004 * 1.5);
   }
@@ -82,18 +84,21 @@ TEST(Validate, ThesisFeedforwardVariantReproducesTheThesisAngleErrorsWithin1Poin
 
 // Table 4.1's inverse-model rows divided by 100: 0.004/0.008 (two), 0.004/0.007 (three).
 TEST(Validate, ExactMatchedInverseWithTheSampledServoIsAHundredTimesBetterThanTheThesis) {
-  const match::ValidationResult two = run(plant(kFig27), kFig27, match::FeedforwardKind::exact);
-  ASSERT_EQ(two.status, match::ValidationStatus::ok) << two.reason;
+  const match::ffw::ValidationResult two =
+      run(plant(kFig27), kFig27, match::ffw::FeedforwardKind::exact);
+  ASSERT_EQ(two.status, match::ffw::ValidationStatus::ok) << two.reason;
   EXPECT_LE(two.max_error.angle_rad, 4e-5);
   EXPECT_LE(two.max_error.speed_rad_s, 8e-5);
-  const match::ValidationResult three = run(plant(kFig210), kFig210, match::FeedforwardKind::exact);
-  ASSERT_EQ(three.status, match::ValidationStatus::ok) << three.reason;
+  const match::ffw::ValidationResult three =
+      run(plant(kFig210), kFig210, match::ffw::FeedforwardKind::exact);
+  ASSERT_EQ(three.status, match::ffw::ValidationStatus::ok) << three.reason;
   EXPECT_LE(three.max_error.angle_rad, 4e-5);
   EXPECT_LE(three.max_error.speed_rad_s, 7e-5);
   // And far below PID only on the same plant.
   EXPECT_LT(
       three.max_error.angle_rad,
-      1e-3 * run(plant(kFig210), std::nullopt, match::FeedforwardKind::none).max_error.angle_rad);
+      1e-3 *
+          run(plant(kFig210), std::nullopt, match::ffw::FeedforwardKind::none).max_error.angle_rad);
 }
 
 // The exact features of a three-mass plant: its damped zeros (N(s)) and poles (D(s)) of
@@ -141,8 +146,9 @@ TEST(Validate, TwoMassStrategiesOnThreeMassPlantsOrderAsInTable4Point3) {
                                     match::Strategy::highest_pair}) {
       const match::TwoMassMatch m = match::match_two_mass(f, s);
       ASSERT_EQ(m.status, match::MatchStatus::ok) << m.message;
-      const match::ValidationResult r = run(plant(p), m.params, match::FeedforwardKind::exact);
-      ASSERT_EQ(r.status, match::ValidationStatus::ok) << r.reason;
+      const match::ffw::ValidationResult r =
+          run(plant(p), m.params, match::ffw::FeedforwardKind::exact);
+      ASSERT_EQ(r.status, match::ffw::ValidationStatus::ok) << r.reason;
       angle.push_back(r.max_error.angle_rad);
     }
     EXPECT_LT(angle[0], angle[1]) << "k_g " << p.k_g;
@@ -157,20 +163,21 @@ TEST(Validate, TwoMassStrategiesOnThreeMassPlantsOrderAsInTable4Point3) {
 // relation, dominated by the dynamics, is weaker and so is the correction.
 TEST(Validate, AngleCompensationFindsTheMissingComplianceAndLowersTheAngleError) {
   const match::TwoMassParams real{.J_m = 6e-3, .J_g = 30e-3, .k_g = 4.0, .d_g = 30e-3};
-  const match::ValidationResult plain = run(plant(real), kFig27, match::FeedforwardKind::exact);
-  ASSERT_EQ(plain.status, match::ValidationStatus::ok) << plain.reason;
+  const match::ffw::ValidationResult plain =
+      run(plant(real), kFig27, match::ffw::FeedforwardKind::exact);
+  ASSERT_EQ(plain.status, match::ffw::ValidationStatus::ok) << plain.reason;
   EXPECT_EQ(plain.relation.angle_slope, 0.0);  // identity without compensation
-  const match::ValidationResult angle = match::validate_tracking(
-      plant(real), kFig27, {.compensation = match::CompensationMode::angle});
-  ASSERT_EQ(angle.status, match::ValidationStatus::ok) << angle.reason;
+  const match::ffw::ValidationResult angle = match::ffw::validate_tracking(
+      plant(real), kFig27, {.compensation = match::ffw::CompensationMode::angle});
+  ASSERT_EQ(angle.status, match::ffw::ValidationStatus::ok) << angle.reason;
   EXPECT_NEAR(angle.relation.angle_slope, 0.25, 0.025);
   EXPECT_NEAR(angle.relation.angle_offset, 0.0, 1e-5);
   EXPECT_EQ(angle.relation.speed_slope, angle.relation.angle_slope);
   EXPECT_LT(angle.max_error.angle_rad, 0.8 * plain.max_error.angle_rad);
 
-  const match::ValidationResult speed = match::validate_tracking(
-      plant(real), kFig27, {.compensation = match::CompensationMode::angle_speed});
-  ASSERT_EQ(speed.status, match::ValidationStatus::ok) << speed.reason;
+  const match::ffw::ValidationResult speed = match::ffw::validate_tracking(
+      plant(real), kFig27, {.compensation = match::ffw::CompensationMode::angle_speed});
+  ASSERT_EQ(speed.status, match::ffw::ValidationStatus::ok) << speed.reason;
   EXPECT_EQ(speed.relation.angle_slope, angle.relation.angle_slope);
   EXPECT_GT(speed.relation.speed_slope, 0.0);
   EXPECT_LT(speed.relation.speed_slope, angle.relation.angle_slope);
@@ -179,8 +186,8 @@ TEST(Validate, AngleCompensationFindsTheMissingComplianceAndLowersTheAngleError)
 }
 
 TEST(Validate, RecordedSeriesMatchTheReportedErrors) {
-  const match::ValidationResult r = match::validate_tracking(
-      plant(kFig27), kFig27, {.feedforward = match::FeedforwardKind::thesis, .record = true});
+  const match::ffw::ValidationResult r = match::ffw::validate_tracking(
+      plant(kFig27), kFig27, {.feedforward = match::ffw::FeedforwardKind::thesis, .record = true});
   ASSERT_EQ(r.series.t.size(), r.samples);
   double worst = 0.0;
   for (std::size_t k = 0; k < r.samples; ++k)
@@ -191,33 +198,33 @@ TEST(Validate, RecordedSeriesMatchTheReportedErrors) {
 
 TEST(Validate, BadGainsAndOptionsAreRejectedByName) {
   try {
-    match::ServoOptions{.gains = {.k_p = 0.75, .k_v = 0.0, .T_i = 0.25}}.validate();
+    match::ffw::ServoOptions{.gains = {.k_p = 0.75, .k_v = 0.0, .T_i = 0.25}}.validate();
     FAIL();
   } catch (const frf::InputError& e) {
     EXPECT_EQ(std::string(e.what()), "k_v: must be positive and finite, got 0");
   }
-  for (const match::ServoGains g :
-       {match::ServoGains{-1.0, 1.5, 0.25}, match::ServoGains{0.75, 1.5, 0.0},
-        match::ServoGains{0.75, NAN, 0.25}}) {
-    EXPECT_THROW(match::validate_tracking(plant(kFig27), kFig27, {.servo = {.gains = g}}),
+  for (const match::ffw::ServoGains g :
+       {match::ffw::ServoGains{-1.0, 1.5, 0.25}, match::ffw::ServoGains{0.75, 1.5, 0.0},
+        match::ffw::ServoGains{0.75, NAN, 0.25}}) {
+    EXPECT_THROW(match::ffw::validate_tracking(plant(kFig27), kFig27, {.servo = {.gains = g}}),
                  frf::InputError);
   }
   try {
-    match::validate_tracking(plant(kFig27), kFig27, {.servo = {.sample_rate_hz = 0.0}});
+    match::ffw::validate_tracking(plant(kFig27), kFig27, {.servo = {.sample_rate_hz = 0.0}});
     FAIL();
   } catch (const frf::InputError& e) {
     EXPECT_EQ(e.field(), "sample_rate_hz");
   }
   try {
-    match::validate_tracking(plant(kFig27), std::nullopt, {});
+    match::ffw::validate_tracking(plant(kFig27), std::nullopt, {});
     FAIL();
   } catch (const frf::InputError& e) {
     EXPECT_EQ(std::string(e.what()), "inverse: feedforward exact needs an inverse model");
   }
   try {
-    match::validate_tracking(plant(kFig27), std::nullopt,
-                             {.feedforward = match::FeedforwardKind::none,
-                              .compensation = match::CompensationMode::angle});
+    match::ffw::validate_tracking(plant(kFig27), std::nullopt,
+                                  {.feedforward = match::ffw::FeedforwardKind::none,
+                                   .compensation = match::ffw::CompensationMode::angle});
     FAIL();
   } catch (const frf::InputError& e) {
     EXPECT_EQ(e.field(), "compensation");
@@ -225,25 +232,25 @@ TEST(Validate, BadGainsAndOptionsAreRejectedByName) {
   frf::StateSpace three_rows = plant(kFig27);
   three_rows.C.conservativeResize(3, Eigen::NoChange);
   three_rows.D.conservativeResize(3);
-  EXPECT_THROW(match::validate_tracking(three_rows, kFig27, {}), frf::InputError);
-  EXPECT_THROW(match::validate_tracking(plant(kFig27), kFig27, {.trajectory = {.q1 = 0.0}}),
+  EXPECT_THROW(match::ffw::validate_tracking(three_rows, kFig27, {}), frf::InputError);
+  EXPECT_THROW(match::ffw::validate_tracking(plant(kFig27), kFig27, {.trajectory = {.q1 = 0.0}}),
                frf::InputError);
 }
 
 // k_v T / J_m = 1.5e4 · 1e-3 / 6e-3 ≫ 2: the sampled velocity loop diverges at once.
 TEST(Validate, AnUnstableGainSetIsReportedAndTheRunStoppedWithoutNaN) {
-  const match::ValidationResult r = match::validate_tracking(
+  const match::ffw::ValidationResult r = match::ffw::validate_tracking(
       plant(kFig210), kFig27, {.servo = {.gains = {0.75, 15.0, 0.25}}, .record = true});
-  EXPECT_EQ(r.status, match::ValidationStatus::unstable);
+  EXPECT_EQ(r.status, match::ffw::ValidationStatus::unstable);
   EXPECT_NE(r.reason.find("nominal bound"), std::string::npos) << r.reason;
   EXPECT_LT(r.samples, 6000U);
   EXPECT_EQ(r.max_error.angle_rad, 0.0);
   ASSERT_EQ(r.series.pos_l.size(), r.samples);
   for (const double v : r.series.pos_l) EXPECT_TRUE(std::isfinite(v));
-  EXPECT_EQ(match::to_string(r.status), "unstable");
+  EXPECT_EQ(match::ffw::to_string(r.status), "unstable");
   // The thesis gains on the same plant are stable.
-  EXPECT_EQ(run(plant(kFig210), kFig27, match::FeedforwardKind::exact).status,
-            match::ValidationStatus::ok);
+  EXPECT_EQ(run(plant(kFig210), kFig27, match::ffw::FeedforwardKind::exact).status,
+            match::ffw::ValidationStatus::ok);
 }
 
 // The Fig 2.10 inverse on the two-resonance beam: the compensated inverse (γ = α ≈ −0.71 from
@@ -255,10 +262,11 @@ TEST(Validate, AFeedforwardTorqueStepOnABeamIsNotAnInstability) {
   const frf::StateSpace beam =
       frf::read_plant_model(std::string(FRFKIT_DATASETS) + "/plants/beam_fem_two_resonances.json")
           .system;
-  for (const auto mode : {match::CompensationMode::none, match::CompensationMode::angle}) {
-    const match::ValidationResult r =
-        match::validate_tracking(beam, kFig210, {.compensation = mode});
-    EXPECT_EQ(r.status, match::ValidationStatus::ok) << r.reason;
+  for (const auto mode :
+       {match::ffw::CompensationMode::none, match::ffw::CompensationMode::angle}) {
+    const match::ffw::ValidationResult r =
+        match::ffw::validate_tracking(beam, kFig210, {.compensation = mode});
+    EXPECT_EQ(r.status, match::ffw::ValidationStatus::ok) << r.reason;
     EXPECT_EQ(r.samples, 6000U);
     EXPECT_TRUE(std::isfinite(r.max_error.angle_rad));
     EXPECT_GT(r.max_error.angle_rad, 0.0);
@@ -266,16 +274,16 @@ TEST(Validate, AFeedforwardTorqueStepOnABeamIsNotAnInstability) {
 }
 
 TEST(Validate, EnumsRoundTripThroughTheirNames) {
-  for (const auto m : {match::CompensationMode::none, match::CompensationMode::angle,
-                       match::CompensationMode::angle_speed}) {
-    EXPECT_EQ(match::compensation_mode_from_string(match::to_string(m)), m);
+  for (const auto m : {match::ffw::CompensationMode::none, match::ffw::CompensationMode::angle,
+                       match::ffw::CompensationMode::angle_speed}) {
+    EXPECT_EQ(match::ffw::compensation_mode_from_string(match::ffw::to_string(m)), m);
   }
-  for (const auto k : {match::FeedforwardKind::none, match::FeedforwardKind::exact,
-                       match::FeedforwardKind::thesis}) {
-    EXPECT_EQ(match::feedforward_kind_from_string(match::to_string(k)), k);
+  for (const auto k : {match::ffw::FeedforwardKind::none, match::ffw::FeedforwardKind::exact,
+                       match::ffw::FeedforwardKind::thesis}) {
+    EXPECT_EQ(match::ffw::feedforward_kind_from_string(match::ffw::to_string(k)), k);
   }
-  EXPECT_EQ(match::validation_status_from_string("ok"), match::ValidationStatus::ok);
-  EXPECT_FALSE(match::compensation_mode_from_string("table").has_value());
+  EXPECT_EQ(match::ffw::validation_status_from_string("ok"), match::ffw::ValidationStatus::ok);
+  EXPECT_FALSE(match::ffw::compensation_mode_from_string("table").has_value());
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ const std::string kGood = R"({"format": "frfkit.trajectory/1", "q0": 0.0, "q1": 
 // The message of the error parse_trajectory throws for `text`, or "" when it reads.
 std::string error_of(const std::string& text) {
   try {
-    match::parse_trajectory(text, "t.json");
+    match::ffw::parse_trajectory(text, "t.json");
   } catch (const frf::InputError& e) {
     return e.what();
   }
@@ -33,8 +33,8 @@ std::string with(const std::string& from, const std::string& to) {
 }
 
 TEST(ValidationFile, TheFormatsExampleReadsAsTheDefaultMove) {
-  const match::TrajectoryOptions t = match::parse_trajectory(kGood, "t.json");
-  const match::TrajectoryOptions d{};
+  const match::ffw::TrajectoryOptions t = match::ffw::parse_trajectory(kGood, "t.json");
+  const match::ffw::TrajectoryOptions d{};
   EXPECT_EQ(t.q0, d.q0);
   EXPECT_EQ(t.q1, d.q1);
   EXPECT_EQ(t.limits, d.limits);
@@ -66,20 +66,20 @@ TEST(ValidationFile, BadTrajectoriesNameFileLineAndField) {
             "unexpected '}'; expected '[', '{', or a literal");
 }
 
-match::ValidationReport report(match::ValidationStatus status) {
-  match::ValidationReport r{"three_mass", "two_mass", {}, {}};
+match::ffw::ValidationReport report(match::ffw::ValidationStatus status) {
+  match::ffw::ValidationReport r{"three_mass", "two_mass", {}, {}};
   r.result.status = status;
   r.result.sample_rate_hz = 1000.0;
   r.result.duration_s = 6.0;
   r.result.max_error = {0.006, 0.026, 0.31};
   r.result.rms_error = {0.002, 0.008, 0.09};
-  if (status == match::ValidationStatus::unstable) r.result.reason = "state 4 left its bound";
+  if (status == match::ffw::ValidationStatus::unstable) r.result.reason = "state 4 left its bound";
   return r;
 }
 
 TEST(ValidationFile, AStableResultHasFormats6FieldsInOrder) {
   const auto j = nlohmann::ordered_json::parse(
-      match::validation_result_json(report(match::ValidationStatus::ok)));
+      match::ffw::validation_result_json(report(match::ffw::ValidationStatus::ok)));
   std::vector<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.push_back(k);
   EXPECT_EQ(keys, (std::vector<std::string>{"format", "plant", "inverse", "feedforward",
@@ -95,7 +95,7 @@ TEST(ValidationFile, AStableResultHasFormats6FieldsInOrder) {
 
 TEST(ValidationFile, AnUnstableResultHasItsReasonAndNoErrorFigures) {
   const auto j = nlohmann::json::parse(
-      match::validation_result_json(report(match::ValidationStatus::unstable)));
+      match::ffw::validation_result_json(report(match::ffw::ValidationStatus::unstable)));
   EXPECT_EQ(j["status"], "unstable");
   EXPECT_EQ(j["reason"], "state 4 left its bound");
   EXPECT_FALSE(j.contains("max_error"));
@@ -103,15 +103,15 @@ TEST(ValidationFile, AnUnstableResultHasItsReasonAndNoErrorFigures) {
 }
 
 TEST(ValidationFile, ThesisGainsFollowThePlantType) {
-  for (const char* m : {"two_mass", "three_mass"}) EXPECT_EQ(match::thesis_gains(m).k_v, 1.5);
+  for (const char* m : {"two_mass", "three_mass"}) EXPECT_EQ(match::ffw::thesis_gains(m).k_v, 1.5);
   for (const char* m : {"multi_mass", "beam_fem"}) {
-    const match::ServoGains g = match::thesis_gains(m);
+    const match::ffw::ServoGains g = match::ffw::thesis_gains(m);
     EXPECT_EQ(g.k_p, 0.3);
     EXPECT_EQ(g.k_v, 0.3);
     EXPECT_EQ(g.T_i, 3.0);
   }
-  EXPECT_EQ(match::inverse_name(std::nullopt), "none");
-  EXPECT_EQ(match::inverse_name(match::InverseModel{match::ThreeMassParams{}}), "three_mass");
+  EXPECT_EQ(match::ffw::inverse_name(std::nullopt), "none");
+  EXPECT_EQ(match::ffw::inverse_name(match::InverseModel{match::ThreeMassParams{}}), "three_mass");
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include "match/params.hpp"
 #include "match/trajectory.hpp"
 
-namespace match {
+namespace match::ffw {
 
 /// How the feed-forward is formed (docs/FORMATS.md §6 `feedforward`).
 enum class FeedforwardKind {
@@ -74,12 +74,12 @@ struct MotorReference {
 /// φ_l⁽⁴⁾ (φ_l⁽⁵⁾ if d_g = 0), the three-mass φ_l⁽⁴⁾…⁽⁶⁾; otherwise the constructor throws.
 ///
 /// ```cpp
-/// const match::Trajectory traj({});
+/// const match::ffw::Trajectory traj({});
 /// const match::ThreeMassParams plant{.J_m = 6e-3, .J_g = 0.03, .J_l = 0.06,
 ///                                    .k_g = 5, .k_l = 5, .d_g = 0.03, .d_l = 0.03};
-/// const match::Feedforward ff(traj, plant, {});
-/// const match::MotorReference r = ff.evaluate(0.7);  // any t
-/// std::vector<match::MotorReference> held(6000);
+/// const match::ffw::Feedforward ff(traj, plant, {});
+/// const match::ffw::MotorReference r = ff.evaluate(0.7);  // any t
+/// std::vector<match::ffw::MotorReference> held(6000);
 /// ff.sample(0.0005, 0.001, held);  // mid-interval torques, 1 kHz
 /// ```
 ///
@@ -125,4 +125,4 @@ class Feedforward {
   MotorReference output(const Eigen::VectorXd& z, const Eigen::VectorXd& phi) const;
 };
 
-}  // namespace match
+}  // namespace match::ffw

@@ -30,4 +30,14 @@ void validate(const InverseModel& m);
 /// Motor acceleration over torque at s (docs/MATH.md §2, §3).
 std::complex<double> motor_frf(const InverseModel& m, std::complex<double> s);
 
+/// Reads a `frfkit.model/1` file as an inverse model. The file is checked by
+/// frf::read_plant_model (format, model, every parameter, with FILE:LINE: KEY errors); a
+/// plant-only model is refused, e.g. "p.json:3: model: multi_mass is a plant-only model, not
+/// an inverse model (two_mass or three_mass)". The optional `matched`, `std`, `fit`, `source`
+/// and `generator` are not read. Throws frf::InputError.
+InverseModel read_inverse_model(const std::string& path);
+
+/// The same from text; `name` stands for the file in error messages.
+InverseModel parse_inverse_model(const std::string& text, const std::string& name);
+
 }  // namespace match

@@ -18,9 +18,10 @@
 
 #include "frf/features.hpp"
 #include "frf/frf.hpp"
+#include "frf/model_file.hpp"
 #include "match/closed_form.hpp"
 #include "match/fit.hpp"
-#include "match/model_file.hpp"
+#include "match/inverse_model.hpp"
 #include "match/params.hpp"
 
 namespace match {
@@ -80,6 +81,6 @@ MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options);
 /// (docs/FORMATS.md §4): the parameters, the pairs matched, the std, the fit's method, start,
 /// band and quality, and the extras that were fitted. The source and generator are the
 /// caller's to fill.
-ModelFile model_file(const MatchOutcome& outcome, const MatchOptions& options);
+frf::ModelFile model_file(const MatchOutcome& outcome, const MatchOptions& options);
 
 }  // namespace match

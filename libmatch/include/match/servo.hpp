@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
-namespace match {
+namespace match::ffw {
 
 /// Gains of the P position loop around the PI velocity loop (docs/MATH.md §11, thesis Fig. 3.6).
 struct ServoGains {
@@ -57,4 +57,4 @@ class Servo {
   double integral_ = 0.0;
 };
 
-}  // namespace match
+}  // namespace match::ffw

@@ -5,7 +5,7 @@
 #include <span>
 #include <vector>
 
-namespace match {
+namespace match::ffw {
 
 /// A rest-to-rest move (docs/FORMATS.md §7, docs/MATH.md §10).
 struct TrajectoryOptions {
@@ -44,7 +44,7 @@ struct TrajectoryMaxima {
 /// so no difference of large powers is ever taken, long moves with short windows included.
 ///
 /// ```cpp
-/// const match::Trajectory traj({});  // the thesis's move: 1.5 s, 7 windows
+/// const match::ffw::Trajectory traj({});  // the thesis's move: 1.5 s, 7 windows
 /// std::array<double, 7> d{};
 /// traj.evaluate(0.4, d);  // q, q̇, q̈, …, q⁽⁶⁾ at t = 0.4 s
 /// ```
@@ -83,4 +83,4 @@ class Trajectory {
   void level(std::size_t j, int lo, int count, double y, double* out) const;
 };
 
-}  // namespace match
+}  // namespace match::ffw

@@ -12,7 +12,7 @@
 #include "match/servo.hpp"
 #include "match/trajectory.hpp"
 
-namespace match {
+namespace match::ffw {
 
 /// The §3.6 compensation of a validation run (docs/MATH.md §12; docs/FORMATS.md §6 `compensation`).
 enum class CompensationMode {
@@ -98,14 +98,14 @@ struct ValidationResult {
 /// Compensation (docs/MATH.md §12): a calibration run without it records Δ = φ_l − φ_l,ref and
 /// c = φ_l,ref − φ_m,ref (and Δ̇, ċ) at the samples, fits Δ = α c + β (and Δ̇ = γ ċ for
 /// angle_speed; γ = α for angle) by least squares, and the reported run feeds the corrected
-/// reference into the inverse model (match::Feedforward, CompensationRelation).
+/// reference into the inverse model (match::ffw::Feedforward, CompensationRelation).
 ///
 /// ```cpp
 /// const match::ThreeMassParams truth{.J_m = 6e-3, .J_g = 0.03, .J_l = 0.06,
 ///                                    .k_g = 5, .k_l = 5, .d_g = 0.03, .d_l = 0.03};
 /// const match::TwoMassParams two_mass{.J_m = 6e-3, .J_g = 0.09, .k_g = 2.9, .d_g = 0.03};
 /// const frf::StateSpace plant = frf::decoupled_state_space(truth.chain());
-/// const match::ValidationResult r = match::validate_tracking(plant, two_mass, {});
+/// const match::ffw::ValidationResult r = match::ffw::validate_tracking(plant, two_mass, {});
 /// const double angle_rad = r.max_error.angle_rad;  // when r.status is ValidationStatus::ok
 /// ```
 ///
@@ -117,4 +117,4 @@ ValidationResult validate_tracking(const frf::StateSpace& plant,
                                    const std::optional<InverseModel>& inverse,
                                    const ValidationOptions& options);
 
-}  // namespace match
+}  // namespace match::ffw

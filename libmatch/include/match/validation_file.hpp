@@ -8,7 +8,7 @@
 #include "match/trajectory.hpp"
 #include "match/validate.hpp"
 
-namespace match {
+namespace match::ffw {
 
 /// Reads a `frfkit.trajectory/1` file (docs/FORMATS.md §7): format, q0, q1, limits (exactly four
 /// numbers: velocity, acceleration, jerk, snap maxima), extra_smoothing (a whole number),
@@ -58,4 +58,4 @@ void write_validation_result(const std::string& path, const ValidationReport& re
 /// rad/s², N·m), one row per servo sample (up to the stop when unstable; all finite).
 void write_validation_series(const std::string& path, const ValidationResult& result);
 
-}  // namespace match
+}  // namespace match::ffw

@@ -15,7 +15,7 @@
 #include "common/enum_names.hpp"
 #include "frf/error.hpp"
 
-namespace match {
+namespace match::ffw {
 namespace {
 
 constexpr int kMaxPhi = 16;
@@ -402,4 +402,4 @@ void Feedforward::sample(double t0, double period, std::span<MotorReference> out
   }
 }
 
-}  // namespace match
+}  // namespace match::ffw

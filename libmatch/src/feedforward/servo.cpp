@@ -5,7 +5,7 @@
 
 #include "frf/error.hpp"
 
-namespace match {
+namespace match::ffw {
 namespace {
 
 void check_positive(double v, const char* name) {
@@ -31,4 +31,4 @@ Servo::Servo(const ServoOptions& options)
   options.validate();
 }
 
-}  // namespace match
+}  // namespace match::ffw

@@ -11,7 +11,7 @@
 #include "common/text.hpp"
 #include "frf/error.hpp"
 
-namespace match {
+namespace match::ffw {
 namespace {
 
 constexpr int kMaxExtraSmoothing = 8;
@@ -181,4 +181,4 @@ TrajectoryMaxima Trajectory::realised_maxima() const {
   return {best[0], best[1], best[2], best[3]};
 }
 
-}  // namespace match
+}  // namespace match::ffw

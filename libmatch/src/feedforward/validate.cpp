@@ -11,7 +11,7 @@
 #include "common/enum_names.hpp"
 #include "frf/error.hpp"
 
-namespace match {
+namespace match::ffw {
 namespace {
 
 constexpr double kUnstableFactor = 1e3;  // docs/FORMATS.md §6
@@ -324,4 +324,4 @@ ValidationResult validate_tracking(const frf::StateSpace& plant,
   return r;
 }
 
-}  // namespace match
+}  // namespace match::ffw

@@ -15,9 +15,9 @@
 #include "common/atomic_file.hpp"
 #include "common/json_lines.hpp"
 #include "frf/error.hpp"
-#include "match/model_file.hpp"
+#include "match/inverse_model.hpp"
 
-namespace match {
+namespace match::ffw {
 namespace {
 
 using nlohmann::json;
@@ -171,4 +171,4 @@ void write_validation_series(const std::string& path, const ValidationResult& re
   });
 }
 
-}  // namespace match
+}  // namespace match::ffw

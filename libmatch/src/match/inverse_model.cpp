@@ -1,6 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "match/inverse_model.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/json_lines.hpp"
+#include "frf/error.hpp"
+#include "frf/model_file.hpp"
+
 namespace match {
 
 ModelType model_type(const InverseModel& m) {
@@ -22,6 +33,46 @@ void validate(const InverseModel& m) {
 
 std::complex<double> motor_frf(const InverseModel& m, std::complex<double> s) {
   return std::visit([s](const auto& p) { return p.motor_frf(s); }, m);
+}
+
+InverseModel parse_inverse_model(const std::string& text, const std::string& name) {
+  // A plant-only model is refused before the plant reader sees it: it would accept multi_mass,
+  // and beam_fem deserves the same reason.
+  if (const auto doc = nlohmann::json::parse(text, nullptr, false);
+      doc.is_object() && doc.value("format", "") == "frfkit.model/1") {
+    if (const auto it = doc.find("model"); it != doc.end() && it->is_string()) {
+      const std::string m = it->get<std::string>();
+      if (m == "multi_mass" || m == "beam_fem") {
+        throw frf::InputError(name, frf::line_of_key(text, "model"), "model",
+                              m + " is a plant-only model, not an inverse model (two_mass or "
+                                  "three_mass)");
+      }
+    }
+  }
+  const frf::PlantModel plant = frf::parse_plant_model(text, name);
+  const frf::Chain& c = plant.chain;
+  if (*model_type_from_string(plant.model) == ModelType::two_mass) {
+    return TwoMassParams{c.inertias[0], c.inertias[1], c.stiffnesses[0], c.dampings[0]};
+  }
+  ThreeMassParams p;
+  p.J_m = c.inertias[0];
+  p.J_g = c.inertias[1];
+  p.J_l = c.inertias[2];
+  p.k_g = c.stiffnesses[0];
+  p.k_l = c.stiffnesses[1];
+  p.d_g = c.dampings[0];
+  p.d_l = c.dampings[1];
+  return p;
+}
+
+InverseModel read_inverse_model(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw frf::InputError(path, 0, "file", std::string("cannot open: ") + std::strerror(errno));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_inverse_model(text.str(), path);
 }
 
 }  // namespace match

@@ -233,10 +233,11 @@ MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
   return out;
 }
 
-ModelFile model_file(const MatchOutcome& outcome, const MatchOptions& options) {
+frf::ModelFile model_file(const MatchOutcome& outcome, const MatchOptions& options) {
   const FitResult& r = outcome.fit;
-  ModelFile file;
-  file.model = r.model;
+  frf::ModelFile file;
+  file.model = std::string(to_string(model_type(r.model)));
+  file.parameters = named_parameters(r.model);
   file.strategy = outcome.strategy;
   file.anti_resonances_rad_s = outcome.zeros_rad_s;
   file.resonances_rad_s = outcome.poles_rad_s;

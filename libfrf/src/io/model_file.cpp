@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "frf/plant_model.hpp"
+#include "frf/model_file.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/atomic_file.hpp"
 #include "common/json_lines.hpp"
 #include "frf/beam_fem.hpp"
 #include "frf/error.hpp"
@@ -219,6 +220,65 @@ PlantModel parse_plant_model(const std::string& text, const std::string& name) {
   StateSpace system = decoupled_state_space(chain);
   const double total_inertia = chain.total_inertia();
   return {m, std::move(chain), std::move(system), total_inertia};
+}
+
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json array_of(const std::vector<double>& values) {
+  ordered_json a = ordered_json::array();
+  for (const double v : values) a.push_back(v);
+  return a;
+}
+
+ordered_json object_of(const std::vector<std::pair<std::string, double>>& values) {
+  ordered_json o = ordered_json::object();
+  for (const auto& [key, value] : values) o[key] = value;
+  return o;
+}
+
+/// The `fit` object of docs/FORMATS.md §4.
+ordered_json fit_of(const ModelFile& m) {
+  ordered_json fit = {{"method", m.method},
+                      {"start", m.start},
+                      {"band_hz", {m.band_lo_hz, m.band_hi_hz}},
+                      {"rms_log_error", m.rms_log_error},
+                      {"rms_db", m.rms_db},
+                      {"rms_deg", m.rms_deg},
+                      {"iterations", m.iterations},
+                      {"status", "ok"}};
+  if (m.has_delay) fit["delay_s"] = m.delay_s;
+  if (m.has_friction) fit["d_m"] = m.friction;
+  return fit;
+}
+
+}  // namespace
+
+void write_model_file(const std::string& path, const ModelFile& m) {
+  ordered_json j;
+  j["format"] = "frfkit.model/1";
+  j["model"] = m.model;
+  j["parameters"] = object_of(m.parameters);
+  if (m.model != "two_mass" && m.model != "three_mass") {
+    throw InputError(path, 0, "model",
+                     "an inverse model is two_mass or three_mass, got '" + m.model + "'");
+  }
+  try {
+    parse_plant_model(j.dump(), path);
+  } catch (const InputError& e) {
+    throw InputError(path, 0, e.field(), e.reason());  // no line: nothing is written
+  }
+  j["matched"] = {{"strategy", m.strategy},
+                  {"anti_resonances_rad_s", array_of(m.anti_resonances_rad_s)},
+                  {"resonances_rad_s", array_of(m.resonances_rad_s)},
+                  {"dc_gain", m.dc_gain}};
+  if (!m.std.empty()) j["std"] = object_of(m.std);
+  j["fit"] = fit_of(m);
+  j["source"] = {{"file", m.source_file}, {"sha256", m.source_sha256}};
+  j["generator"] = m.generator;
+  const std::string text = j.dump(2);
+  write_file_atomically(path, [&](std::ostream& os) { os << text << '\n'; });
 }
 
 PlantModel read_plant_model(const std::string& path) {

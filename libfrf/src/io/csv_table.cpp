@@ -34,23 +34,6 @@ constexpr std::size_t kParallelBytes = std::size_t{8} << 20;
 
 bool is_blank(char c) { return c == ' ' || c == '\t'; }
 
-/// Asks for transparent huge pages for the reserved storage of a large column, as numpy does for
-/// its large arrays: the first touch of each 4 KiB page is a page fault, and on a virtual machine
-/// these faults can cost more than parsing the numbers. A hint only (Linux; without effect where
-/// transparent huge pages are off).
-void advise_huge_pages(std::vector<double>& column) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  static const auto kPage = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-  const std::size_t bytes = column.capacity() * sizeof(double);
-  if (bytes < (std::size_t{4} << 20)) return;
-  char* const begin = reinterpret_cast<char*>(column.data());
-  const std::size_t lead = (kPage - reinterpret_cast<std::uintptr_t>(begin) % kPage) % kPage;
-  madvise(begin + lead, (bytes - lead) / kPage * kPage, MADV_HUGEPAGE);
-#else
-  (void)column;
-#endif
-}
-
 /// Bytes from the read position to the end of a seekable stream; 0 when unknown (a pipe).
 std::size_t bytes_left(std::istream& in) {
   if (!in.good()) return 0;
@@ -176,22 +159,6 @@ void run_parallel(std::size_t n, const std::function<void(std::size_t)>& task) {
   }
 }
 
-/// Faults in the pages of values [first, last) of a column's reserved storage from the calling
-/// thread, so that threads share the cost of the first touch (a hint; Linux 5.14 and later).
-void populate(std::vector<double>& column, std::size_t first, std::size_t last) {
-#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
-  static const auto kPage = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-  if (last <= first) return;
-  char* const begin = reinterpret_cast<char*>(column.data() + first);
-  const std::size_t lead = reinterpret_cast<std::uintptr_t>(begin) % kPage;
-  madvise(begin - lead, lead + (last - first) * sizeof(double), MADV_POPULATE_WRITE);
-#else
-  (void)column;
-  (void)first;
-  (void)last;
-#endif
-}
-
 /// A piece of the data rows of a file, read by one thread (TableParser::parse_file).
 struct Chunk {
   std::size_t begin = 0;      // byte offset of its first line
@@ -201,6 +168,34 @@ struct Chunk {
   std::size_t rows = 0;       // well-formed rows read before it stopped
   std::size_t stop = 0;       // byte offset of the line it stopped at; `end` if none
 };
+
+/// Sizes every column to `total` values for a parse in which each chunk's thread writes the
+/// rows of its chunk. On Linux it first asks for transparent huge pages, as numpy does for its
+/// large arrays, and has each chunk's thread fault in the pages of its own rows
+/// (MADV_POPULATE_WRITE, Linux 5.14 and later) before the zero fill: the first touch of each
+/// 4 KiB page is a page fault, and on a virtual machine these faults can cost more than parsing
+/// the numbers. Hints only, without effect where they are not supported.
+void size_columns(std::vector<std::vector<double>>& columns, const std::vector<Chunk>& chunks,
+                  std::size_t total) {
+  for (std::vector<double>& column : columns) column.reserve(total);
+#if defined(__linux__) && defined(MADV_HUGEPAGE) && defined(MADV_POPULATE_WRITE)
+  static const auto kPage = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto advise = [](const double* first, const double* last, int advice) {
+    const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(first) / kPage * kPage;
+    madvise(reinterpret_cast<void*>(begin), reinterpret_cast<std::uintptr_t>(last) - begin, advice);
+  };
+  for (std::vector<double>& column : columns) {
+    advise(column.data(), column.data() + total, MADV_HUGEPAGE);
+  }
+  run_parallel(chunks.size(), [&](std::size_t k) {
+    for (std::vector<double>& column : columns) {
+      double* const first = column.data() + chunks[k].first_row;
+      advise(first, first + chunks[k].lines, MADV_POPULATE_WRITE);
+    }
+  });
+#endif
+  for (std::vector<double>& column : columns) column.resize(total);
+}
 
 /// Opens `path` positioned at byte `offset`.
 std::ifstream open_at(const std::string& path, std::size_t offset) {
@@ -349,16 +344,7 @@ class TableParser {
       chunks[k].first_row = chunks[k - 1].first_row + chunks[k - 1].lines;
     }
     const std::size_t total = chunks.back().first_row + chunks.back().lines;
-    for (std::vector<double>& column : table_.columns) {
-      column.reserve(total);
-      advise_huge_pages(column);
-    }
-    run_parallel(chunks.size(), [&](std::size_t k) {
-      for (std::vector<double>& column : table_.columns) {
-        populate(column, chunks[k].first_row, chunks[k].first_row + chunks[k].lines);
-      }
-    });
-    for (std::vector<double>& column : table_.columns) column.resize(total);
+    size_columns(table_.columns, chunks, total);
     run_parallel(chunks.size(), [&](std::size_t k) { read_chunk(chunks[k], k == 0); });
     std::size_t rows = 0;
     std::size_t resume = size;
@@ -488,7 +474,6 @@ class TableParser {
     const auto more = static_cast<std::size_t>(1.1 * left / per_row) + 1024;
     for (std::vector<double>& column : table_.columns) {
       column.reserve(rows + std::max(more, rows / 2));
-      advise_huge_pages(column);
     }
   }
 

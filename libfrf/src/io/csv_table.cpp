@@ -180,9 +180,10 @@ void size_columns(std::vector<std::vector<double>>& columns, const std::vector<C
   for (std::vector<double>& column : columns) column.reserve(total);
 #if defined(__linux__) && defined(MADV_HUGEPAGE) && defined(MADV_POPULATE_WRITE)
   static const auto kPage = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  const auto advise = [](const double* first, const double* last, int advice) {
-    const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(first) / kPage * kPage;
-    madvise(reinterpret_cast<void*>(begin), reinterpret_cast<std::uintptr_t>(last) - begin, advice);
+  const auto advise = [](double* first, const double* last, int advice) {
+    char* const begin = reinterpret_cast<char*>(first);
+    const std::uintptr_t lead = reinterpret_cast<std::uintptr_t>(begin) % kPage;  // to a page
+    madvise(begin - lead, lead + static_cast<std::size_t>(last - first) * sizeof(double), advice);
   };
   for (std::vector<double>& column : columns) {
     advise(column.data(), column.data() + total, MADV_HUGEPAGE);

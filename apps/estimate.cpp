@@ -7,9 +7,11 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "common/text.hpp"
 #include "estimate.hpp"
 #include "frf/error.hpp"
 #include "frf/excitation.hpp"
+#include "frf/excited_band.hpp"
 #include "frf/frf.hpp"
 #include "frf/frf_algebra.hpp"
 #include "frf/lpm.hpp"
@@ -28,7 +30,10 @@ struct Record {
   std::vector<double> u, y, r;
   double fs = 0.0;
   std::string hold = "zoh";
-  std::optional<std::pair<double, double>> sweep_hz;  // from the excitation metadata
+  // The excited band [Hz]: the excitation metadata's, else read from the input's spectrum
+  // (frf::excited_band, docs/MATH.md §6.1); nullopt when neither says.
+  std::optional<std::pair<double, double>> band_hz;
+  std::string band_source;  // "excitation metadata" or "input spectrum"
 };
 
 // What reading the logs of one experiment gathers beside the records.
@@ -36,6 +41,31 @@ struct LoadNotes {
   std::string output_name;  // the output column, chosen on the first log
   std::string summary;      // extra summary lines (resampling), each "  …\n"
 };
+
+// The output column when --output is not given: the acceleration, else the angle (exact
+// through (jω)², docs/MATH.md §6), else the speed, which drives often log filtered.
+std::string default_output(const frf::TimeLog& log) {
+  for (const char* c : {"acc_m", "pos_m", "vel_m"}) {
+    if (log.has(c)) return c;
+  }
+  return "acc_m";
+}
+
+// The excited band of `rec`: the excitation metadata's, else its input's (docs/MATH.md §6.1),
+// below Nyquist whatever the metadata says.
+void set_excited_band(const frf::Metadata& metadata, Record& rec) {
+  rec.band_hz = frf::swept_band(metadata);
+  rec.band_source = "excitation metadata";
+  if (!rec.band_hz) {
+    if (const auto band = frf::excited_band(rec.u, rec.fs, {})) {
+      rec.band_hz = std::make_pair(band->lo_hz, band->hi_hz);
+      rec.band_source = "input spectrum";
+    }
+  }
+  if (rec.band_hz) {
+    rec.band_hz->second = std::min(rec.band_hz->second, std::nextafter(rec.fs / 2.0, 0.0));
+  }
+}
 
 Record load(const std::string& path, const Flags& f, LoadNotes& notes) {
   std::string& output_name = notes.output_name;
@@ -81,18 +111,7 @@ Record load(const std::string& path, const Flags& f, LoadNotes& notes) {
     }
     return log.column(name);
   };
-  if (output_name.empty()) {
-    output_name = f.output;
-    if (output_name.empty()) {
-      for (const char* c : {"acc_m", "vel_m", "pos_m"}) {
-        if (log.has(c)) {
-          output_name = c;
-          break;
-        }
-      }
-      if (output_name.empty()) output_name = "acc_m";
-    }
-  }
+  if (output_name.empty()) output_name = f.output.empty() ? default_output(log) : f.output;
   // The log is not used after this: its columns are moved out rather than copied (80 MB each
   // at 1e7 samples), except a column that is taken again below.
   auto take = [&](const std::string& name, const char* flag, bool again) -> std::vector<double> {
@@ -109,8 +128,7 @@ Record load(const std::string& path, const Flags& f, LoadNotes& notes) {
   for (double& v : rec.y) v *= f.output_scale;
   if (has_ref) rec.r = take("ref", "ref", false);
   if (const auto hold = log.meta("hold")) rec.hold = *hold;
-  // The swept band, where the estimator reads it (docs/FORMATS.md §5, dft and lpm).
-  if (f.estimator == "dft" || f.estimator == "lpm") rec.sweep_hz = frf::swept_band(log.metadata);
+  set_excited_band(log.metadata, rec);
   return rec;
 }
 
@@ -153,20 +171,20 @@ frf::Frf per_record_frf(const std::vector<Record>& records, const std::vector<st
   for (std::size_t i = 0; i < records.size(); ++i) {
     const Record& rec = records[i];
     if (f.estimator == "dft") {
-      if (!rec.sweep_hz) {
-        throw frf::InputError(logs[i], 0, "excitation",
-                              "--estimator dft needs the swept band: the log has no "
-                              "excitation metadata with f0_hz and f1_hz");
+      if (!rec.band_hz) {
+        throw frf::InputError(logs[i], 0, "u",
+                              "--estimator dft needs an excited band: the log states none and "
+                              "its input excites no line");
       }
       parts.push_back(naming_the_log(logs[i], [&] {
-        return frf::dft_frf(rec.u, rec.y, fs, rec.sweep_hz->first, rec.sweep_hz->second);
+        return frf::dft_frf(rec.u, rec.y, fs, rec.band_hz->first, rec.band_hz->second);
       }));
     } else {
-      // The swept band if the log states it, else every line below fs/2 (frf::LpmOptions).
+      // The excited band, else every line below fs/2 (frf::LpmOptions).
       frf::LpmOptions o;
-      if (rec.sweep_hz) {
-        o.f0_hz = rec.sweep_hz->first;
-        o.f1_hz = std::min(rec.sweep_hz->second, fs / 2);
+      if (rec.band_hz) {
+        o.f0_hz = rec.band_hz->first;
+        o.f1_hz = rec.band_hz->second;
       }
       parts.push_back(naming_the_log(logs[i], [&] { return frf::lpm(rec.u, rec.y, fs, o); }));
     }
@@ -200,6 +218,7 @@ frf::Frf welch_frf(const std::vector<Record>& records, const std::vector<std::st
   }
   frf::Frf result = frf::estimate_frf(spectra, estimator);
   if (records.size() > 1) result.set_meta("records", std::to_string(records.size()));
+  if (const auto& band = records.front().band_hz) frf::keep_band(result, band->first, band->second);
   return result;
 }
 
@@ -219,7 +238,7 @@ void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
       ->check(CLI::IsMember({"none", "mean", "linear"}))
       ->capture_default_str();
   app.add_option("--input", flags.input, "Input column")->capture_default_str();
-  app.add_option("--output", flags.output, "Output column (default acc_m, else vel_m, else pos_m)");
+  app.add_option("--output", flags.output, "Output column (default acc_m, else pos_m, else vel_m)");
   app.add_option("--output-quantity", flags.output_quantity,
                  "What the output column is (required unless it is acc_m, vel_m or pos_m); a "
                  "velocity or position is converted to the acceleration FRF by jω or (jω)²")
@@ -272,6 +291,15 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
   result.set_meta("output", "acc_m");
   result.set_meta("sample_rate_hz", frf::format_double(fs));
   result.set_meta("hold", records.front().hold);
+  if (const auto& band = records.front().band_hz) {
+    result.set_meta("excited_band_hz",
+                    frf::format_double(band->first) + ":" + frf::format_double(band->second));
+    result.set_meta("excited_band_from", records.front().band_source);
+    if (records.front().band_source == "input spectrum") {
+      notes.summary += "  excited band " + frf::num(band->first) + "-" + frf::num(band->second) +
+                       " Hz, read from the input's spectrum (the log states none)\n";
+    }
+  }
   return {std::move(result), output_name, order > 0, fs, records.front().hold, notes.summary};
 }
 

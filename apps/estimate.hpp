@@ -21,7 +21,7 @@ struct EstimateFlags {
   std::string window = "hann";
   std::string detrend = "mean";
   std::string input = "tau_m";
-  std::string output;           // default acc_m, else vel_m, else pos_m
+  std::string output;           // default acc_m, else pos_m, else vel_m
   std::string output_quantity;  // acceleration, velocity, position; default from the output's name
   double input_scale = 1.0;
   double output_scale = 1.0;

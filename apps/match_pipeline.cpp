@@ -149,8 +149,13 @@ void add_match_options(CLI::App& app, MatchFlags& flags) {
                  "closed_form, appendix_e (the thesis's), ceres or nlopt (full-FRF fit from the "
                  "closed form)")
       ->capture_default_str();
-  app.add_option("--band", flags.band, "Band LO:HI [Hz] of features and fit (default: whole FRF)");
+  app.add_option("--band", flags.band,
+                 "Band LO:HI [Hz] of features and fit (default: where the estimate's relative std "
+                 "is at most 0.1, docs/MATH.md §7.1)");
   app.add_option("--extras", flags.extras, "Also fit delay, friction or both (delay,friction)");
+  app.add_flag("--keep-poor", flags.keep_poor,
+               "Write a poor_fit model anyway, marked fit.status poor_fit, for inspection (exit "
+               "1 still)");
   app.add_option("--min-coherence", flags.min_coherence,
                  "Lines below it are not used for the features")
       ->capture_default_str();
@@ -163,13 +168,22 @@ Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const Matc
   match::MatchOptions c = choose(flags);
   std::tie(c.band_lo_hz, c.band_hi_hz) = frf::parse_band_option(flags.band, frf);
   const match::MatchOutcome r = match::match_frf(frf, c);
-  if (r.status != match::MatchStatus::ok) return failure(source, c, flags, r.status, r.message);
+  const bool keep = r.status == match::MatchStatus::poor_fit && flags.keep_poor;
+  if (r.status != match::MatchStatus::ok && !keep) {
+    return failure(source, c, flags, r.status, r.message);
+  }
   frf::ModelFile file = match::model_file(r, c);
   file.source_file = source.file;
   file.source_sha256 = match::sha256_file(source.file);
   file.generator = "frfkit " FRFKIT_VERSION;
+  if (keep) file.status = "poor_fit";
   frf::write_model_file(out_file, file);
-  return success(source, c, flags, r, file, out_file);
+  if (!keep) return success(source, c, flags, r, file, out_file);
+  Outcome out = failure(source, c, flags, r.status, r.message);
+  out.summary["output"] = out_file;
+  out.human = "frfkit " + source.command + ": poor_fit: " + r.message +
+              "; written for inspection only (fit.status poor_fit) to " + out_file + "\n";
+  return out;
 }
 
 }  // namespace frfkit::cli

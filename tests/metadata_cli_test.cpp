@@ -115,13 +115,8 @@ TEST_F(MetadataCli, AnExcitationBandThatIsNotANumberIsBadInputWhereTheBandIsRead
   expect_failure("estimate " + log.string() + " --estimator dft", 2, "frfkit estimate: " + reason);
   expect_failure("estimate " + log.string() + " --estimator lpm", 2, "frfkit estimate: " + reason);
   expect_failure("identify " + log.string() + " --model two_mass", 2, "frfkit identify: " + reason);
-}
-
-TEST_F(MetadataCli, AnExcitationBandThatIsNotANumberIsNotReadByWelch) {
-  std::size_t line = 0;
-  const fs::path log = log_with_f0("abc", line);
-  const CliRun r = run("estimate " + log.string() + " -o " + path("frf.csv").string());
-  EXPECT_EQ(r.status, 0) << r.err;
+  // Welch reads it too: every estimator writes only the lines of the excited band.
+  expect_failure("estimate " + log.string() + " --estimator h1", 2, "frfkit estimate: " + reason);
 }
 
 TEST_F(MetadataCli, JsonGivesTheSameReasonAsABadInputObject) {

@@ -12,8 +12,9 @@ namespace frf {
 
 /// What `extract_features` looks at (the `features` subcommand's flags, docs/FORMATS.md §5).
 struct FeatureOptions {
-  /// Band [Hz] (`--band LO:HI`); 0, 0 takes the whole FRF. Otherwise 0 ≤ LO < HI, and the band
-  /// must lie within the FRF's first and last line (else extract_features throws InputError).
+  /// Band [Hz] (`--band LO:HI`); 0, 0 takes analysis_band() (docs/MATH.md §7.1). Otherwise 0 ≤ LO <
+  /// HI, and the band must lie within the FRF's first and last line (else extract_features throws
+  /// InputError).
   double band_lo_hz = 0.0, band_hi_hz = 0.0;
   /// Lines with coherence below this (0…1) are not used for picking or fitting (`--min-coherence`).
   double min_coherence = 0.5;
@@ -45,7 +46,9 @@ struct Features {
   Status status = Status::no_pair_in_band;
   std::string message;                        ///< one line: what was found, or why nothing was
   double band_lo_hz = 0.0, band_hi_hz = 0.0;  ///< the band used [Hz]
-  double dc_gain = 0.0;                       ///< 1/J_tot from the fit [(rad/s²)/(N·m)]
+  /// Why this band: "--band", or analysis_band()'s reason when no band was given.
+  std::string band_reason;
+  double dc_gain = 0.0;                  ///< 1/J_tot from the fit [(rad/s²)/(N·m)]
   double hf_gain = 0.0;                  ///< 1/J_m = Π(ω_p²/ω_z²)/J_tot [(rad/s²)/(N·m)]
   std::vector<Section> anti_resonances;  ///< zeros, sorted by frequency
   std::vector<Section> resonances;       ///< poles, sorted by frequency

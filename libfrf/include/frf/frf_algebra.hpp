@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Arithmetic on estimated FRFs: averaging the records of one experiment, and differentiation
-// by jω (docs/MATH.md §6).
+// by jω, and the lines of a band (docs/MATH.md §6).
 #pragma once
 
 #include <vector>
@@ -19,5 +19,9 @@ Frf average_records(const std::vector<Frf>& parts);
 /// Multiplies G by (jω)^times, ω = 2π freq_hz, and std_re, std_im by |jω|^times: a velocity
 /// (times 1) or position (times 2) FRF becomes the acceleration FRF, exactly (docs/MATH.md §6).
 void differentiate(Frf& frf, int times);
+
+/// Keeps the lines with lo_hz ≤ freq_hz ≤ hi_hz (G, coherence and std with them); metadata
+/// unchanged. O(lines).
+void keep_band(Frf& frf, double lo_hz, double hi_hz);
 
 }  // namespace frf

@@ -58,8 +58,11 @@ struct ModelFile {
   /// `fit`: `method` is the `--method` used, `start` what it started from.
   std::string method, start;
   double band_lo_hz = 0.0, band_hi_hz = 0.0;
+  std::string band_reason;  ///< why this band (Features::band_reason)
   double rms_log_error = 0.0, rms_db = 0.0, rms_deg = 0.0;
   int iterations = 0;
+  /// `fit.status`: "ok", or "poor_fit" for a model written with --keep-poor for inspection.
+  std::string status = "ok";
   /// Extras fitted with `--extras` (written in `fit` only when fitted): dead time [s] and
   /// motor friction to ground d_m [N·m·s/rad].
   bool has_delay = false, has_friction = false;
@@ -71,7 +74,7 @@ struct ModelFile {
 };
 
 /// Writes `m` as docs/FORMATS.md §4 atomically (write_file_atomically; "-" for stdout): format,
-/// model, parameters, matched, std (when given), fit (status "ok": only results are written),
+/// model, parameters, matched, std (when given), fit (status "ok", or "poor_fit" with --keep-poor),
 /// source, generator. Numbers are written with the shortest text that reads back to the same
 /// double. The model and parameters are checked first by the reader's own rules
 /// (parse_plant_model), so a file written is a file read. Throws InputError naming the

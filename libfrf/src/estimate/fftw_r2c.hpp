@@ -9,6 +9,7 @@
 #include <complex>
 #include <cstddef>
 #include <memory>
+#include <vector>
 
 namespace frf::detail {
 
@@ -41,5 +42,8 @@ class R2cPlan {
  private:
   fftw_plan plan_ = nullptr;
 };
+
+/// DFT lines 0 … M/2 of x (M = x.size()) by one FFTW_ESTIMATE plan.
+std::vector<std::complex<double>> real_dft(const std::vector<double>& x);
 
 }  // namespace frf::detail

@@ -49,4 +49,26 @@ void differentiate(Frf& frf, int times) {
   }
 }
 
+void keep_band(Frf& frf, double lo_hz, double hi_hz) {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
+    if (!(frf.freq_hz[i] >= lo_hz && frf.freq_hz[i] <= hi_hz)) continue;
+    frf.freq_hz[kept] = frf.freq_hz[i];
+    frf.G[kept] = frf.G[i];
+    if (!frf.coherence.empty()) frf.coherence[kept] = frf.coherence[i];
+    if (!frf.std_re.empty()) {
+      frf.std_re[kept] = frf.std_re[i];
+      frf.std_im[kept] = frf.std_im[i];
+    }
+    ++kept;
+  }
+  frf.freq_hz.resize(kept);
+  frf.G.resize(kept);
+  if (!frf.coherence.empty()) frf.coherence.resize(kept);
+  if (!frf.std_re.empty()) {
+    frf.std_re.resize(kept);
+    frf.std_im.resize(kept);
+  }
+}
+
 }  // namespace frf

@@ -99,17 +99,6 @@ class LocalSolver {
   Params z_;
 };
 
-/// DFT lines 0 … M/2 of x (M = x.size()) by one FFTW r2c plan.
-std::vector<cd> real_dft(const std::vector<double>& x) {
-  const std::size_t lines = x.size() / 2 + 1;
-  const detail::RealBuffer in = detail::real_buffer(x.size());
-  const detail::ComplexBuffer out = detail::complex_buffer(lines);
-  const detail::R2cPlan plan(x.size(), in.get(), out.get(), FFTW_ESTIMATE);
-  std::copy(x.begin(), x.end(), in.get());
-  plan.execute(in.get(), out.get());
-  return {out.get(), out.get() + lines};
-}
-
 /// Throws InputError unless the record and the sample rate suit `options` (already valid).
 void check_inputs(std::span<const double> u, std::span<const double> y, double sample_rate_hz,
                   const LpmOptions& options) {
@@ -153,10 +142,10 @@ Spectra padded_spectra(std::span<const double> u, std::span<const double> y, std
   out.M = u.size() + pad;
   std::vector<double> record(out.M, 0.0);
   std::copy(u.begin(), u.end(), record.begin() + static_cast<std::ptrdiff_t>(pad));
-  out.U = real_dft(record);
+  out.U = detail::real_dft(record);
   std::fill(record.begin(), record.end(), 0.0);
   std::copy(y.begin(), y.end(), record.begin() + static_cast<std::ptrdiff_t>(pad));
-  out.Y = real_dft(record);
+  out.Y = detail::real_dft(record);
   return out;
 }
 

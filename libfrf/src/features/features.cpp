@@ -20,6 +20,7 @@
 #include "common/atomic_file.hpp"
 #include "common/enum_names.hpp"
 #include "common/text.hpp"
+#include "frf/analysis_band.hpp"
 #include "frf/error.hpp"
 #include "frf/metadata.hpp"
 
@@ -35,6 +36,7 @@ constexpr double kCloseSections = 0.05;  // neighbouring sections closer than 5 
 constexpr double kRmsFloor = 1e-10;      // rms log residual treated as exact in the BIC
 constexpr double kZetaMin = 1e-7;        // ζ kept in [kZetaMin, kZetaMax] during the fit
 constexpr double kZetaMax = 10.0;
+constexpr double kBoundSlack = 10.0;   // ζ within this factor of a bound is at the bound
 constexpr double kZetaDefault = 0.05;  // start when the half-power width is not found
 constexpr int kMaxIterations = 200;
 constexpr std::size_t kMinLines = 6;     // fewer gated lines in band: nothing to pick
@@ -465,6 +467,15 @@ std::string why_rejected(const Model& m, double omega_lo, double omega_hi) {
         return "a section moved out of the band, to " + num(hz(w)) + " Hz";
       }
     }
+    // A section whose damping the fit drove to a bound is not a feature (a spike or a step in
+    // the data, not a mode).
+    for (const auto& [w, zeta, name] : {std::tuple(m.omega_z(i), m.zeta_z(i), "anti-resonance"),
+                                        std::tuple(m.omega_p(i), m.zeta_p(i), "resonance")}) {
+      if (zeta <= kZetaMin * kBoundSlack || zeta >= kZetaMax / kBoundSlack) {
+        return std::string("the ") + name + " at " + num(hz(w)) + " Hz has its damping at the " +
+               "fit's bound (zeta " + num(zeta) + "): not a mode";
+      }
+    }
     for (int j = 0; j < m.pairs(); ++j) {
       const double wz = m.omega_z(i);
       const double wp = m.omega_p(j);
@@ -796,8 +807,15 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
   check_frf(frf, kMinFrfLines);
   Features out;
   out.status = Features::Status::no_pair_in_band;
-  std::tie(out.band_lo_hz, out.band_hi_hz) =
-      resolve_band(frf, options.band_lo_hz, options.band_hi_hz);
+  if (options.band_lo_hz == 0.0 && options.band_hi_hz == 0.0) {
+    const AnalysisBand chosen = analysis_band(frf);
+    std::tie(out.band_lo_hz, out.band_hi_hz, out.band_reason) =
+        std::tuple(chosen.lo_hz, chosen.hi_hz, chosen.reason);
+  } else {
+    std::tie(out.band_lo_hz, out.band_hi_hz) =
+        resolve_band(frf, options.band_lo_hz, options.band_hi_hz);
+    out.band_reason = "--band";
+  }
   const Band band{out.band_lo_hz * (1.0 - kBandTolerance), out.band_hi_hz * (1.0 + kBandTolerance)};
   const std::string band_name = band_text(out.band_lo_hz, out.band_hi_hz);
   const std::string none = "no anti-resonance/resonance pair in " + band_name + ": ";
@@ -840,6 +858,7 @@ void write_features(const std::string& path, const Features& f, const Frf& sourc
   nlohmann::ordered_json j;
   j["format"] = "frfkit.features/1";
   j["band_hz"] = {f.band_lo_hz, f.band_hi_hz};
+  j["band_reason"] = f.band_reason;
   j["dc_gain"] = f.dc_gain;
   j["hf_gain"] = f.hf_gain;
   auto sections = [](const std::vector<Section>& list) {

@@ -243,11 +243,12 @@ ordered_json fit_of(const ModelFile& m) {
   ordered_json fit = {{"method", m.method},
                       {"start", m.start},
                       {"band_hz", {m.band_lo_hz, m.band_hi_hz}},
+                      {"band_reason", m.band_reason},
                       {"rms_log_error", m.rms_log_error},
                       {"rms_db", m.rms_db},
                       {"rms_deg", m.rms_deg},
                       {"iterations", m.iterations},
-                      {"status", "ok"}};
+                      {"status", m.status}};
   if (m.has_delay) fit["delay_s"] = m.delay_s;
   if (m.has_friction) fit["d_m"] = m.friction;
   return fit;

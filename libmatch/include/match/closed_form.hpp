@@ -19,6 +19,7 @@ enum class MatchStatus {
   no_positive_solution,  ///< the closed form gives a non-positive inertia or stiffness
   diverged,              ///< Appendix E.1 diverges (J_g < J_m, docs/MATH.md §8)
   not_converged,         ///< an iteration or fit stopped before converging
+  poor_fit,  ///< a result a controller must not be handed (docs/MATH.md §8.3): see the message
 };
 
 std::string_view to_string(MatchStatus s);

@@ -24,13 +24,14 @@ std::string hz(double omega) {
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
-constexpr frfkit::EnumNames<MatchStatus, 6> kStatusNames{
+constexpr frfkit::EnumNames<MatchStatus, 7> kStatusNames{
     {{{MatchStatus::ok, "ok"},
       {MatchStatus::no_pair_in_band, "no_pair_in_band"},
       {MatchStatus::not_interlacing, "not_interlacing"},
       {MatchStatus::no_positive_solution, "no_positive_solution"},
       {MatchStatus::diverged, "diverged"},
-      {MatchStatus::not_converged, "not_converged"}}}};
+      {MatchStatus::not_converged, "not_converged"},
+      {MatchStatus::poor_fit, "poor_fit"}}}};
 
 constexpr frfkit::EnumNames<Strategy, 3> kStrategyNames{
     {{{Strategy::lowest_pair, "lowest_pair"},

@@ -40,6 +40,14 @@ InverseModel parse_inverse_model(const std::string& text, const std::string& nam
   // and beam_fem deserves the same reason.
   if (const auto doc = nlohmann::json::parse(text, nullptr, false);
       doc.is_object() && doc.value("format", "") == "frfkit.model/1") {
+    if (const auto fit = doc.find("fit"); fit != doc.end() && fit->is_object()) {
+      if (const auto st = fit->find("status"); st != fit->end() && *st != "ok") {
+        throw frf::InputError(name, frf::line_of_key(text, "status", "fit"), "fit.status",
+                              st->dump() +
+                                  ": the model was kept for inspection only "
+                                  "(--keep-poor), not for a controller");
+      }
+    }
     if (const auto it = doc.find("model"); it != doc.end() && it->is_string()) {
       const std::string m = it->get<std::string>();
       if (m == "multi_mass" || m == "beam_fem") {

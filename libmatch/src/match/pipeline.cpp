@@ -184,6 +184,45 @@ void fit_from_closed_form(const frf::Frf& frf, const MatchOptions& options, Matc
   out.fit = std::move(fit);
 }
 
+/// The sanity gate on every result (docs/MATH.md §8.3): the largest rms complex log error of a
+/// credible match over its band, ln 2 (a factor of 2 in |G|, 6 dB, or 40° in phase), and the
+/// largest standard deviation of a parameter relative to its value.
+const double kMaxRmsLogError = std::log(2.0);
+constexpr double kMaxRelativeStd = 1.0;
+
+/// Why a controller must not be handed `fit` (a fit by Ceres or NLopt when `fitted`), or empty:
+/// a parameter that is not finite, a non-positive inertia or stiffness or a negative damping, a
+/// standard deviation above the parameter's value, no standard deviations from a fit (a
+/// rank-deficient Jacobian), or an rms log error above kMaxRmsLogError where the model describes
+/// the whole of its band (`complete`; a model of fewer pairs than its band holds is reduced by
+/// choice, and its rms says so).
+std::string poor_fit_reason(const FitResult& fit, bool fitted, bool complete) {
+  const auto params = named_parameters(fit.model);
+  for (const auto& [name, value] : params) {
+    const bool damping = name.starts_with("d_");
+    if (!std::isfinite(value) || value < 0.0 || (value == 0.0 && !damping)) {
+      return name + " = " + frf::num(value) + " is not physical";
+    }
+  }
+  for (const auto& [name, sd] : fit.std) {
+    for (const auto& [pname, value] : params) {
+      if (pname == name && !(sd <= kMaxRelativeStd * value)) {
+        return "the std of " + name + " (" + frf::num(sd) + ") exceeds its value " +
+               frf::num(value) + ": the data do not determine it";
+      }
+    }
+  }
+  if (fitted && fit.std.empty()) {
+    return "no standard deviations: the Jacobian is rank deficient at the solution";
+  }
+  if (complete && !(fit.rms_log_error <= kMaxRmsLogError)) {
+    return "rms log error " + frf::num(fit.rms_log_error) + " (" + frf::num(fit.rms_db) + " dB, " +
+           frf::num(fit.rms_deg) + " deg) in " + frf::band_text(fit.band_lo_hz, fit.band_hi_hz) +
+           ", above ln 2 (6 dB or 40 deg): the model does not describe the FRF";
+  }
+  return {};
+}
+
 }  // namespace
 
 void MatchOptions::validate() const {
@@ -205,6 +244,7 @@ std::optional<MatchOptions::Method> match_method_from_string(std::string_view na
 
 MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
   options.validate();
+  static_cast<void>(options_for(frf));  // the FRF's hold and rate are read before any work
   MatchOutcome out;
   frf::FeatureOptions fo;
   fo.band_lo_hz = options.band_lo_hz;
@@ -230,6 +270,16 @@ MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
   } else {
     closed_form_result(frf, out);
   }
+  if (out.status != MatchStatus::ok) return out;
+  // A model is complete for its band unless the band holds more pairs than the model (the
+  // lowest_pair fit's band holds only its pair).
+  const std::size_t model_pairs = options.model == ModelType::two_mass ? 1 : 2;
+  const bool reduced = feat.resonances.size() > model_pairs &&
+                       !(out.strategy_fit && options.strategy == Strategy::lowest_pair);
+  if (const std::string why = poor_fit_reason(out.fit, options.is_fit(), !reduced); !why.empty()) {
+    out.status = out.fit.status = MatchStatus::poor_fit;
+    out.message = "poor fit: " + why;
+  }
   return out;
 }
 
@@ -251,6 +301,7 @@ frf::ModelFile model_file(const MatchOutcome& outcome, const MatchOptions& optio
   file.iterations = r.iterations;
   file.band_lo_hz = r.band_lo_hz;
   file.band_hi_hz = r.band_hi_hz;
+  file.band_reason = outcome.features.band_reason;
   if (options.is_fit()) {
     file.has_delay = options.delay;
     file.delay_s = r.delay_s;

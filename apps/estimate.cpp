@@ -51,13 +51,14 @@ std::string default_output(const frf::TimeLog& log) {
   return "acc_m";
 }
 
-// The excited band of `rec`: the excitation metadata's, else its input's (docs/MATH.md §6.1),
+// The excited band of `rec`: the excitation metadata's, else its excitation's (the reference,
+// when the log has one, else the input; docs/MATH.md §6.1),
 // below Nyquist whatever the metadata says.
 void set_excited_band(const frf::Metadata& metadata, Record& rec) {
   rec.band_hz = frf::swept_band(metadata);
   rec.band_source = "excitation metadata";
   if (!rec.band_hz) {
-    if (const auto band = frf::excited_band(rec.u, rec.fs, {})) {
+    if (const auto band = frf::excited_band(rec.r.empty() ? rec.u : rec.r, rec.fs, {})) {
       rec.band_hz = std::make_pair(band->lo_hz, band->hi_hz);
       rec.band_source = "input spectrum";
     }
@@ -153,6 +154,16 @@ int derivatives_to_acceleration(const std::string& column, const std::string& qu
   return q == "position" ? 2 : q == "velocity" ? 1 : 0;
 }
 
+// The estimator `--estimator auto` stands for (docs/FORMATS.md §5): LPM of the closed loop
+// when every record has a reference, the averaged Welch H1 for several records, else LPM.
+std::string choose_estimator(const std::string& flag, const std::vector<Record>& records) {
+  if (flag != "auto") return flag;
+  const bool closed_loop =
+      std::all_of(records.begin(), records.end(), [](const Record& r) { return !r.r.empty(); });
+  if (closed_loop) return "lpm_closed_loop";
+  return records.size() > 1 ? "h1" : "lpm";
+}
+
 // Runs `estimate` on the data of `path`; a data error that names no file gets that one.
 template <typename F>
 auto naming_the_log(const std::string& path, F&& estimate) {
@@ -164,7 +175,7 @@ auto naming_the_log(const std::string& path, F&& estimate) {
   }
 }
 
-// dft or lpm: one FRF per record, averaged (frf::average_records).
+// dft, lpm or lpm_closed_loop: one FRF per record, averaged (frf::average_records).
 frf::Frf per_record_frf(const std::vector<Record>& records, const std::vector<std::string>& logs,
                         const Flags& f, double fs) {
   std::vector<frf::Frf> parts;
@@ -186,7 +197,12 @@ frf::Frf per_record_frf(const std::vector<Record>& records, const std::vector<st
         o.f0_hz = rec.band_hz->first;
         o.f1_hz = rec.band_hz->second;
       }
-      parts.push_back(naming_the_log(logs[i], [&] { return frf::lpm(rec.u, rec.y, fs, o); }));
+      parts.push_back(naming_the_log(logs[i], [&] {
+        if (f.estimator == "lpm") return frf::lpm(rec.u, rec.y, fs, o);
+        if (rec.r.empty())
+          throw frf::InputError("", 0, "ref", "lpm_closed_loop needs a ref column");
+        return frf::lpm_closed_loop(rec.r, rec.u, rec.y, fs, o);
+      }));
     }
   }
   return frf::average_records(parts);
@@ -225,8 +241,11 @@ frf::Frf welch_frf(const std::vector<Record>& records, const std::vector<std::st
 }  // namespace
 
 void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
-  app.add_option("--estimator", flags.estimator, "Estimator")
-      ->check(CLI::IsMember({"h1", "h2", "hv", "dft", "lpm", "closed_loop"}))
+  app.add_option("--estimator", flags.estimator,
+                 "Estimator; auto: lpm_closed_loop when the log has ref, h1 for several logs, "
+                 "else lpm")
+      ->check(
+          CLI::IsMember({"auto", "h1", "h2", "hv", "dft", "lpm", "closed_loop", "lpm_closed_loop"}))
       ->capture_default_str();
   app.add_option("--segment-samples", flags.segment_samples,
                  "Welch segment length (default: longest power of two within a quarter)");
@@ -280,9 +299,11 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
     }
   }
 
-  frf::Frf result = f.estimator == "dft" || f.estimator == "lpm"
-                        ? per_record_frf(records, logs, f, fs)
-                        : welch_frf(records, logs, f, fs);
+  Flags chosen = f;
+  chosen.estimator = choose_estimator(f.estimator, records);
+  const bool per_record = chosen.estimator == "dft" || chosen.estimator.starts_with("lpm");
+  frf::Frf result =
+      per_record ? per_record_frf(records, logs, chosen, fs) : welch_frf(records, logs, chosen, fs);
 
   // A velocity or position is converted to the acceleration FRF exactly (docs/MATH.md §6).
   frf::differentiate(result, order);
@@ -300,7 +321,8 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
                        " Hz, read from the input's spectrum (the log states none)\n";
     }
   }
-  return {std::move(result), output_name, order > 0, fs, records.front().hold, notes.summary};
+  return {std::move(result),    chosen.estimator, output_name, order > 0, fs,
+          records.front().hold, notes.summary};
 }
 
 Command add_estimate(CLI::App& root) {
@@ -327,7 +349,7 @@ Command add_estimate(CLI::App& root) {
 
             Outcome out;
             out.summary = {{"command", "estimate"},
-                           {"estimator", f.estimate.estimator},
+                           {"estimator", est.estimator},
                            {"records", f.logs.size()},
                            {"lines", result.freq_hz.size()},
                            {"sample_rate_hz", est.sample_rate_hz},
@@ -338,8 +360,8 @@ Command add_estimate(CLI::App& root) {
               out.summary["averages"] = static_cast<std::size_t>(*avg);
             }
             std::ostringstream human;
-            human << "frfkit estimate: " << f.estimate.estimator << " on " << f.logs.size()
-                  << " log" << (f.logs.size() > 1 ? "s" : "") << ", " << f.estimate.input << " -> "
+            human << "frfkit estimate: " << est.estimator << " on " << f.logs.size() << " log"
+                  << (f.logs.size() > 1 ? "s" : "") << ", " << f.estimate.input << " -> "
                   << est.output_name << (est.converted ? " (converted to acc_m)" : "") << ", "
                   << result.freq_hz.size() << " lines "
                   << (result.freq_hz.empty() ? 0.0 : result.freq_hz.front()) << "-"

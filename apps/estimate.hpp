@@ -15,7 +15,7 @@ namespace frfkit::cli {
 
 /// The estimation flags of `frfkit estimate` (all but LOG and -o).
 struct EstimateFlags {
-  std::string estimator = "h1";
+  std::string estimator = "auto";  // or h1, h2, hv, dft, lpm, closed_loop, lpm_closed_loop
   std::size_t segment_samples = 0;
   double overlap = 0.5;
   std::string window = "hann";
@@ -36,6 +36,7 @@ void add_estimate_options(CLI::App& app, EstimateFlags& flags);
 /// An FRF estimated from logs, with what the summaries report.
 struct EstimatedFrf {
   frf::Frf frf;             ///< acceleration over torque, metadata input/output/sample_rate_hz/hold
+  std::string estimator;    ///< the estimator used (what auto chose)
   std::string output_name;  ///< the output column used
   bool converted = false;   ///< a velocity or position converted to the acceleration
   double sample_rate_hz = 0.0;

@@ -16,7 +16,6 @@ Command add_identify(CLI::App& root) {
     std::string out_file;
   };
   auto flags = std::make_shared<Flags>();
-  flags->estimate.estimator = "lpm";  // the best on one chirp record (tests/accuracy_test.cpp)
   CLI::App* app =
       root.add_subcommand("identify", "Estimate, find the pairs and match a model, from one log");
   app->add_option("LOG", flags->log, "Time log (docs/FORMATS.md §1)")->required();
@@ -31,10 +30,10 @@ Command add_identify(CLI::App& root) {
             validate(f.match);
             const EstimatedFrf est = estimate_frf({f.log}, f.estimate);
             Outcome out = match_and_write(est.frf, f.match, {"identify", f.log}, f.out_file);
-            out.summary["estimator"] = f.estimate.estimator;
+            out.summary["estimator"] = est.estimator;
             out.summary["lines"] = est.frf.freq_hz.size();
             out.summary["hold"] = est.hold;
-            out.human += "  estimated by " + f.estimate.estimator + " from " + f.log + " (" +
+            out.human += "  estimated by " + est.estimator + " from " + f.log + " (" +
                          std::to_string(est.frf.freq_hz.size()) + " lines, hold " + est.hold +
                          ")\n" + est.notes;
             return out;

@@ -27,6 +27,7 @@
 #include "frf/model_file.hpp"
 #include "frf/sensor.hpp"
 #include "frf/state_space.hpp"
+#include "frf_error.hpp"
 
 namespace {
 
@@ -34,7 +35,6 @@ using Complex = std::complex<double>;
 using frfkit::test::Truth;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kFs = 1000.0;
-constexpr Eigen::Index kAccM = 2;  // chain.hpp, kChainOutputs
 constexpr double kBandLo = 0.2, kBandHi = 20.0;
 
 frf::Chain plant(const std::string& name) {
@@ -56,27 +56,8 @@ std::ostream& operator<<(std::ostream& os, const Case& c) {
   return os << c.plant << (c.hold == frf::Hold::zoh ? " zoh" : " foh") << " seed " << c.seed;
 }
 
-/// Median over the estimate's lines in [kBandLo, kBandHi] of |Ĝ − G|/|G| (docs/MATH.md §6), G the
-/// exact FRF of the plant discretised with `hold`.
 double median_error(const frf::Frf& est, const frf::Chain& chain, frf::Hold hold) {
-  std::vector<double> omega;
-  std::vector<Complex> g;
-  for (std::size_t i = 0; i < est.freq_hz.size(); ++i) {
-    if (est.freq_hz[i] >= kBandLo && est.freq_hz[i] <= kBandHi) {
-      omega.push_back(kTwoPi * est.freq_hz[i]);
-      g.push_back(est.G[i]);
-    }
-  }
-  const Eigen::MatrixXcd G = frf::frequency_response(
-      frf::discretise(frf::physical_state_space(chain), 1.0 / kFs, hold), omega);
-  std::vector<double> err(g.size());
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    const Complex truth = G(kAccM, static_cast<Eigen::Index>(i));
-    err[i] = std::abs(g[i] - truth) / std::abs(truth);
-  }
-  const auto mid = err.begin() + static_cast<std::ptrdiff_t>(err.size() / 2);
-  std::nth_element(err.begin(), mid, err.end());
-  return *mid;
+  return frfkit::test::median_error(est, chain, hold, kFs, kBandLo, kBandHi);
 }
 
 void expect_sections(const std::vector<frf::Section>& got, const std::vector<Truth>& want,

@@ -38,7 +38,7 @@ class EstimateCli : public frfkit::test::CliTest {
 
 TEST_F(EstimateCli, LogShorterThanOneSegmentIsRejected) {
   const auto log = simulated_log();
-  expect_failure("estimate " + log.string() + " --segment-samples 40000", 2,
+  expect_failure("estimate " + log.string() + " --estimator h1 --segment-samples 40000", 2,
                  "frfkit estimate: --segment-samples: 40000 is longer than the record (30000 "
                  "samples)");
 }

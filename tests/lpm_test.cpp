@@ -333,9 +333,9 @@ TEST(LpmTest, BadInputIsRejectedWithAMessageNamingTheField) {
   inf_u[3] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(lpm_error(inf_u, y, kFs, o), "u: sample 3 is not finite (inf)");
   EXPECT_EQ(lpm_error(std::vector<double>(200, 0.0), y, kFs, o),
-            "u: is constant (0); the input must excite the system");
+            "input: is constant at 0 (no excitation)");
   EXPECT_EQ(lpm_error(std::vector<double>(200, 0.25), y, kFs, o),
-            "u: is constant (0.25); the input must excite the system");
+            "input: is constant at 0.25 (no excitation)");
   const std::vector<double> u_short(u.begin(), u.begin() + 88);
   const std::vector<double> y_short(y.begin(), y.begin() + 88);
   EXPECT_EQ(lpm_error(u_short, y_short, kFs, o),

@@ -7,9 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_fixture.hpp"
 #include "frf/frf.hpp"
+#include "frf/hold.hpp"
 #include "frf/metadata.hpp"
+#include "frf/model_file.hpp"
+#include "frf_error.hpp"
 
 namespace {
 
@@ -72,6 +77,42 @@ TEST_F(RealLogsCli, WithoutOutputTheAngleIsPreferredToTheSpeed) {
   const fs::path both = log("both.csv", "--columns t,tau_m,vel_m,pos_m");
   const frf::Frf g = estimate(both, "--estimator lpm");
   EXPECT_EQ(frf::find_meta(g.metadata, "measured_output").value_or(""), "pos_m");
+}
+
+// Was: identify ignored a log's ref column (open-loop LPM, biased by the feedback); with
+// --estimator closed_loop it fitted to Nyquist and the parameters came out 4–10 % off. Now the
+// default estimator is LPM of the closed loop, on the thesis plants at 40 dB under a PD servo
+// with the chirp injected at the reference (as datasets/ makes its closed-loop log).
+TEST_F(RealLogsCli, ClosedLoopLogsAreEstimatedAndIdentifiedByDefault) {
+  struct Case {
+    std::string plant, model;
+  };
+  for (const Case& c :
+       {Case{"thesis_fig_2_7", "two_mass"}, Case{"thesis_fig_2_10", "three_mass"}}) {
+    const std::string plant_file = std::string(FRFKIT_DATASETS) + "/plants/" + c.plant + ".json";
+    const CliRun sim = run("simulate --plant " + plant_file +
+                           " --closed-loop --inject reference --amplitude 0.02 --noise-snr-db 40"
+                           " --seed 121 --columns t,tau_m,acc_m,pos_m,ref -o " +
+                           path("cl.csv").string());
+    ASSERT_EQ(sim.status, 0) << sim.err;
+    const frf::Frf g = estimate(path("cl.csv"), "");
+    EXPECT_EQ(frf::find_meta(g.metadata, "estimator").value_or(""), "lpm_closed_loop");
+    const frf::PlantModel truth = frf::read_plant_model(plant_file);
+    // Measured 0.093 % (Fig 2.7) and 0.103 % (Fig 2.10); the target is 1 %.
+    EXPECT_LT(frfkit::test::median_error(g, truth.chain, frf::Hold::zoh, 1000.0, 0.2, 20.0), 0.002)
+        << c.plant;
+    const CliRun id = run("identify " + path("cl.csv").string() + " --model " + c.model +
+                          " --json -o " + path("m.json").string());
+    ASSERT_EQ(id.status, 0) << id.err << id.out;
+    const auto model = nlohmann::json::parse(frfkit::test::slurp(path("m.json")));
+    const auto params = nlohmann::json::parse(frfkit::test::slurp(plant_file))["parameters"];
+    for (const auto& [name, value] : params.items()) {
+      if (name.starts_with("d_")) continue;  // the zoh's apparent damping (docs/MATH.md §6)
+      const double want = value.get<double>();
+      // Measured: at most 0.16 % (J_l); the target is 3 %.
+      EXPECT_NEAR(model["parameters"][name].get<double>(), want, 0.005 * want) << c.plant << name;
+    }
+  }
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ struct LpmOptions {
 ///
 /// Throws InputError for bad input: options out of range (validate()), "--fs" not finite and
 /// positive, "--f1" at or above fs/2 or a band holding no line, "y" of another length than
-/// "u", "u" or "y" not finite, "u" constant (zero included), or a record with fewer than
+/// "u", "u" or "y" not finite, "input" constant (zero included), or a record with fewer than
 /// 4 (2n + 1) lines in (0, fs/2). Cost: one real FFT of the padded record, plus two small QR
 /// factorisations per output line with no allocation per line. Thread safe: the library
 /// serialises its FFTW planning (with WelchSpectra's) internally.
@@ -77,5 +77,16 @@ struct LpmOptions {
 /// ```
 Frf lpm(std::span<const double> u, std::span<const double> y, double sample_rate_hz,
         const LpmOptions& options);
+
+/// The FRF y/u of a closed-loop record with reference r (docs/MATH.md §6.2): the LPM of r → y
+/// and of r → u (lpm(), the same options and lines) and their ratio Ĝ = Ĝ_ry / Ĝ_ru, unbiased by
+/// the feedback that correlates u with the output noise. Its variance to first order,
+/// var Ĝ = (var Ĝ_ry + |Ĝ|² var Ĝ_ru) / |Ĝ_ru|² (the two estimates' noises taken as
+/// uncorrelated), gives std_re = std_im = √(var Ĝ / 2); coherence is the product of the two
+/// quality figures. When the two records pad differently (one not at rest), both are estimated
+/// unpadded. Metadata as lpm() with estimator lpm_closed_loop. Throws InputError as lpm() does,
+/// for "r" and "u" of other lengths than "y", or a record whose r → u response is zero at a line.
+Frf lpm_closed_loop(std::span<const double> r, std::span<const double> u, std::span<const double> y,
+                    double sample_rate_hz, const LpmOptions& options);
 
 }  // namespace frf

@@ -126,7 +126,7 @@ void check_inputs(std::span<const double> u, std::span<const double> y, double s
                   " at --lpm-half-width " + std::to_string(n) + "; use a longer record");
   }
   if (std::all_of(u.begin(), u.end(), [&](double v) { return v == u[0]; })) {
-    fail("u", "is constant (" + format_double(u[0]) + "); the input must excite the system");
+    fail("input", "is constant at " + format_double(u[0]) + " (no excitation)");
   }
 }
 
@@ -294,6 +294,36 @@ Frf lpm(std::span<const double> u, std::span<const double> y, double sample_rate
   out.set_meta("lpm_half_width", std::to_string(options.effective_half_width()));
   out.set_meta("sample_rate_hz", format_double(sample_rate_hz));
   out.set_meta("lpm_pad_front", pad ? "true" : "false");
+  return out;
+}
+
+Frf lpm_closed_loop(std::span<const double> r, std::span<const double> u, std::span<const double> y,
+                    double sample_rate_hz, const LpmOptions& options) {
+  if (u.size() != y.size()) {
+    fail("u", "has " + std::to_string(u.size()) + " samples but y has " + std::to_string(y.size()));
+  }
+  Frf ry = lpm(r, y, sample_rate_hz, options);
+  Frf ru = lpm(r, u, sample_rate_hz, options);
+  if (ry.freq_hz != ru.freq_hz) {  // one record padded, the other not: neither
+    LpmOptions unpadded = options;
+    unpadded.pad_front = false;
+    ry = lpm(r, y, sample_rate_hz, unpadded);
+    ru = lpm(r, u, sample_rate_hz, unpadded);
+  }
+  Frf out = ry;
+  for (std::size_t i = 0; i < out.G.size(); ++i) {
+    if (ru.G[i] == 0.0) {
+      fail("u", "the reference does not reach the input at " + format_double(ru.freq_hz[i]) +
+                    " Hz (G_ru = 0)");
+    }
+    out.G[i] = ry.G[i] / ru.G[i];
+    const double var_ry = 2.0 * ry.std_re[i] * ry.std_re[i];
+    const double var_ru = 2.0 * ru.std_re[i] * ru.std_re[i];
+    const double var = (var_ry + std::norm(out.G[i]) * var_ru) / std::norm(ru.G[i]);
+    out.std_re[i] = out.std_im[i] = std::sqrt(var / 2.0);
+    out.coherence[i] = ry.coherence[i] * ru.coherence[i];
+  }
+  out.set_meta("estimator", "lpm_closed_loop");
   return out;
 }
 

@@ -467,13 +467,14 @@ std::string why_rejected(const Model& m, double omega_lo, double omega_hi) {
         return "a section moved out of the band, to " + num(hz(w)) + " Hz";
       }
     }
-    // A section whose damping the fit drove to a bound is not a feature (a spike or a step in
-    // the data, not a mode).
+    // A section whose damping the fit drove within kBoundSlack of a bound (ζ ≤ 1e-6, a spike or
+    // a step in the data; ζ ≥ 1, no resonance at all) is not a feature.
     for (const auto& [w, zeta, name] : {std::tuple(m.omega_z(i), m.zeta_z(i), "anti-resonance"),
                                         std::tuple(m.omega_p(i), m.zeta_p(i), "resonance")}) {
       if (zeta <= kZetaMin * kBoundSlack || zeta >= kZetaMax / kBoundSlack) {
-        return std::string("the ") + name + " at " + num(hz(w)) + " Hz has its damping at the " +
-               "fit's bound (zeta " + num(zeta) + "): not a mode";
+        return std::string("the ") + name + " at " + num(hz(w)) + " Hz has zeta " + num(zeta) +
+               ", outside " + num(kZetaMin * kBoundSlack) + "…" + num(kZetaMax / kBoundSlack) +
+               ": not a mode";
       }
     }
     for (int j = 0; j < m.pairs(); ++j) {

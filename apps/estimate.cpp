@@ -134,17 +134,19 @@ Record load(const std::string& path, const Flags& f, LoadNotes& notes) {
 }
 
 // How often the output must be differentiated to be the acceleration (docs/FORMATS.md §5,
-// --output-quantity): 0, 1 or 2. acc_m, vel_m and pos_m say their quantity; any other column
-// needs --output-quantity, which must not contradict them.
+// --output-quantity): 0, 1 or 2. acc_m, vel_m, pos_m and their link-side acc_l, vel_l, pos_l
+// say their quantity; any other column needs --output-quantity, which must not contradict them.
 int derivatives_to_acceleration(const std::string& column, const std::string& quantity) {
   static const std::vector<std::pair<std::string, std::string>> named = {
-      {"acc_m", "acceleration"}, {"vel_m", "velocity"}, {"pos_m", "position"}};
+      {"acc_m", "acceleration"}, {"vel_m", "velocity"}, {"pos_m", "position"},
+      {"acc_l", "acceleration"}, {"vel_l", "velocity"}, {"pos_l", "position"}};
   const auto it = std::find_if(named.begin(), named.end(),
                                [&column](const auto& entry) { return entry.first == column; });
   if (it == named.end() && quantity.empty()) {
     throw frf::InputError("", 0, "--output-quantity",
                           "needed for column '" + column +
-                              "' (not acc_m, vel_m or pos_m): acceleration, velocity or position");
+                              "' (not acc_m, vel_m, pos_m or their _l): acceleration, velocity "
+                              "or position");
   }
   if (it != named.end() && !quantity.empty() && quantity != it->second) {
     throw frf::InputError("", 0, "--output-quantity",
@@ -152,6 +154,29 @@ int derivatives_to_acceleration(const std::string& column, const std::string& qu
   }
   const std::string& q = quantity.empty() ? it->second : quantity;
   return q == "position" ? 2 : q == "velocity" ? 1 : 0;
+}
+
+// The side the output is measured on: --output-side, else link for acc_l, vel_l and pos_l and
+// motor for any other column.
+std::string output_side(const std::string& column, const std::string& flag) {
+  if (!flag.empty()) return flag;
+  return column == "acc_l" || column == "vel_l" || column == "pos_l" ? "link" : "motor";
+}
+
+// The FRF's units (docs/FORMATS.md §2): (rad/s²)/(N·m) when the input is torque (tau_m, or a
+// torque constant given), else per the logged input unit, which the summary then says.
+void set_units(const EstimateFlags& f, frf::Frf& result, LoadNotes& notes) {
+  const bool torque = f.input == "tau_m" || f.input_scale != 1.0;
+  const std::string logged = f.input_unit.empty() ? (torque ? "N·m" : "input unit") : f.input_unit;
+  result.set_meta("input_unit", logged);
+  if (f.input_scale != 1.0) result.set_meta("torque_constant", frf::format_double(f.input_scale));
+  const std::string unit = torque ? "(rad/s²)/(N·m)" : "(rad/s²)/" + logged;
+  result.set_meta("frf_unit", unit);
+  if (!torque) {
+    notes.summary += "  units " + unit +
+                     ": no torque constant given (--torque-constant K, N·m per " + logged +
+                     ", makes them SI)\n";
+  }
 }
 
 // The estimator `--estimator auto` stands for (docs/FORMATS.md §5): LPM of the closed loop
@@ -262,8 +287,16 @@ void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
                  "What the output column is (required unless it is acc_m, vel_m or pos_m); a "
                  "velocity or position is converted to the acceleration FRF by jω or (jω)²")
       ->check(CLI::IsMember({"acceleration", "velocity", "position"}));
-  app.add_option("--input-scale", flags.input_scale, "Factor to SI (N·m per logged unit)")
+  app.add_option("--output-side", flags.output_side,
+                 "Where the output is measured: motor or link (default link for acc_l, vel_l, "
+                 "pos_l, else motor); a link-side FRF is written as acc_l")
+      ->check(CLI::IsMember({"motor", "link"}));
+  app.add_option("--input-scale,--torque-constant", flags.input_scale,
+                 "N·m per logged input unit (a drive's torque constant for a current input)")
       ->capture_default_str();
+  app.add_option("--input-unit", flags.input_unit,
+                 "The logged input's unit, e.g. A or V (recorded; default N·m for tau_m or with a "
+                 "torque constant)");
   app.add_option("--output-scale", flags.output_scale, "Factor to SI (rad… per logged unit)")
       ->capture_default_str();
   app.add_option("--time", flags.time, "Time column [s] (default t, if there)");
@@ -277,6 +310,9 @@ void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
 EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFlags& f) {
   if (!(f.input_scale != 0.0 && std::isfinite(f.input_scale))) {
     throw frf::InputError("", 0, "--input-scale", "must be a non-zero number");
+  }
+  if (f.input_unit.find_first_of("\n#,") != std::string::npos) {
+    throw frf::InputError("", 0, "--input-unit", "must not hold a line break, '#' or ','");
   }
   if (!(f.output_scale != 0.0 && std::isfinite(f.output_scale))) {
     throw frf::InputError("", 0, "--output-scale", "must be a non-zero number");
@@ -307,9 +343,14 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
 
   // A velocity or position is converted to the acceleration FRF exactly (docs/MATH.md §6).
   frf::differentiate(result, order);
-  if (output_name != "acc_m") result.set_meta("measured_output", output_name);
+  if (output_name != "acc_m" && output_name != "acc_l") {
+    result.set_meta("measured_output", output_name);
+  }
   result.set_meta("input", f.input);
-  result.set_meta("output", "acc_m");
+  set_units(f, result, notes);
+  const std::string side = output_side(output_name, f.output_side);
+  result.set_meta("output", side == "link" ? "acc_l" : "acc_m");
+  result.set_meta("output_side", side);
   result.set_meta("sample_rate_hz", frf::format_double(fs));
   result.set_meta("hold", records.front().hold);
   if (const auto& band = records.front().band_hz) {
@@ -362,8 +403,12 @@ Command add_estimate(CLI::App& root) {
             std::ostringstream human;
             human << "frfkit estimate: " << est.estimator << " on " << f.logs.size() << " log"
                   << (f.logs.size() > 1 ? "s" : "") << ", " << f.estimate.input << " -> "
-                  << est.output_name << (est.converted ? " (converted to acc_m)" : "") << ", "
-                  << result.freq_hz.size() << " lines "
+                  << est.output_name
+                  << (est.converted
+                          ? " (converted to " +
+                                frf::find_meta(result.metadata, "output").value_or("") + ")"
+                          : "")
+                  << ", " << result.freq_hz.size() << " lines "
                   << (result.freq_hz.empty() ? 0.0 : result.freq_hz.front()) << "-"
                   << (result.freq_hz.empty() ? 0.0 : result.freq_hz.back()) << " Hz, hold "
                   << est.hold << " -> " << (f.out_file == "-" ? "stdout" : f.out_file) << "\n"

@@ -23,7 +23,9 @@ struct EstimateFlags {
   std::string input = "tau_m";
   std::string output;           // default acc_m, else pos_m, else vel_m
   std::string output_quantity;  // acceleration, velocity, position; default from the output's name
-  double input_scale = 1.0;
+  std::string output_side;      // motor or link; default from the output's name
+  double input_scale = 1.0;     // N·m per logged unit (--input-scale, --torque-constant)
+  std::string input_unit;       // the logged input's unit, e.g. A (--input-unit)
   double output_scale = 1.0;
   std::string time;  // the time column; default t
   std::optional<double> sample_rate_hz;

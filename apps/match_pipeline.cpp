@@ -8,6 +8,7 @@
 #include "common/text.hpp"
 #include "frf/error.hpp"
 #include "frf/features.hpp"
+#include "frf/metadata.hpp"
 #include "match/closed_form.hpp"
 #include "match/inverse_model.hpp"
 #include "match/pipeline.hpp"
@@ -175,6 +176,7 @@ Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const Matc
   frf::ModelFile file = match::model_file(r, c);
   file.source_file = source.file;
   file.source_sha256 = match::sha256_file(source.file);
+  file.frf_unit = frf::find_meta(frf.metadata, "frf_unit").value_or("");
   file.generator = "frfkit " FRFKIT_VERSION;
   if (keep) file.status = "poor_fit";
   frf::write_model_file(out_file, file);

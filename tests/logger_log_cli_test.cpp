@@ -76,8 +76,8 @@ TEST_F(IdentifyLoggerCli, LpmWithoutExcitationMetadataUsesTheLinesBelowNyquist) 
 TEST_F(IdentifyLoggerCli, OutputOfAnotherNameNeedsItsQuantity) {
   const auto log = logger_log();
   expect_failure("identify " + log.string() + " --model two_mass --time time" + kUnits, 2,
-                 "frfkit identify: --output-quantity: needed for column 'enc' (not acc_m, vel_m "
-                 "or pos_m): acceleration, velocity or position");
+                 "frfkit identify: --output-quantity: needed for column 'enc' (not acc_m, vel_m, "
+                 "pos_m or their _l): acceleration, velocity or position");
 }
 
 TEST_F(IdentifyLoggerCli, OutputQuantityMustNotContradictTheColumnName) {

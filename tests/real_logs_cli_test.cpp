@@ -2,6 +2,7 @@
 // Logs as real drives write them, made with frfkit's own runner: no metadata, an excitation
 // band that is not stated, a band that reaches Nyquist, a position beside a filtered speed.
 // Each test is one failure users met (the real-logs issue) and what frfkit gives now.
+#include <complex>
 #include <filesystem>
 #include <string>
 
@@ -77,6 +78,50 @@ TEST_F(RealLogsCli, WithoutOutputTheAngleIsPreferredToTheSpeed) {
   const fs::path both = log("both.csv", "--columns t,tau_m,vel_m,pos_m");
   const frf::Frf g = estimate(both, "--estimator lpm");
   EXPECT_EQ(frf::find_meta(g.metadata, "measured_output").value_or(""), "pos_m");
+}
+
+// Was: --output pos_l was fitted as a motor-side FRF without a word (J_m 1.5, k_g 21 238,
+// exit 0). Now a link-side output is converted like a motor-side one and written as acc_l with
+// output_side link, and a motor-side inverse model refuses it.
+TEST_F(RealLogsCli, ALinkSideOutputIsConvertedAndRefusedByTheInverseModels) {
+  const std::string plant = std::string(FRFKIT_DATASETS) + "/plants/thesis_fig_2_10.json";
+  ASSERT_EQ(run("simulate --plant " + plant + " --noise-snr-db 40 --seed 3 -o " +
+                path("all.csv").string())
+                .status,
+            0);
+  const frf::Frf g = estimate(path("all.csv"), "--output pos_l");
+  EXPECT_EQ(frf::find_meta(g.metadata, "output").value_or(""), "acc_l");
+  EXPECT_EQ(frf::find_meta(g.metadata, "output_side").value_or(""), "link");
+  EXPECT_EQ(frf::find_meta(g.metadata, "measured_output").value_or(""), "pos_l");
+  expect_failure("identify " + path("all.csv").string() + " --output pos_l --model two_mass", 2,
+                 "frfkit identify: frf: the FRF is of acc_l, not acc_m: a two_mass or three_mass "
+                 "inverse model is matched to the motor-side FRF tau_m -> acc_m (docs/MATH.md "
+                 "§2, §3); estimate it from a motor-side output");
+}
+
+// Was: an input in amperes or volts was printed as N·m, and nothing recorded a torque
+// constant. Now the FRF records the input's unit and any constant, the summary says when the
+// units are not SI, and the model file keeps the FRF's unit.
+TEST_F(RealLogsCli, TheInputsUnitAndTorqueConstantAreRecorded) {
+  const fs::path amps =
+      log("amps.csv", "--no-metadata --columns t,tau_m,acc_m --rename tau_m=iq --scale tau_m=2");
+  const frf::Frf per_amp = estimate(amps, "--input iq --input-unit A");
+  EXPECT_EQ(frf::find_meta(per_amp.metadata, "frf_unit").value_or(""), "(rad/s²)/A");
+  EXPECT_FALSE(frf::find_meta(per_amp.metadata, "torque_constant").has_value());
+  const frf::Frf si = estimate(amps, "--input iq --input-unit A --torque-constant 0.5");
+  EXPECT_EQ(frf::find_meta(si.metadata, "frf_unit").value_or(""), "(rad/s²)/(N·m)");
+  EXPECT_EQ(frf::find_meta(si.metadata, "torque_constant").value_or(""), "0.5");
+  EXPECT_EQ(frf::find_meta(si.metadata, "input_unit").value_or(""), "A");
+  // The same plant per ampere: the response is the torque constant times the SI one.
+  ASSERT_EQ(per_amp.G.size(), si.G.size());
+  EXPECT_NEAR(std::abs(per_amp.G[100] / si.G[100]), 0.5, 1e-12);
+  const CliRun r = run("identify " + amps.string() +
+                       " --input iq --input-unit A --model two_mass -o " + path("m.json").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE((r.out + r.err).find("  units (rad/s²)/A: no torque constant given"), std::string::npos)
+      << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(frfkit::test::slurp(path("m.json")))["source"]["frf_unit"],
+            "(rad/s²)/A");
 }
 
 // Was: identify ignored a log's ref column (open-loop LPM, biased by the feedback); with

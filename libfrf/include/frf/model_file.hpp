@@ -69,6 +69,9 @@ struct ModelFile {
   double delay_s = 0.0, friction = 0.0;
   /// `source`: the log or FRF the model came from, and its SHA-256 (64 hex digits).
   std::string source_file, source_sha256;
+  /// `source.frf_unit`: the unit of the FRF the parameters came from, (rad/s²)/(N·m) unless the
+  /// input was not torque (then the inertias are per that input's unit); empty writes none.
+  std::string frf_unit;
   /// `generator`, e.g. "frfkit 0.1.0".
   std::string generator;
 };

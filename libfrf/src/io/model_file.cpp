@@ -277,6 +277,7 @@ void write_model_file(const std::string& path, const ModelFile& m) {
   if (!m.std.empty()) j["std"] = object_of(m.std);
   j["fit"] = fit_of(m);
   j["source"] = {{"file", m.source_file}, {"sha256", m.source_sha256}};
+  if (!m.frf_unit.empty()) j["source"]["frf_unit"] = m.frf_unit;
   j["generator"] = m.generator;
   const std::string text = j.dump(2);
   write_file_atomically(path, [&](std::ostream& os) { os << text << '\n'; });

@@ -13,6 +13,7 @@
 #include "common/text.hpp"
 #include "frf/error.hpp"
 #include "frf/hold.hpp"
+#include "frf/metadata.hpp"
 
 namespace match {
 namespace {
@@ -245,6 +246,13 @@ std::optional<MatchOptions::Method> match_method_from_string(std::string_view na
 MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
   options.validate();
   static_cast<void>(options_for(frf));  // the FRF's hold and rate are read before any work
+  if (const auto output = frf::find_meta(frf.metadata, "output"); output && *output != "acc_m") {
+    throw frf::InputError("", 0, "frf",
+                          "the FRF is of " + *output +
+                              ", not acc_m: a two_mass or three_mass "
+                              "inverse model is matched to the motor-side FRF tau_m -> acc_m "
+                              "(docs/MATH.md §2, §3); estimate it from a motor-side output");
+  }
   MatchOutcome out;
   frf::FeatureOptions fo;
   fo.band_lo_hz = options.band_lo_hz;

@@ -3,6 +3,7 @@
 // (docs/MATH.md §7.1).
 #include "frf/analysis_band.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -34,8 +35,8 @@ frf::Frf plant_frf(double rel, double bad_lo = 0.0, double bad_hi = 0.0) {
 }
 
 TEST(AnalysisBand, AGoodEstimateKeepsItsWholeRangeNotchesIncluded) {
-  // The anti-resonance at 0.962 Hz (ζ 0.018) drops |G| 25-fold; the level is the median around
-  // it, so the notch does not end the band.
+  // The anti-resonance at 0.962 Hz (ζ 0.018) drops |G| 25-fold; the level is the median within a
+  // factor 1.5 around it, so the notch does not end the band.
   const frf::Frf frf = plant_frf(0.05);
   const frf::AnalysisBand band = frf::analysis_band(frf);
   EXPECT_EQ(band.lo_hz, frf.freq_hz.front());
@@ -55,7 +56,12 @@ TEST(AnalysisBand, ACorruptedTopEndsTheBandBelowIt) {
 }
 
 TEST(AnalysisBand, NoiseAboveTheResponseEverywhereKeepsTheWholeRangeAndSaysSo) {
-  const frf::Frf frf = plant_frf(2.0);
+  // White output noise twice the largest |G|: above the response's level on every line.
+  frf::Frf frf = plant_frf(0.0);
+  double largest = 0.0;
+  for (const auto& g : frf.G) largest = std::max(largest, std::abs(g));
+  std::fill(frf.std_re.begin(), frf.std_re.end(), 2.0 * largest / std::numbers::sqrt2);
+  std::fill(frf.std_im.begin(), frf.std_im.end(), 2.0 * largest / std::numbers::sqrt2);
   const frf::AnalysisBand band = frf::analysis_band(frf);
   EXPECT_EQ(band.lo_hz, frf.freq_hz.front());
   EXPECT_EQ(band.hi_hz, frf.freq_hz.back());

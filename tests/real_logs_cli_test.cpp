@@ -5,6 +5,8 @@
 #include <complex>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -122,6 +124,30 @@ TEST_F(RealLogsCli, TheInputsUnitAndTorqueConstantAreRecorded) {
       << r.out << r.err;
   EXPECT_EQ(nlohmann::json::parse(frfkit::test::slurp(path("m.json")))["source"]["frf_unit"],
             "(rad/s²)/A");
+}
+
+// A position-only log at 35 dB under a log chirp 0.5–60 Hz, no metadata (Appendix B, k_g 32):
+// its anti-resonance at 5.2 Hz is a notch the estimate's std alone would end the band at, and
+// its noisy phase gives an rms log error of 0.74, which the sanity gate judges beyond the
+// estimate's own noise (docs/MATH.md §7.1, §8.3), so the good model is written.
+TEST_F(RealLogsCli, ANoisyPositionLogKeepsItsNotchAndItsModel) {
+  const std::string plant = std::string(FRFKIT_DATASETS) + "/plants/thesis_appendix_b_kg32.json";
+  ASSERT_EQ(run("simulate --plant " + plant +
+                " --sweep log --f0 0.5 --f1 60 --duration 90 --noise-snr-db 35 --seed 99"
+                " --no-metadata --columns t,tau_m,pos_m -o " +
+                path("pos.csv").string())
+                .status,
+            0);
+  const CliRun r = run("identify " + path("pos.csv").string() + " --model two_mass -o " +
+                       path("m.json").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto model = nlohmann::json::parse(frfkit::test::slurp(path("m.json")));
+  // Measured: J_m −4.0 %, J_g +0.6 %, k_g −3.3 %, d_g +0.4 %; the band 0.25–20.9 Hz.
+  for (const auto& [name, want] : std::vector<std::pair<std::string, double>>{
+           {"J_m", 0.006}, {"J_g", 0.030}, {"k_g", 32.0}, {"d_g", 0.030}}) {
+    EXPECT_NEAR(model["parameters"][name].get<double>(), want, 0.05 * want) << name;
+  }
+  EXPECT_NEAR(model["fit"]["band_hz"][1].get<double>(), 20.9, 0.1);
 }
 
 // Was: identify ignored a log's ref column (open-loop LPM, biased by the feedback); with

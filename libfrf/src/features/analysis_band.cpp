@@ -16,7 +16,7 @@ namespace {
 constexpr double kMaxNoiseToLevel = 1.0;
 /// The level of |G| at a line: the median of |G| within this factor of the line's frequency,
 /// either way, so that neither an anti-resonance's notch nor a resonance's peak sets it.
-constexpr double kLevelSpan = 1.15;
+constexpr double kLevelSpan = 1.5;
 /// Lines an FRF needs before the spread between neighbours measures noise rather than the
 /// response's own curvature.
 constexpr std::size_t kMinLinesForSpread = 100;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "match/pipeline.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -191,13 +192,31 @@ void fit_from_closed_form(const frf::Frf& frf, const MatchOptions& options, Matc
 const double kMaxRmsLogError = std::log(2.0);
 constexpr double kMaxRelativeStd = 1.0;
 
+/// The rms of the estimate's own noise in log G over the lines of [lo, hi]: √(mean of
+/// (std_re² + std_im²)/|G|²), each line's share capped at 1 (the log of a line drowned in noise
+/// errs by about 1); 0 for an FRF without std.
+double noise_log_rms(const frf::Frf& frf, double lo, double hi) {
+  if (frf.std_re.empty()) return 0.0;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {
+    if (frf.freq_hz[i] < lo || frf.freq_hz[i] > hi) continue;
+    const double var =
+        (frf.std_re[i] * frf.std_re[i] + frf.std_im[i] * frf.std_im[i]) / std::norm(frf.G[i]);
+    sum += std::min(var, 1.0);
+    ++n;
+  }
+  return n == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(n));
+}
+
 /// Why a controller must not be handed `fit` (a fit by Ceres or NLopt when `fitted`), or empty:
 /// a parameter that is not finite, a non-positive inertia or stiffness or a negative damping, a
 /// standard deviation above the parameter's value, no standard deviations from a fit (a
-/// rank-deficient Jacobian), or an rms log error above kMaxRmsLogError where the model describes
-/// the whole of its band (`complete`; a model of fewer pairs than its band holds is reduced by
+/// rank-deficient Jacobian), or an rms log error beyond the estimate's own noise (`noise`,
+/// noise_log_rms) by more than kMaxRmsLogError, √(rms² − noise²), where the model describes the
+/// whole of its band (`complete`; a model of fewer pairs than its band holds is reduced by
 /// choice, and its rms says so).
-std::string poor_fit_reason(const FitResult& fit, bool fitted, bool complete) {
+std::string poor_fit_reason(const FitResult& fit, bool fitted, bool complete, double noise) {
   const auto params = named_parameters(fit.model);
   for (const auto& [name, value] : params) {
     const bool damping = name.starts_with("d_");
@@ -216,10 +235,13 @@ std::string poor_fit_reason(const FitResult& fit, bool fitted, bool complete) {
   if (fitted && fit.std.empty()) {
     return "no standard deviations: the Jacobian is rank deficient at the solution";
   }
-  if (complete && !(fit.rms_log_error <= kMaxRmsLogError)) {
+  const double excess =
+      std::sqrt(std::max(0.0, fit.rms_log_error * fit.rms_log_error - noise * noise));
+  if (complete && !(excess <= kMaxRmsLogError)) {
     return "rms log error " + frf::num(fit.rms_log_error) + " (" + frf::num(fit.rms_db) + " dB, " +
            frf::num(fit.rms_deg) + " deg) in " + frf::band_text(fit.band_lo_hz, fit.band_hi_hz) +
-           ", above ln 2 (6 dB or 40 deg): the model does not describe the FRF";
+           ", " + frf::num(excess) + " beyond the estimate's noise (" + frf::num(noise) +
+           "), above ln 2 (6 dB or 40 deg): the model does not describe the FRF";
   }
   return {};
 }
@@ -284,7 +306,9 @@ MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
   const std::size_t model_pairs = options.model == ModelType::two_mass ? 1 : 2;
   const bool reduced = feat.resonances.size() > model_pairs &&
                        !(out.strategy_fit && options.strategy == Strategy::lowest_pair);
-  if (const std::string why = poor_fit_reason(out.fit, options.is_fit(), !reduced); !why.empty()) {
+  const double noise = noise_log_rms(frf, out.fit.band_lo_hz, out.fit.band_hi_hz);
+  if (const std::string why = poor_fit_reason(out.fit, options.is_fit(), !reduced, noise);
+      !why.empty()) {
     out.status = out.fit.status = MatchStatus::poor_fit;
     out.message = "poor fit: " + why;
   }

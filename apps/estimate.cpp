@@ -158,8 +158,8 @@ int derivatives_to_acceleration(const std::string& column, const std::string& qu
 
 // The side the output is measured on: --output-side, else link for acc_l, vel_l and pos_l and
 // motor for any other column.
-std::string output_side(const std::string& column, const std::string& flag) {
-  if (!flag.empty()) return flag;
+std::string output_side(const std::string& column, const Flags& f) {
+  if (!f.output_side.empty()) return f.output_side;
   return column == "acc_l" || column == "vel_l" || column == "pos_l" ? "link" : "motor";
 }
 
@@ -348,7 +348,7 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
   }
   result.set_meta("input", f.input);
   set_units(f, result, notes);
-  const std::string side = output_side(output_name, f.output_side);
+  const std::string side = output_side(output_name, f);
   result.set_meta("output", side == "link" ? "acc_l" : "acc_m");
   result.set_meta("output_side", side);
   result.set_meta("sample_rate_hz", frf::format_double(fs));

@@ -45,6 +45,25 @@ TEST(AnalysisBand, AGoodEstimateKeepsItsWholeRangeNotchesIncluded) {
       << band.reason;
 }
 
+TEST(AnalysisBand, ALightlyDampedResonanceKeepsTheBandOpen) {
+  // A two-mass plant with ζ about 0.005 at its 5 Hz resonance: the peak spans a few lines, where
+  // neighbouring lines differ most, and is judged by its own height (measured: the bundled
+  // beam_fem log, ζ 0.007, once ended its band at 3.1 Hz, just below its first resonance).
+  const match::TwoMassParams p{.J_m = 0.006, .J_g = 0.03, .k_g = 5.0, .d_g = 0.0015};
+  frf::Frf frf;
+  for (int k = 6; k < 1206; ++k) {
+    const double f = k / 60.0;
+    const std::complex<double> g = p.motor_frf({0.0, 2.0 * std::numbers::pi * f});
+    frf.freq_hz.push_back(f);
+    frf.G.push_back(g);
+    frf.std_re.push_back(0.01 * std::abs(g) / std::numbers::sqrt2);
+    frf.std_im.push_back(0.01 * std::abs(g) / std::numbers::sqrt2);
+  }
+  const frf::AnalysisBand band = frf::analysis_band(frf);
+  EXPECT_EQ(band.lo_hz, frf.freq_hz.front());
+  EXPECT_EQ(band.hi_hz, frf.freq_hz.back());
+}
+
 TEST(AnalysisBand, ACorruptedTopEndsTheBandBelowIt) {
   const frf::Frf frf = plant_frf(0.01, 17.0, 30.0);
   const frf::AnalysisBand band = frf::analysis_band(frf);

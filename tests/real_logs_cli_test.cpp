@@ -128,7 +128,7 @@ TEST_F(RealLogsCli, TheInputsUnitAndTorqueConstantAreRecorded) {
 
 // A position-only log at 35 dB under a log chirp 0.5–60 Hz, no metadata (Appendix B, k_g 32):
 // its anti-resonance at 5.2 Hz is a notch the estimate's std alone would end the band at, and
-// its noisy phase gives an rms log error of 0.74, which the sanity gate judges beyond the
+// its noisy phase gives an rms log error of 0.79, which the sanity gate judges beyond the
 // estimate's own noise (docs/MATH.md §7.1, §8.3), so the good model is written.
 TEST_F(RealLogsCli, ANoisyPositionLogKeepsItsNotchAndItsModel) {
   const std::string plant = std::string(FRFKIT_DATASETS) + "/plants/thesis_appendix_b_kg32.json";
@@ -142,12 +142,12 @@ TEST_F(RealLogsCli, ANoisyPositionLogKeepsItsNotchAndItsModel) {
                        path("m.json").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto model = nlohmann::json::parse(frfkit::test::slurp(path("m.json")));
-  // Measured: J_m −4.0 %, J_g +0.6 %, k_g −3.3 %, d_g +0.4 %; the band 0.25–20.9 Hz.
+  // Measured: J_m −4.6 %, J_g +0.6 %, k_g −3.7 %, d_g +0.6 %; the band 0.25–21.8 Hz.
   for (const auto& [name, want] : std::vector<std::pair<std::string, double>>{
            {"J_m", 0.006}, {"J_g", 0.030}, {"k_g", 32.0}, {"d_g", 0.030}}) {
     EXPECT_NEAR(model["parameters"][name].get<double>(), want, 0.05 * want) << name;
   }
-  EXPECT_NEAR(model["fit"]["band_hz"][1].get<double>(), 20.9, 0.1);
+  EXPECT_NEAR(model["fit"]["band_hz"][1].get<double>(), 21.8, 0.1);
 }
 
 // Was: identify ignored a log's ref column (open-loop LPM, biased by the feedback); with

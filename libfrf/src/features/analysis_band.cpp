@@ -37,7 +37,9 @@ std::vector<double> running_median(const std::vector<double>& x, std::size_t w) 
   return out;
 }
 
-/// The noise of each line over the level of |G| around it (kLevelSpan): the larger of the
+/// The noise of each line over the level of |G| there, the larger of |G| and its median around
+/// the line (kLevelSpan; so that a resonance's peak, where lines differ most, is judged by its
+/// own height): the noise is the larger of the
 /// estimate's own std √(std_re² + std_im²) and the spread between neighbouring lines,
 /// |G(k+1) − 2 G(k) + G(k−1)| / √6 (the second difference of white noise has variance 6σ²; on
 /// FRFs of kMinLinesForSpread lines or more), so that a distortion the estimator's noise model
@@ -61,7 +63,8 @@ std::vector<double> noise_to_level(const Frf& frf) {
         n < kMinLinesForSpread
             ? 0.0
             : std::abs(frf.G[k + 1] - 2.0 * frf.G[k] + frf.G[k - 1]) / std::sqrt(6.0);
-    out[i] = std::max(std::hypot(frf.std_re[i], frf.std_im[i]), spread) / *mid;
+    out[i] =
+        std::max(std::hypot(frf.std_re[i], frf.std_im[i]), spread) / std::max(magnitude[i], *mid);
   }
   return out;
 }

@@ -217,19 +217,18 @@ double noise_log_rms(const frf::Frf& frf, double lo, double hi) {
 /// whole of its band (`complete`; a model of fewer pairs than its band holds is reduced by
 /// choice, and its rms says so).
 std::string poor_fit_reason(const FitResult& fit, bool fitted, bool complete, double noise) {
-  const auto params = named_parameters(fit.model);
-  for (const auto& [name, value] : params) {
-    const bool damping = name.starts_with("d_");
-    if (!std::isfinite(value) || value < 0.0 || (value == 0.0 && !damping)) {
-      return name + " = " + frf::num(value) + " is not physical";
-    }
+  try {
+    validate(fit.model);  // finite, positive inertias and stiffnesses, non-negative dampings
+  } catch (const frf::InputError& e) {
+    return e.field() + ": " + e.reason() + ": not physical";
   }
+  const auto params = named_parameters(fit.model);
   for (const auto& [name, sd] : fit.std) {
-    for (const auto& [pname, value] : params) {
-      if (pname == name && !(sd <= kMaxRelativeStd * value)) {
-        return "the std of " + name + " (" + frf::num(sd) + ") exceeds its value " +
-               frf::num(value) + ": the data do not determine it";
-      }
+    const auto p = std::find_if(params.begin(), params.end(),
+                                [&name](const auto& entry) { return entry.first == name; });
+    if (p != params.end() && !(sd <= kMaxRelativeStd * p->second)) {
+      return "the std of " + name + " (" + frf::num(sd) + ") exceeds its value " +
+             frf::num(p->second) + ": the data do not determine it";
     }
   }
   if (fitted && fit.std.empty()) {

@@ -223,11 +223,11 @@ std::string poor_fit_reason(const FitResult& fit, bool fitted, bool complete, do
     return e.field() + ": " + e.reason() + ": not physical";
   }
   const auto params = named_parameters(fit.model);
-  for (const auto& [name, sd] : fit.std) {
+  for (const auto& sd : fit.std) {
     const auto p = std::find_if(params.begin(), params.end(),
-                                [&name](const auto& entry) { return entry.first == name; });
-    if (p != params.end() && !(sd <= kMaxRelativeStd * p->second)) {
-      return "the std of " + name + " (" + frf::num(sd) + ") exceeds its value " +
+                                [&sd](const auto& entry) { return entry.first == sd.first; });
+    if (p != params.end() && !(sd.second <= kMaxRelativeStd * p->second)) {
+      return "the std of " + sd.first + " (" + frf::num(sd.second) + ") exceeds its value " +
              frf::num(p->second) + ": the data do not determine it";
     }
   }

@@ -15,6 +15,7 @@
 #include "frf/frf.hpp"
 #include "frf/frf_algebra.hpp"
 #include "frf/lpm.hpp"
+#include "frf/periodic.hpp"
 #include "frf/resample.hpp"
 #include "frf/time_log.hpp"
 #include "frf/welch.hpp"
@@ -34,6 +35,10 @@ struct Record {
   // (frf::excited_band, docs/MATH.md §6.1); nullopt when neither says.
   std::optional<std::pair<double, double>> band_hz;
   std::string band_source;  // "excitation metadata" or "input spectrum"
+  // The excitation's period [samples] when it repeats (docs/MATH.md §6.3): the metadata's, else
+  // read from the excitation itself; nullopt when neither finds two whole periods.
+  std::optional<std::size_t> period;
+  std::string period_source;  // "excitation metadata" or "input"
 };
 
 // What reading the logs of one experiment gathers beside the records.
@@ -65,6 +70,24 @@ void set_excited_band(const frf::Metadata& metadata, Record& rec) {
   }
   if (rec.band_hz) {
     rec.band_hz->second = std::min(rec.band_hz->second, std::nextafter(rec.fs / 2.0, 0.0));
+  }
+}
+
+// The period of `rec`'s excitation (the reference, when the log has one, else the input): the
+// --period-samples flag's, else the excitation metadata's, else detect_period's (docs/MATH.md
+// §6.3). Looked for only when the estimator may use it (auto or periodic).
+void set_period(const frf::Metadata& metadata, const Flags& f, Record& rec) {
+  if (f.estimator != "auto" && f.estimator != "periodic") return;
+  if (f.period_samples != 0) {
+    rec.period = f.period_samples;
+    rec.period_source = "--period-samples";
+  } else if (const auto stated = frf::stated_period(metadata, rec.fs);
+             stated && rec.u.size() / *stated >= 2) {
+    rec.period = stated;
+    rec.period_source = "excitation metadata";
+  } else if (const auto found = frf::detect_period(rec.r.empty() ? rec.u : rec.r)) {
+    rec.period = found->samples;
+    rec.period_source = "input";
   }
 }
 
@@ -122,14 +145,17 @@ Record load(const std::string& path, const Flags& f, LoadNotes& notes) {
                                             log.names.begin());
     return std::move(log.columns[i]);
   };
-  const bool has_ref = log.has("ref");
-  rec.u = take(f.input, "--input", f.input == output_name || (has_ref && f.input == "ref"));
-  rec.y = take(output_name, "--output", has_ref && output_name == "ref");
+  const std::string& ref = f.reference.empty() ? std::string("ref") : f.reference;
+  if (!f.reference.empty()) column(ref, "--reference");
+  const bool has_ref = log.has(ref);
+  rec.u = take(f.input, "--input", f.input == output_name || (has_ref && f.input == ref));
+  rec.y = take(output_name, "--output", has_ref && output_name == ref);
   for (double& v : rec.u) v *= f.input_scale;
   for (double& v : rec.y) v *= f.output_scale;
-  if (has_ref) rec.r = take("ref", "ref", false);
+  if (has_ref) rec.r = take(ref, "--reference", false);
   if (const auto hold = log.meta("hold")) rec.hold = *hold;
   set_excited_band(log.metadata, rec);
+  set_period(log.metadata, f, rec);
   return rec;
 }
 
@@ -179,14 +205,18 @@ void set_units(const EstimateFlags& f, frf::Frf& result, LoadNotes& notes) {
   }
 }
 
-// The estimator `--estimator auto` stands for (docs/FORMATS.md §5): LPM of the closed loop
-// when every record has a reference, the averaged Welch H1 for several records, else LPM.
-std::string choose_estimator(const std::string& flag, const std::vector<Record>& records) {
-  if (flag != "auto") return flag;
-  const bool closed_loop =
-      std::all_of(records.begin(), records.end(), [](const Record& r) { return !r.r.empty(); });
-  if (closed_loop) return "lpm_closed_loop";
-  return records.size() > 1 ? "h1" : "lpm";
+// The estimator `--estimator auto` stands for (docs/FORMATS.md §5, docs/MATH.md §6.2): per
+// period when every record's excitation repeats, else LPM of the closed loop when every record
+// has a reference, else the averaged Welch H1 for several records or a --segment-samples given,
+// else LPM.
+std::string choose_estimator(const Flags& f, const std::vector<Record>& records) {
+  if (f.estimator != "auto") return f.estimator;
+  const auto all = [&records](auto&& pred) {
+    return std::all_of(records.begin(), records.end(), pred);
+  };
+  if (all([](const Record& r) { return r.period.has_value(); })) return "periodic";
+  if (all([](const Record& r) { return !r.r.empty(); })) return "lpm_closed_loop";
+  return records.size() > 1 || f.segment_samples != 0 ? "h1" : "lpm";
 }
 
 // Runs `estimate` on the data of `path`; a data error that names no file gets that one.
@@ -200,7 +230,24 @@ auto naming_the_log(const std::string& path, F&& estimate) {
   }
 }
 
-// dft, lpm or lpm_closed_loop: one FRF per record, averaged (frf::average_records).
+// The per-period estimate of `rec` (docs/MATH.md §6.3) on its excited band.
+frf::Frf periodic_record(const Record& rec, const Flags& f, double fs) {
+  if (!rec.period) {
+    throw frf::InputError("", 0, "u",
+                          "--estimator periodic: the excitation repeats no period (give "
+                          "--period-samples)");
+  }
+  frf::PeriodicOptions o;
+  o.period_samples = *rec.period;
+  o.skip_periods = f.skip_periods;
+  if (rec.band_hz) {
+    o.f0_hz = rec.band_hz->first;
+    o.f1_hz = rec.band_hz->second;
+  }
+  return frf::periodic_frf(rec.u, rec.y, fs, o);
+}
+
+// dft, periodic, lpm or lpm_closed_loop: one FRF per record, averaged (frf::average_records).
 frf::Frf per_record_frf(const std::vector<Record>& records, const std::vector<std::string>& logs,
                         const Flags& f, double fs) {
   std::vector<frf::Frf> parts;
@@ -215,6 +262,8 @@ frf::Frf per_record_frf(const std::vector<Record>& records, const std::vector<st
       parts.push_back(naming_the_log(logs[i], [&] {
         return frf::dft_frf(rec.u, rec.y, fs, rec.band_hz->first, rec.band_hz->second);
       }));
+    } else if (f.estimator == "periodic") {
+      parts.push_back(naming_the_log(logs[i], [&] { return periodic_record(rec, f, fs); }));
     } else {
       // The excited band, else every line below fs/2 (frf::LpmOptions).
       frf::LpmOptions o;
@@ -224,8 +273,10 @@ frf::Frf per_record_frf(const std::vector<Record>& records, const std::vector<st
       }
       parts.push_back(naming_the_log(logs[i], [&] {
         if (f.estimator == "lpm") return frf::lpm(rec.u, rec.y, fs, o);
-        if (rec.r.empty())
-          throw frf::InputError("", 0, "ref", "lpm_closed_loop needs a ref column");
+        if (rec.r.empty()) {
+          throw frf::InputError("", 0, "ref",
+                                "lpm_closed_loop needs a reference column (ref, or --reference)");
+        }
         return frf::lpm_closed_loop(rec.r, rec.u, rec.y, fs, o);
       }));
     }
@@ -249,7 +300,9 @@ frf::Frf welch_frf(const std::vector<Record>& records, const std::vector<std::st
   for (std::size_t i = 0; i < records.size(); ++i) {
     const Record& rec = records[i];
     if (estimator == frf::Estimator::closed_loop && rec.r.empty()) {
-      throw frf::InputError(logs[i], 0, "ref", "--estimator closed_loop needs a ref column");
+      throw frf::InputError(
+          logs[i], 0, "ref",
+          "--estimator closed_loop needs a reference column (ref, or --reference)");
     }
     naming_the_log(logs[i], [&] {
       spectra.add_record(rec.u, rec.y,
@@ -267,11 +320,18 @@ frf::Frf welch_frf(const std::vector<Record>& records, const std::vector<std::st
 
 void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
   app.add_option("--estimator", flags.estimator,
-                 "Estimator; auto: lpm_closed_loop when the log has ref, h1 for several logs, "
-                 "else lpm")
-      ->check(
-          CLI::IsMember({"auto", "h1", "h2", "hv", "dft", "lpm", "closed_loop", "lpm_closed_loop"}))
+                 "Estimator; auto: periodic when the excitation repeats, lpm_closed_loop when the "
+                 "log has a reference, h1 for several logs or --segment-samples, else lpm")
+      ->check(CLI::IsMember(
+          {"auto", "h1", "h2", "hv", "dft", "lpm", "closed_loop", "lpm_closed_loop", "periodic"}))
       ->capture_default_str();
+  app.add_option("--reference", flags.reference,
+                 "Reference (excitation) column of a closed-loop log (default ref, if there)");
+  app.add_option("--period-samples", flags.period_samples,
+                 "Period of a periodic excitation [samples] (default: the metadata's, else read "
+                 "from the input)");
+  app.add_option("--skip-periods", flags.skip_periods,
+                 "Leading periods left out as transient (default 1 with at least 3 periods)");
   app.add_option("--segment-samples", flags.segment_samples,
                  "Welch segment length (default: longest power of two within a quarter)");
   app.add_option("--overlap", flags.overlap, "Welch segment overlap")->capture_default_str();
@@ -321,6 +381,11 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
     throw frf::InputError(
         "", 0, "--fs", "must be positive and finite, got " + frf::format_double(*f.sample_rate_hz));
   }
+  const bool may_be_periodic = f.estimator == "auto" || f.estimator == "periodic";
+  if (!may_be_periodic && (f.period_samples != 0 || f.skip_periods)) {
+    throw frf::InputError("", 0, f.period_samples != 0 ? "--period-samples" : "--skip-periods",
+                          "needs --estimator periodic or auto, got " + f.estimator);
+  }
   LoadNotes notes;
   std::vector<Record> records;
   records.reserve(logs.size());
@@ -336,8 +401,9 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
   }
 
   Flags chosen = f;
-  chosen.estimator = choose_estimator(f.estimator, records);
-  const bool per_record = chosen.estimator == "dft" || chosen.estimator.starts_with("lpm");
+  chosen.estimator = choose_estimator(f, records);
+  const bool per_record = chosen.estimator == "dft" || chosen.estimator == "periodic" ||
+                          chosen.estimator.starts_with("lpm");
   frf::Frf result =
       per_record ? per_record_frf(records, logs, chosen, fs) : welch_frf(records, logs, chosen, fs);
 
@@ -361,6 +427,15 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
       notes.summary += "  excited band " + frf::num(band->first) + "-" + frf::num(band->second) +
                        " Hz, read from the input's spectrum (the log states none)\n";
     }
+  }
+  if (chosen.estimator == "periodic") {
+    result.set_meta("period_from", records.front().period_source);
+    notes.summary +=
+        "  periodic excitation: " + frf::find_meta(result.metadata, "periods").value_or("") +
+        " periods of " + std::to_string(*records.front().period) +
+        " samples used (period from the " + records.front().period_source + "), " +
+        frf::find_meta(result.metadata, "periods_skipped").value_or("0") +
+        " skipped as transient\n";
   }
   return {std::move(result),    chosen.estimator, output_name, order > 0, fs,
           records.front().hold, notes.summary};

@@ -15,7 +15,11 @@ namespace frfkit::cli {
 
 /// The estimation flags of `frfkit estimate` (all but LOG and -o).
 struct EstimateFlags {
-  std::string estimator = "auto";  // or h1, h2, hv, dft, lpm, closed_loop, lpm_closed_loop
+  std::string estimator =
+      "auto";             // or h1, h2, hv, dft, lpm, closed_loop, lpm_closed_loop, periodic
+  std::string reference;  // the reference column; default ref when the log has it
+  std::size_t period_samples = 0;  // 0: the metadata's period, else detect_period's
+  std::optional<std::size_t> skip_periods;
   std::size_t segment_samples = 0;
   double overlap = 0.5;
   std::string window = "hann";

@@ -27,12 +27,20 @@ void add_excitation_flags(CLI::App& app, ExcitationFlags& flags) {
       ->capture_default_str();
   app.add_option("--fade", flags.fade_s, "Raised-cosine fade in and out of a chirp [s]")
       ->capture_default_str();
+  app.add_flag("--odd-lines", flags.odd_lines,
+               "Multisine: excite the odd lines only (the even ones show noise and distortion)");
+  app.add_option("--periods", flags.periods,
+                 "Play the sweep, multisine or file this many times in a row (periodic excitation)")
+      ->capture_default_str();
   app.add_option("--excitation-file", flags.file,
                  "Play back the tau_m column of a log (docs/FORMATS.md §1) at its own sample rate, "
                  "e.g. one written by `frfkit excite` or a controller");
 }
 
-Excitation make_excitation(const ExcitationFlags& flags) {
+namespace {
+
+/// The excitation of one period, as the flags ask for.
+Excitation one_period(const ExcitationFlags& flags) {
   if (!flags.file.empty()) {
     const frf::TimeLog log = frf::read_log(flags.file);
     if (!log.has("tau_m"))
@@ -57,6 +65,7 @@ Excitation make_excitation(const ExcitationFlags& flags) {
     o.f1_hz = flags.f1_hz;
     o.duration_s = flags.duration_s;
     o.amplitude = flags.amplitude;
+    o.odd_lines = flags.odd_lines;
     o.validate(flags.sample_rate_hz);
     return {frf::multisine(o, flags.sample_rate_hz), frf::describe(o, flags.sample_rate_hz),
             flags.sample_rate_hz};
@@ -70,6 +79,20 @@ Excitation make_excitation(const ExcitationFlags& flags) {
   o.fade_s = flags.fade_s;
   o.validate(flags.sample_rate_hz);
   return {frf::chirp(o, flags.sample_rate_hz), frf::describe(o), flags.sample_rate_hz};
+}
+
+}  // namespace
+
+Excitation make_excitation(const ExcitationFlags& flags) {
+  if (flags.odd_lines && flags.kind != "multisine") {
+    throw frf::InputError("", 0, "--odd-lines", "needs --excitation multisine");
+  }
+  Excitation e = one_period(flags);
+  if (flags.periods != 1) {
+    e.samples = frf::repeat_periods(e.samples, flags.periods);
+    e.description += " periods=" + std::to_string(flags.periods);
+  }
+  return e;
 }
 
 }  // namespace frfkit::cli

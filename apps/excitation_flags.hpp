@@ -18,7 +18,9 @@ struct ExcitationFlags {
   double sample_rate_hz = 1000.0;
   double amplitude = 0.5;
   double fade_s = 1.0;
-  std::string file;  // --excitation-file LOG.csv: play back its tau_m at its own rate
+  bool odd_lines = false;  // --odd-lines: a multisine on the odd bins only
+  int periods = 1;         // --periods P: the signal played P times in a row
+  std::string file;        // --excitation-file LOG.csv: play back its tau_m at its own rate
 };
 
 struct Excitation {

@@ -17,64 +17,16 @@
 #include "frf/error.hpp"
 #include "frf/lpm.hpp"
 #include "frf/metadata.hpp"
+#include "test_signals.hpp"
 
 namespace {
 
 using cd = std::complex<double>;
+using frfkit::test::dtft;
+using frfkit::test::fir;
+using frfkit::test::Rng;
+using frfkit::test::white;
 constexpr double kPi = std::numbers::pi;
-
-/// splitmix64 with Box–Muller: a fixed, portable sequence for a given seed.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
-  double normal() {
-    const double r = std::sqrt(-2.0 * std::log(uniform()));
-    return r * std::cos(2.0 * kPi * uniform());
-  }
-
- private:
-  std::uint64_t s_;
-};
-
-std::vector<double> white(std::size_t n, std::uint64_t seed, double sigma = 1.0) {
-  Rng rng(seed);
-  std::vector<double> x(n);
-  for (double& v : x) v = sigma * rng.normal();
-  return x;
-}
-
-/// y_k = Σ b_i u_{k−i}, with u_{k<0} = 0 (or, circular, u taken periodic in its length).
-std::vector<double> fir(const std::vector<double>& b, const std::vector<double>& u,
-                        bool circular = false) {
-  const std::size_t n = u.size();
-  std::vector<double> y(n, 0.0);
-  for (std::size_t k = 0; k < n; ++k) {
-    for (std::size_t i = 0; i < b.size(); ++i) {
-      if (k >= i) {
-        y[k] += b[i] * u[k - i];
-      } else if (circular) {
-        y[k] += b[i] * u[k + n - i];
-      }
-    }
-  }
-  return y;
-}
-
-/// The DTFT Σ b_i e^{−jωi} at f [Hz].
-cd dtft(const std::vector<double>& b, double f, double fs) {
-  cd h = 0.0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    h += b[i] * std::polar(1.0, -2.0 * kPi * f / fs * static_cast<double>(i));
-  }
-  return h;
-}
 
 // The deterministic signal of the SciPy comparisons (N = 4096, fs = 1000): a sine/cosine mix,
 // an offset, a ramp and two Weyl sequences as pseudo-noise; y a first-order IIR of u plus noise.

@@ -59,7 +59,7 @@ struct ChirpOptions {
 ///
 /// With N = round(duration_s · fs) samples the lines are the DFT bins m with
 /// f0 ≤ m fs/N ≤ f1 and 0 < m < N/2 (a bin within 1e-9 of a bin spacing of a band edge counts as
-/// inside). For the K lines m_1 < … < m_K
+/// inside), only the odd ones with `odd_lines`. For the K lines m_1 < … < m_K
 ///
 ///     u_n = c · Σ_{i=1..K} cos(2π m_i n / N + φ_i),   φ_i = −π i (i − 1) / K   (Schroeder)
 ///
@@ -70,6 +70,9 @@ struct MultisineOptions {
   double f1_hz = 20.0;       ///< highest line [Hz] (`--f1`); f0 < f1 < fs/2
   double duration_s = 60.0;  ///< period T [s] (`--duration`); the line spacing is fs/N ≈ 1/T
   double amplitude = 0.5;    ///< peak [N·m], or [rad] at a reference (`--amplitude`)
+  /// Only the odd bins m (`--odd-lines`): the even lines in the band carry no excitation, as in
+  /// an odd multisine, whose empty lines show the noise and nonlinear distortion.
+  bool odd_lines = false;
 
   /// Checks every field at sample rate `sample_rate_hz` [Hz], as ChirpOptions::validate does,
   /// and that at least one line lies in [f0, f1]. Throws InputError naming the flag.
@@ -92,9 +95,18 @@ std::vector<double> multisine(const MultisineOptions& o, double sample_rate_hz);
 std::string describe(const ChirpOptions& o);
 
 /// The log's `excitation` metadata for a multisine at `sample_rate_hz` (the line count K depends
-/// on it): "multisine schroeder f0_hz=0.1 f1_hz=20 duration_s=60 amplitude_Nm=0.5 lines=1195".
-/// Validates first; throws InputError.
+/// on it): "multisine schroeder f0_hz=0.1 f1_hz=20 duration_s=60 amplitude_Nm=0.5 lines=1195",
+/// with " odd_lines" appended for an odd multisine. Validates first; throws InputError.
 std::string describe(const MultisineOptions& o, double sample_rate_hz);
+
+/// `signal` played `periods` times in a row (`--periods`, docs/FORMATS.md §5): a repeated sweep
+/// or multisine. Throws InputError("", 0, "--periods", …) unless 1 ≤ periods ≤ 10000.
+std::vector<double> repeat_periods(const std::vector<double>& signal, int periods);
+
+/// The period [samples] a log's `excitation` metadata states: round(duration_s · fs) when it
+/// says `periods=P` with P ≥ 2 and gives duration_s (the text repeat_periods' callers append),
+/// else nothing. Throws InputError as swept_band does for a value that is not a number.
+std::optional<std::size_t> stated_period(const Metadata& metadata, double sample_rate_hz);
 
 /// The swept band {f0_hz, f1_hz} [Hz] a log's `excitation` metadata states (describe(), also
 /// inside a playback's "file NAME (…)"), or nothing when it does not state both. Throws

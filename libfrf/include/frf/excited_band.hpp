@@ -26,6 +26,11 @@ struct ExcitedBand {
   std::size_t lines = 0;  ///< the excited lines
 };
 
+/// The power above which a line of the periodogram `power` (its lines 0 < k < N/2) counts as
+/// excited (docs/MATH.md §6.1): the ⌈K/1000⌉-th largest of its K values times
+/// 10^(−threshold_db/10); 0 for an empty or all-zero one. Cost O(K).
+double excitation_level(std::span<const double> power, double threshold_db);
+
 /// The band that input `u` (sampled at `sample_rate_hz`) excites, read from its own spectrum,
 /// for logs that do not state their excitation (docs/MATH.md §6.1): the periodogram
 /// P(k) = |U(k)|² of the mean-free record on the lines 0 < k < N/2; the reference level is

@@ -20,6 +20,15 @@ void ExcitedBandOptions::validate() const {
   }
 }
 
+double excitation_level(std::span<const double> power, double threshold_db) {
+  if (power.empty()) return 0.0;
+  std::vector<double> sorted(power.begin(), power.end());
+  const std::size_t rank = (sorted.size() + 999) / 1000;  // the ⌈K/1000⌉-th largest
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(rank - 1),
+                   sorted.end(), std::greater<>());
+  return sorted[rank - 1] * std::pow(10.0, -threshold_db / 10.0);
+}
+
 std::optional<ExcitedBand> excited_band(std::span<const double> u, double sample_rate_hz,
                                         const ExcitedBandOptions& options) {
   options.validate();
@@ -39,13 +48,8 @@ std::optional<ExcitedBand> excited_band(std::span<const double> u, double sample
   const std::size_t K = (record.size() - 1) / 2;
   std::vector<double> power(K);
   for (std::size_t k = 0; k < K; ++k) power[k] = std::norm(U[k + 1]);
-  std::vector<double> sorted = power;
-  const std::size_t rank = (K + 999) / 1000;  // the ⌈K/1000⌉-th largest
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(rank - 1),
-                   sorted.end(), std::greater<>());
-  const double reference = sorted[rank - 1];
-  if (!(reference > 0.0)) return std::nullopt;
-  const double threshold = reference * std::pow(10.0, -options.threshold_db / 10.0);
+  const double threshold = excitation_level(power, options.threshold_db);
+  if (!(threshold > 0.0)) return std::nullopt;
   const auto excited = [&](double p) { return p >= threshold; };
   const auto first =
       static_cast<std::size_t>(std::find_if(power.begin(), power.end(), excited) - power.begin());

@@ -130,7 +130,7 @@ void MultisineOptions::validate(double sample_rate_hz) const {
   check_amplitude(amplitude);
   const std::size_t n = sample_count(duration_s, sample_rate_hz);
   const BinRange bins = band_bins(f0_hz, f1_hz, n, sample_rate_hz);
-  if (bins.lo > bins.hi) {
+  if (bins.lo > bins.hi || (odd_lines && bins.lo == bins.hi && bins.lo % 2 == 0)) {
     throw InputError("", 0, "--f1",
                      "no DFT line lies in [--f0, --f1] = [" + format_double(f0_hz) + ", " +
                          format_double(f1_hz) + "] Hz (line spacing fs/N = " +
@@ -161,8 +161,10 @@ std::vector<std::size_t> multisine_lines(const MultisineOptions& o, double sampl
   o.validate(sample_rate_hz);
   const std::size_t n = sample_count(o.duration_s, sample_rate_hz);
   const BinRange bins = band_bins(o.f0_hz, o.f1_hz, n, sample_rate_hz);
-  std::vector<std::size_t> lines(bins.hi - bins.lo + 1);
-  for (std::size_t i = 0; i < lines.size(); ++i) lines[i] = bins.lo + i;
+  std::vector<std::size_t> lines;
+  for (std::size_t m = bins.lo; m <= bins.hi; ++m) {
+    if (!o.odd_lines || m % 2 == 1) lines.push_back(m);
+  }
   return lines;
 }
 
@@ -214,7 +216,25 @@ std::string describe(const MultisineOptions& o, double sample_rate_hz) {
   const std::size_t k_lines = multisine_lines(o, sample_rate_hz).size();
   return "multisine schroeder f0_hz=" + format_double(o.f0_hz) +
          " f1_hz=" + format_double(o.f1_hz) + " duration_s=" + format_double(o.duration_s) +
-         " amplitude_Nm=" + format_double(o.amplitude) + " lines=" + std::to_string(k_lines);
+         " amplitude_Nm=" + format_double(o.amplitude) + " lines=" + std::to_string(k_lines) +
+         (o.odd_lines ? " odd_lines" : "");
+}
+
+std::vector<double> repeat_periods(const std::vector<double>& signal, int periods) {
+  if (periods < 1 || periods > 10000) {
+    fail("--periods", "must be between 1 and 10000", static_cast<double>(periods));
+  }
+  std::vector<double> out;
+  out.reserve(signal.size() * static_cast<std::size_t>(periods));
+  for (int p = 0; p < periods; ++p) out.insert(out.end(), signal.begin(), signal.end());
+  return out;
+}
+
+std::optional<std::size_t> stated_period(const Metadata& metadata, double sample_rate_hz) {
+  const auto periods = excitation_number(metadata, "periods");
+  const auto duration = excitation_number(metadata, "duration_s");
+  if (!periods || !duration || *periods < 2.0 || !(*duration > 0.0)) return std::nullopt;
+  return static_cast<std::size_t>(std::llround(*duration * sample_rate_hz));
 }
 
 std::optional<std::pair<double, double>> swept_band(const Metadata& metadata) {

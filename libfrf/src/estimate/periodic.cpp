@@ -89,9 +89,11 @@ struct PeriodSums {
   explicit PeriodSums(std::size_t lines)
       : mean_u(lines), mean_y(lines), s_yu(lines), s_uu(lines), s_yy(lines) {}
 
+  // NOLINTBEGIN(bugprone-easily-swappable-parameters): input, then output, as everywhere
   void add(const cd* U, const cd* Y) {
+    // NOLINTEND(bugprone-easily-swappable-parameters)
     ++periods;
-    const double n = static_cast<double>(periods);
+    const auto n = static_cast<double>(periods);
     for (std::size_t k = 0; k < mean_u.size(); ++k) {
       const cd du = U[k] - mean_u[k];
       const cd dy = Y[k] - mean_y[k];
@@ -106,11 +108,20 @@ struct PeriodSums {
   }
 };
 
-/// The samples of `y` less the drift b·k that the means of its periods show (a position under
-/// a zero-mean torque drifts with the initial speed; the drift is the same in every period's
-/// DFT and would not show in their spread, docs/MATH.md §6.3).
-std::vector<double> without_drift(std::span<const double> y, std::size_t first, std::size_t L,
-                                  std::size_t periods) {
+/// The periods used: `count` of `length` samples from sample `first` on.
+struct Periods {
+  std::size_t first = 0;
+  std::size_t length = 0;
+  std::size_t count = 0;
+};
+
+/// The samples of `y` in the periods used, less the drift b·k that the means of its periods
+/// show (a position under a zero-mean torque drifts with the initial speed; the drift is the
+/// same in every period's DFT and would not show in their spread, docs/MATH.md §6.3).
+std::vector<double> without_drift(std::span<const double> y, const Periods& used) {
+  const std::size_t first = used.first;
+  const std::size_t L = used.length;
+  const std::size_t periods = used.count;
   std::vector<double> means(periods);
   for (std::size_t p = 0; p < periods; ++p) {
     const auto begin = y.begin() + static_cast<std::ptrdiff_t>(first + p * L);
@@ -132,9 +143,11 @@ std::vector<double> without_drift(std::span<const double> y, std::size_t first, 
   return out;
 }
 
-/// The sums over `periods` periods of length L of u and y (already cut to them).
-PeriodSums sum_periods(std::span<const double> u, const std::vector<double>& y, std::size_t L,
-                       std::size_t periods) {
+/// The sums over the periods used of u (the whole record) and y (already cut to them).
+PeriodSums sum_periods(std::span<const double> u, const std::vector<double>& y,
+                       const Periods& used) {
+  const std::size_t L = used.length;
+  const std::size_t periods = used.count;
   const std::size_t lines = (L - 1) / 2;  // 0 < k < L/2
   const detail::RealBuffer in = detail::real_buffer(L);
   const detail::ComplexBuffer U = detail::complex_buffer(L / 2 + 1);
@@ -142,7 +155,7 @@ PeriodSums sum_periods(std::span<const double> u, const std::vector<double>& y, 
   const detail::R2cPlan plan(L, in.get(), U.get(), FFTW_ESTIMATE);
   PeriodSums sums(lines);
   for (std::size_t p = 0; p < periods; ++p) {
-    std::copy_n(u.begin() + static_cast<std::ptrdiff_t>(p * L), L, in.get());
+    std::copy_n(u.begin() + static_cast<std::ptrdiff_t>(used.first + p * L), L, in.get());
     plan.execute(in.get(), U.get());
     std::copy_n(y.begin() + static_cast<std::ptrdiff_t>(p * L), L, in.get());
     plan.execute(in.get(), Y.get());
@@ -192,16 +205,16 @@ Frf periodic_frf(std::span<const double> u, std::span<const double> y, double sa
                      format_double(options.f1_hz));
   }
   const std::size_t periods = count - skip;
-  const std::vector<double> u_free = mean_free(u, "u");
-  const std::vector<double> y_used = without_drift(mean_free(y, "y"), skip * L, L, periods);
-  const PeriodSums sums = sum_periods(std::span(u_free).subspan(skip * L), y_used, L, periods);
+  const Periods used{.first = skip * L, .length = L, .count = periods};
+  const PeriodSums sums =
+      sum_periods(mean_free(u, "u"), without_drift(mean_free(y, "y"), used), used);
 
   std::vector<double> power(sums.mean_u.size());
   for (std::size_t k = 0; k < power.size(); ++k) power[k] = std::norm(sums.mean_u[k]);
   const double level = excitation_level(power, kLineLevelDb);
   const double df = sample_rate_hz / static_cast<double>(L);
   const bool whole = options.f0_hz == 0.0 && options.f1_hz == 0.0;
-  const double P = static_cast<double>(periods);
+  const auto P = static_cast<double>(periods);
   Frf out;
   for (std::size_t k = 0; k < power.size(); ++k) {
     const double f = static_cast<double>(k + 1) * df;

@@ -80,6 +80,19 @@ TEST_F(PeriodicCli, AnOddMultisineWithoutMetadataIsEstimatedPerPeriodOnItsOddLin
   EXPECT_LT(worst_identified_error(ms), 0.008);
 }
 
+// Was: dft wrote every line of the band, a multisine's empty ones included. Now it writes the
+// lines its input excites: one period of the odd multisine gives its 148 odd lines.
+TEST_F(PeriodicCli, TheDftOfOneMultisinePeriodKeepsItsExcitedLinesOnly) {
+  const fs::path one = log("one.csv",
+                           "--excitation multisine --odd-lines --f0 0.5 --f1 30 --duration 10 "
+                           "--noise-snr-db 40 --no-metadata");
+  const frf::Frf g = estimate(one, "--estimator dft");
+  ASSERT_EQ(g.freq_hz.size(), 148U);
+  for (std::size_t i = 0; i < g.freq_hz.size(); ++i) {
+    EXPECT_NEAR(g.freq_hz[i] / 0.1, 5.0 + 2.0 * static_cast<double>(i), 1e-9);
+  }
+}
+
 TEST_F(PeriodicCli, ThePeriodTheMetadataStatesIsTaken) {
   const frf::Frf g = estimate(log("ms.csv", kOddMultisine + "--noise-snr-db 40"), "");
   EXPECT_EQ(frf::find_meta(g.metadata, "estimator"), "periodic");

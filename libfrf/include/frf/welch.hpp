@@ -159,11 +159,13 @@ std::optional<Estimator> estimator_from_string(std::string_view name);
 Frf estimate_frf(const WelchSpectra& s, Estimator e);
 
 /// The single-record ratio of DFTs Y_k / U_k (rectangular window, the whole record, no
-/// detrend) on the lines k fs / N within [f0_hz, f1_hz] and strictly inside (0, fs/2);
-/// coherence, std_re and std_im empty. Metadata: estimator dft, window rectangular,
+/// detrend) on the lines k fs / N within [f0_hz, f1_hz] and strictly inside (0, fs/2) that carry
+/// excitation: |U_k|² within 40 dB of the input's strong lines (excitation_level(), so a
+/// multisine's empty lines are left out); coherence, std_re and std_im empty (a single record
+/// has no noise estimate). Metadata: estimator dft, window rectangular,
 /// segment_samples N, overlap 0, averages 1, sample_rate_hz. Throws InputError as
 /// WelchSpectra::add_record for the samples, for a bad sample rate ("--fs"), and (field "band")
-/// when f0_hz, f1_hz are not finite with 0 ≤ f0_hz < f1_hz or no line lies in the band.
+/// when f0_hz, f1_hz are not finite with 0 ≤ f0_hz < f1_hz or no excited line lies in the band.
 Frf dft_frf(std::span<const double> u, std::span<const double> y, double sample_rate_hz,
             double f0_hz, double f1_hz);
 

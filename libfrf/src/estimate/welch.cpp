@@ -14,6 +14,7 @@
 #include "common/enum_names.hpp"
 #include "fftw_r2c.hpp"
 #include "frf/error.hpp"
+#include "frf/excited_band.hpp"
 
 namespace frf {
 
@@ -652,11 +653,19 @@ Frf dft_frf(std::span<const double> u, std::span<const double> y, double sample_
   out.set_meta("overlap", "0");
   out.set_meta("averages", "1");
   out.set_meta("sample_rate_hz", format_double(sample_rate_hz));
+  // Only lines that carry excitation (docs/MATH.md §6.1's rule at 40 dB): a multisine's empty
+  // lines hold noise over noise.
+  std::vector<double> power((n - 1) / 2);
+  for (std::size_t k = 0; k < power.size(); ++k) power[k] = std::norm(U[k + 1]);
+  const double level = excitation_level(power, 40.0);
   for (std::size_t k = k_lo; k <= k_hi; ++k) {
     const double f = static_cast<double>(k) * df;
-    if (f < f0_hz) continue;
+    if (f < f0_hz || !(power[k - 1] >= level)) continue;
     out.freq_hz.push_back(f);
     out.G.push_back(Y[k] / U[k]);
+  }
+  if (out.freq_hz.empty()) {
+    throw InputError("", 0, "band", "the input excites no line in the band");
   }
   return out;
 }

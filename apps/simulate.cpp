@@ -12,6 +12,7 @@
 #include "cli.hpp"
 #include "excitation_flags.hpp"
 #include "frf/chain.hpp"
+#include "frf/drive.hpp"
 #include "frf/error.hpp"
 #include "frf/external_plant.hpp"
 #include "frf/lti_plant.hpp"
@@ -36,6 +37,10 @@ struct SimulateFlags {
   double input_noise_snr_db = std::numeric_limits<double>::infinity();
   std::uint64_t seed = 1;
   long encoder_counts = 0;
+  long link_encoder_counts = 0;
+  double velocity_filter_hz = 0.0;
+  double process_noise_snr_db = std::numeric_limits<double>::infinity();
+  std::vector<double> voltage_drive;  // --voltage-drive R,L,K
   bool closed_loop = false;
   std::string inject = "torque";
   double servo_bandwidth_hz = 1.0;
@@ -83,6 +88,52 @@ frf::WriteLogOptions layout(const SimulateFlags& flags) {
   }
   o.digits = flags.digits;
   return o;
+}
+
+/// `--voltage-drive R,L,K`, if given (RunOptions::voltage_drive validates the values).
+std::optional<frf::VoltageDrive> voltage_drive(const SimulateFlags& flags) {
+  if (flags.voltage_drive.empty()) return std::nullopt;
+  if (flags.voltage_drive.size() != 3) {
+    throw frf::InputError("", 0, "--voltage-drive",
+                          "expected R,L,K (ohm, henry, N·m/A), got " +
+                              std::to_string(flags.voltage_drive.size()) + " values");
+  }
+  return frf::VoltageDrive{flags.voltage_drive[0], flags.voltage_drive[1], flags.voltage_drive[2]};
+}
+
+/// The run's options from the flags, the servo's gains apart.
+frf::RunOptions run_options(const SimulateFlags& flags) {
+  frf::RunOptions run;
+  run.output_snr_db = flags.noise_snr_db;
+  run.input_snr_db = flags.input_noise_snr_db;
+  run.process_snr_db = flags.process_noise_snr_db;
+  run.seed = flags.seed;
+  run.encoder_counts = flags.encoder_counts;
+  run.link_encoder_counts = flags.link_encoder_counts;
+  run.velocity_filter_hz = flags.velocity_filter_hz;
+  run.voltage_drive = voltage_drive(flags);
+  run.closed_loop = flags.closed_loop;
+  run.inject = *frf::injection_from_string(flags.inject);
+  if (run.voltage_drive) run.voltage_drive->validate();  // before an external plant starts
+  return run;
+}
+
+/// The metadata of the sensor, noise and drive options that are in use.
+void option_metadata(frf::TimeLog& log, const frf::RunOptions& run) {
+  if (std::isfinite(run.output_snr_db)) log.set_meta("noise_snr_db", fmt(run.output_snr_db));
+  if (std::isfinite(run.input_snr_db)) log.set_meta("input_noise_snr_db", fmt(run.input_snr_db));
+  if (std::isfinite(run.process_snr_db)) {
+    log.set_meta("process_noise_snr_db", fmt(run.process_snr_db));
+  }
+  if (std::isfinite(run.output_snr_db) || std::isfinite(run.input_snr_db) ||
+      std::isfinite(run.process_snr_db)) {
+    log.set_meta("seed", std::to_string(run.seed));
+  }
+  if (run.encoder_counts > 0) log.set_meta("encoder_counts", std::to_string(run.encoder_counts));
+  if (run.link_encoder_counts > 0) {
+    log.set_meta("link_encoder_counts", std::to_string(run.link_encoder_counts));
+  }
+  if (run.velocity_filter_hz > 0.0) log.set_meta("velocity_filter_hz", fmt(run.velocity_filter_hz));
 }
 
 /// The plant a simulation runs, and how the log and summary name it.
@@ -142,19 +193,20 @@ Outcome simulate(const SimulateFlags& flags) {
                      "foh needs the next torque sample, so it is open loop only (use zoh with "
                      "--closed-loop)");
   }
+  if (hold == frf::Hold::foh && !flags.voltage_drive.empty()) {
+    throw InputError("", 0, "--hold",
+                     "with --voltage-drive the voltage is held (zoh) and the current, continuous, "
+                     "drives the plant (hold: foh in the log); drop --hold foh");
+  }
   const frf::WriteLogOptions written = layout(flags);
   const Excitation exc = make_excitation(flags.excitation);
   const double fs = exc.sample_rate_hz;
+  frf::RunOptions run = run_options(flags);
 
-  frf::RunOptions run;
-  run.output_snr_db = flags.noise_snr_db;
-  run.input_snr_db = flags.input_noise_snr_db;
-  run.seed = flags.seed;
-  run.encoder_counts = flags.encoder_counts;
-  run.closed_loop = flags.closed_loop;
-  run.inject = *frf::injection_from_string(flags.inject);
-
-  const SimulatedPlant sim = make_plant(flags, fs, hold);
+  // A voltage drive's current is continuous: the plant takes it linearly between samples.
+  const SimulatedPlant sim = make_plant(flags, fs, run.voltage_drive ? frf::Hold::foh : hold);
+  // The log's hold is the torque's (docs/FORMATS.md §1): with a drive K i_m, linear.
+  const std::string torque_hold = run.voltage_drive ? "foh" : flags.hold;
   const std::string& plant_name = sim.name;
   const std::string& model = sim.model;
   frf::Plant& plant = *sim.plant;
@@ -171,7 +223,7 @@ Outcome simulate(const SimulateFlags& flags) {
   frf::RunResult result = frf::run_experiment(plant, exc.samples, run);
   Outcome out;
   out.summary = {{"command", "simulate"},         {"plant", plant_name}, {"model", model},
-                 {"excitation", exc.description}, {"hold", flags.hold},  {"sample_rate_hz", fs}};
+                 {"excitation", exc.description}, {"hold", torque_hold}, {"sample_rate_hz", fs}};
   if (result.status != frf::RunResult::Status::ok) {
     out.summary["status"] = "unstable";
     out.summary["reason"] = result.message;
@@ -182,22 +234,17 @@ Outcome simulate(const SimulateFlags& flags) {
   frf::TimeLog& log = result.log;
   log.set_meta("plant", plant_name);
   log.set_meta("excitation", exc.description);
-  log.set_meta("hold", flags.hold);
+  log.set_meta("hold", torque_hold);
   if (flags.closed_loop) {
     log.set_meta("servo",
                  "pd k_p=" + fmt(run.servo_kp) + " k_d=" + fmt(run.servo_kd) + " delay_samples=1");
   }
-  if (std::isfinite(run.output_snr_db)) log.set_meta("noise_snr_db", fmt(run.output_snr_db));
-  if (std::isfinite(run.input_snr_db)) log.set_meta("input_noise_snr_db", fmt(run.input_snr_db));
-  if (std::isfinite(run.output_snr_db) || std::isfinite(run.input_snr_db)) {
-    log.set_meta("seed", std::to_string(run.seed));
-  }
-  if (run.encoder_counts > 0) log.set_meta("encoder_counts", std::to_string(run.encoder_counts));
+  option_metadata(log, run);
   frf::write_log(flags.output, log, written);
 
   std::ostringstream human;
   const double duration = static_cast<double>(log.rows()) / fs;
-  human << "frfkit simulate: " << plant_name << ", " << exc.description << ", hold " << flags.hold
+  human << "frfkit simulate: " << plant_name << ", " << exc.description << ", hold " << torque_hold
         << (flags.closed_loop ? ", closed loop (" + flags.inject + ")" : "") << "\n  " << log.rows()
         << " samples, " << fmt(duration) << " s at " << fmt(fs) << " Hz -> "
         << (flags.output == "-" ? "stdout" : flags.output) << "\n";
@@ -231,6 +278,16 @@ Command add_simulate(CLI::App& root) {
   app->add_option("--seed", flags->seed, "Noise seed")->capture_default_str();
   app->add_option("--encoder-counts", flags->encoder_counts,
                   "Motor encoder counts per revolution (quantises pos_m; vel_m, acc_m from it)");
+  app->add_option("--link-encoder-counts", flags->link_encoder_counts,
+                  "Link encoder counts per revolution (quantises pos_l)");
+  app->add_option("--velocity-filter-hz", flags->velocity_filter_hz,
+                  "Log vel_m through a first-order low-pass, -3 dB at this frequency [Hz]");
+  app->add_option("--process-noise-snr-db", flags->process_noise_snr_db,
+                  "White torque disturbance at the plant input, not logged, SNR [dB]");
+  app->add_option("--voltage-drive", flags->voltage_drive,
+                  "Voltage-commanded motor R,L,K [ohm, H, N·m/A]: the excitation is the voltage u; "
+                  "logs u and the current i_m instead of tau_m (open loop)")
+      ->delimiter(',');
   app->add_flag("--closed-loop", flags->closed_loop, "Run under a weak PD position servo");
   app->add_option("--inject", flags->inject,
                   "Closed loop: add the excitation at the torque or "

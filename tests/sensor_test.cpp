@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -277,6 +278,59 @@ TEST(Encoder, RejectsNonPositiveCountsAndSampleRate) {
   } catch (const frf::InputError& e) {
     EXPECT_STREQ(e.what(), "--fs: must be finite and positive, got -5");
   }
+}
+
+// ------------------------------------------------------------------------------------ low pass
+
+TEST(LowPass, ImpulseResponseIsTheBilinearFiltersClosedForm) {
+  // γ = tan(π F/fs), b = γ/(1 + γ), p = (1 − γ)/(1 + γ): h_0 = b, h_k = b (1 + p) p^(k−1).
+  const double gamma = std::tan(kPi * 30.0 / 1000.0);
+  const double b = gamma / (1.0 + gamma), p = (1.0 - gamma) / (1.0 + gamma);
+  std::vector<double> x(200, 0.0);
+  x[0] = 1.0;
+  const std::vector<double> h = frf::low_pass(x, 30.0, 1000.0);
+  EXPECT_NEAR(h[0], b, 1e-16);
+  for (std::size_t k = 1; k < h.size(); ++k) {
+    EXPECT_NEAR(h[k], b * (1.0 + p) * std::pow(p, static_cast<double>(k - 1)), 1e-15) << k;
+  }
+}
+
+TEST(LowPass, SteadyStateSineHasTheClosedFormGainAndPhase) {
+  // H(e^{jωT}) = 1/(1 + j tan(ωT/2)/tan(π F/fs)): −3 dB and −45° at F exactly; measured by the
+  // DFT of the last of 10 periods of a sine on a line of a 1000-sample period.
+  const double fs = 1000.0, cutoff = 30.0;
+  for (const double f : {3.0, 30.0, 90.0, 300.0}) {
+    std::vector<double> x(10000);
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] = std::sin(2.0 * kPi * f * k / fs);
+    const std::vector<double> y = frf::low_pass(x, cutoff, fs);
+    std::complex<double> X = 0.0, Y = 0.0;
+    for (std::size_t k = 9000; k < 10000; ++k) {
+      const std::complex<double> e = std::polar(1.0, -2.0 * kPi * f * k / fs);
+      X += x[k] * e;
+      Y += y[k] * e;
+    }
+    const std::complex<double> expected =
+        1.0 /
+        (1.0 + std::complex<double>(0.0, std::tan(kPi * f / fs) / std::tan(kPi * cutoff / fs)));
+    EXPECT_NEAR(std::abs(Y / X - expected), 0.0, 1e-12) << f;
+    if (f == cutoff) {
+      EXPECT_NEAR(std::abs(Y / X), 1.0 / std::sqrt(2.0), 1e-12);
+      EXPECT_NEAR(std::arg(Y / X), -kPi / 4.0, 1e-12);
+    }
+  }
+}
+
+TEST(LowPass, RejectsACutoffOutsideTheBand) {
+  const std::vector<double> x(10, 1.0);
+  try {
+    frf::low_pass(x, 600.0, 1000.0);
+    FAIL() << "no error";
+  } catch (const frf::InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--velocity-filter-hz: must be positive and below fs/2 = 500 Hz, got 600");
+  }
+  EXPECT_THROW(frf::low_pass(x, 0.0, 1000.0), frf::InputError);
+  EXPECT_THROW(frf::low_pass(x, 10.0, 0.0), frf::InputError);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "frf/drive.hpp"
 #include "frf/plant.hpp"
 #include "frf/time_log.hpp"
 
@@ -42,12 +43,35 @@ struct RunOptions {
   /// are derived from it by central differences (encoder() in sensor.hpp).
   long encoder_counts = 0;
 
+  /// Link-side encoder counts per revolution (0: none): pos_l is quantised as encoder() does.
+  long link_encoder_counts = 0;
+  /// The logged vel_m passes a first-order low-pass with −3 dB at this frequency [Hz]
+  /// (low_pass() in sensor.hpp, docs/MATH.md §6.3), as a drive logs its filtered speed; 0: none.
+  /// The servo and the other channels see the unfiltered signals. Below fs/2.
+  double velocity_filter_hz = 0.0;
+
+  /// A voltage-commanded motor (docs/MATH.md §6.3): the excitation is the winding voltage u [V],
+  /// the plant gets the torque K i_k, to be taken with a first-order hold (the current is
+  /// continuous), and the log holds u and the current i_m in place of tau_m. Open loop only.
+  /// The plant must output vel_m (the back-EMF).
+  std::optional<VoltageDrive> voltage_drive;
+
+  /// Process noise (docs/MATH.md §6.3): a white Gaussian torque disturbance w added at the plant
+  /// input after the logged torque (so not in the log), at this SNR [dB] relative to the rms of
+  /// the plant's input torque in the same run without it (the excitation in open loop; a
+  /// disturbance-free run first in closed loop or with a voltage drive); seeded with
+  /// seed + kProcessNoiseSeedOffset. +inf: none.
+  double process_snr_db = std::numeric_limits<double>::infinity();
+
   /// Samples per Plant::step() call.
   std::size_t block_samples = 4096;
 
   /// Throws InputError naming the flag (--servo-kp, --noise-snr-db, …) that breaks a rule.
   void validate() const;
 };
+
+/// The process noise's seed is RunOptions::seed plus this, apart from the channels' seed + i.
+inline constexpr std::uint64_t kProcessNoiseSeedOffset = 1000;
 
 /// What a run ended with: `ok`, or `unstable` when the closed loop diverged (a plant
 /// output not finite or beyond 1e12); then the log is empty and `message` says where.
@@ -59,10 +83,11 @@ struct RunResult {
 };
 
 /// Runs `excitation` (one value per sample, at the plant's rate) through the plant and
-/// logs it as docs/FORMATS.md §1: columns t, tau_m, then the plant's signals in the
-/// order acc_m, pos_m, vel_m, pos_l (those it provides) and, in closed loop, `ref` (the
-/// excitation: the position reference, or the injected torque); metadata sample_rate_hz
-/// and, in closed loop, injection. The caller adds plant, excitation and hold.
+/// logs it as docs/FORMATS.md §1: columns t, tau_m (with a voltage drive u and i_m instead), then
+/// the plant's signals in the order acc_m, pos_m, vel_m, pos_l (those it provides) and, in closed
+/// loop, `ref` (the excitation: the position reference, or the injected torque); metadata
+/// sample_rate_hz, in closed loop injection, with a voltage drive `drive`. The caller adds plant,
+/// excitation and hold. The sensor models apply in the order encoders, velocity filter, noise.
 RunResult run_experiment(Plant& plant, std::span<const double> excitation,
                          const RunOptions& options);
 

@@ -44,4 +44,12 @@ struct EncoderSignals {
 /// not finite and positive. Cost O(N).
 EncoderSignals encoder(std::span<const double> pos, long counts, double sample_rate_hz);
 
+/// The first-order low-pass 1/(1 + s/ω_c), ω_c = 2π cutoff_hz, discretised by the bilinear
+/// transform prewarped at the cutoff (the `--velocity-filter-hz` flag, docs/MATH.md §6.3): with
+/// γ = tan(π cutoff_hz / fs), y_k = p y_k−1 + b (x_k + x_k−1), b = γ/(1 + γ), p = (1 − γ)/(1 + γ),
+/// at rest before x_0, so H(e^{jωT}) = 1/(1 + j tan(ωT/2)/γ): 1 at DC, exactly 1/√2 at the
+/// cutoff, 0 at fs/2. Throws InputError naming "--velocity-filter-hz" unless 0 < cutoff_hz < fs/2
+/// and "--fs" when the sample rate is not finite and positive. Cost O(N).
+std::vector<double> low_pass(std::span<const double> x, double cutoff_hz, double sample_rate_hz);
+
 }  // namespace frf

@@ -104,17 +104,22 @@ struct Drive {
   std::vector<double> current;  // empty without a voltage drive
 };
 
+/// What a run feeds in: the excitation (the command) and the process noise w (empty: none).
+struct Inputs {
+  std::span<const double> excitation;
+  std::span<const double> disturbance;
+};
+
 /// The excitation is the torque: the plant steps block by block, the disturbance (if any) added.
-void run_open_loop(Plant& plant, std::span<const double> excitation,
-                   std::span<const double> disturbance, Drive& d, const Outputs& out,
+void run_open_loop(Plant& plant, Inputs in, Drive& d, const Outputs& out,
                    std::size_t block_samples) {
-  d.tau.assign(excitation.begin(), excitation.end());
+  d.tau.assign(in.excitation.begin(), in.excitation.end());
   std::vector<double> input = d.tau;
-  for (std::size_t k = 0; k < disturbance.size(); ++k) input[k] += disturbance[k];
-  const std::span<const double> in(input);
-  for (std::size_t k = 0; k < in.size(); k += block_samples) {
-    const std::size_t count = std::min(block_samples, in.size() - k);
-    plant.step(in.subspan(k, count), out.slice(k, count));
+  for (std::size_t k = 0; k < in.disturbance.size(); ++k) input[k] += in.disturbance[k];
+  const std::span<const double> torque(input);
+  for (std::size_t k = 0; k < torque.size(); k += block_samples) {
+    const std::size_t count = std::min(block_samples, torque.size() - k);
+    plant.step(torque.subspan(k, count), out.slice(k, count));
   }
 }
 
@@ -130,25 +135,24 @@ double servo_torque(double excitation, double pos, double vel, const RunOptions&
 /// command (servo torque, or the excitation) becomes the torque, or with a drive the voltage,
 /// whose current's torque K i_k the plant gets; the disturbance is added at the plant input.
 /// Returns the sample at which the loop diverged, if it did.
-std::optional<std::size_t> run_by_sample(Plant& plant, std::span<const double> excitation,
-                                         std::span<const double> disturbance, Drive& d,
-                                         const Outputs& out, const RunOptions& options) {
+std::optional<std::size_t> run_by_sample(Plant& plant, Inputs in, Drive& d, const Outputs& out,
+                                         const RunOptions& options) {
   std::optional<VoltageDriveModel> drive;
   if (options.voltage_drive) {
     drive.emplace(*options.voltage_drive, plant.sample_rate_hz());
-    d.current.assign(excitation.size(), 0.0);
+    d.current.assign(in.excitation.size(), 0.0);
   }
-  d.tau.assign(excitation.size(), 0.0);
+  d.tau.assign(in.excitation.size(), 0.0);
   double pos = 0.0, vel = 0.0;  // the previous sample's measurement; at rest before t_0
-  for (std::size_t k = 0; k < excitation.size(); ++k) {
+  for (std::size_t k = 0; k < in.excitation.size(); ++k) {
     const double command =
-        options.closed_loop ? servo_torque(excitation[k], pos, vel, options) : excitation[k];
+        options.closed_loop ? servo_torque(in.excitation[k], pos, vel, options) : in.excitation[k];
     d.tau[k] = command;
     if (drive) {
       d.current[k] = drive->current();
       d.tau[k] = drive->torque();
     }
-    const double input = d.tau[k] + (disturbance.empty() ? 0.0 : disturbance[k]);
+    const double input = d.tau[k] + (in.disturbance.empty() ? 0.0 : in.disturbance[k]);
     plant.step(std::span<const double>(&input, 1), out.slice(k, 1));
     pos = out.whole.pos_m.empty() ? 0.0 : out.whole.pos_m[k];
     vel = out.whole.vel_m[k];
@@ -159,15 +163,14 @@ std::optional<std::size_t> run_by_sample(Plant& plant, std::span<const double> e
 }
 
 /// Runs the plant from rest; returns the sample at which a loop diverged, if one did.
-std::optional<std::size_t> drive_plant(Plant& plant, std::span<const double> excitation,
-                                       std::span<const double> disturbance, Drive& d,
-                                       const Outputs& out, const RunOptions& options) {
+std::optional<std::size_t> drive_plant(Plant& plant, Inputs in, Drive& d, const Outputs& out,
+                                       const RunOptions& options) {
   plant.reset();
   if (!options.closed_loop && !options.voltage_drive) {
-    run_open_loop(plant, excitation, disturbance, d, out, options.block_samples);
+    run_open_loop(plant, in, d, out, options.block_samples);
     return std::nullopt;
   }
-  return run_by_sample(plant, excitation, disturbance, d, out, options);
+  return run_by_sample(plant, in, d, out, options);
 }
 
 /// The process noise w (docs/MATH.md §6.3): white Gaussian at process_snr_db relative to the
@@ -180,7 +183,7 @@ std::vector<double> process_disturbance(Plant& plant, std::span<const double> ex
     quiet.tau.assign(excitation.begin(), excitation.end());
   } else {
     const Outputs scratch(plant, excitation.size());
-    drive_plant(plant, excitation, {}, quiet, scratch, options);
+    drive_plant(plant, {excitation, {}}, quiet, scratch, options);
   }
   std::vector<double> w = quiet.tau;
   add_noise(w, options.process_snr_db, options.seed + kProcessNoiseSeedOffset);
@@ -273,7 +276,7 @@ RunResult run_experiment(Plant& plant, std::span<const double> excitation,
   const std::vector<double> disturbance = process_disturbance(plant, excitation, options);
   Drive d;
   Outputs out(plant, excitation.size());
-  if (const auto k = drive_plant(plant, excitation, disturbance, d, out, options)) {
+  if (const auto k = drive_plant(plant, {excitation, disturbance}, d, out, options)) {
     RunResult failed;
     failed.status = RunResult::Status::unstable;
     failed.message = std::string(options.closed_loop ? "the closed loop" : "the voltage drive") +

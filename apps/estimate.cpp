@@ -16,6 +16,7 @@
 #include "frf/frf_algebra.hpp"
 #include "frf/lpm.hpp"
 #include "frf/periodic.hpp"
+#include "frf/position_output.hpp"
 #include "frf/resample.hpp"
 #include "frf/time_log.hpp"
 #include "frf/welch.hpp"
@@ -400,6 +401,11 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
     }
   }
 
+  // A position is estimated through its second difference, which the rigid-body drift does not
+  // flood with leakage, and converted back exactly (docs/MATH.md §6.5).
+  if (order == 2) {
+    for (Record& rec : records) rec.y = frf::second_difference(rec.y, fs);
+  }
   Flags chosen = f;
   chosen.estimator = choose_estimator(f, records);
   const bool per_record = chosen.estimator == "dft" || chosen.estimator == "periodic" ||
@@ -407,8 +413,21 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
   frf::Frf result =
       per_record ? per_record_frf(records, logs, chosen, fs) : welch_frf(records, logs, chosen, fs);
 
-  // A velocity or position is converted to the acceleration FRF exactly (docs/MATH.md §6).
-  frf::differentiate(result, order);
+  // A velocity or position is converted to the acceleration FRF exactly (docs/MATH.md §6), and
+  // a sensor's half-sample delay under a zoh torque removed (§6.5).
+  if (order == 2) {
+    frf::undo_second_difference(result, fs);
+  } else {
+    frf::differentiate(result, order);
+  }
+  if (order > 0 && records.front().hold == "zoh") {
+    const double half = 0.5 / fs;
+    frf::advance(result, half);
+    result.set_meta("half_sample_removed_s", frf::format_double(half));
+    notes.summary += "  " + output_name +
+                     " is sampled after the zoh torque step: its half-sample delay (" +
+                     frf::num(half * 1e3) + " ms) is removed and the FRF fitted as continuous\n";
+  }
   if (output_name != "acc_m" && output_name != "acc_l") {
     result.set_meta("measured_output", output_name);
   }

@@ -52,25 +52,24 @@ class IdentifyLoggerCli : public frfkit::test::CliTest {
   }
 };
 
-// Worst parameter errors measured: 3.6 % (h1), 4.0 % (lpm). They come from the (jω)² conversion
-// of a zoh log's angle, not from the encoder: an unquantised pos_m gives the same.
+// The angle is estimated through its second difference, its half-sample delay under the zoh
+// removed (docs/MATH.md §6.5): worst parameter error measured 0.04 % (d_g; it was 3.6 % with
+// h1 and 4.0 % with the LPM on the angle itself). Welch's H1 with 8192-sample segments cannot
+// resolve the 2 Hz notch (half-power width 0.16 Hz, lines 0.12 Hz apart): d_g comes out 9.6 %
+// low, so these tests take the default estimator.
 TEST_F(IdentifyLoggerCli, FsGivesTheRateOfALogWithoutMetadataAndItsTimeColumnIsIgnored) {
   const auto log = logger_log();
-  expect_identified(log.string() + " --fs 1000" + kUnits +
-                        " --output-quantity position --estimator h1 --segment-samples 8192",
-                    0.045);
+  expect_identified(log.string() + " --fs 1000" + kUnits + " --output-quantity position", 0.001);
 }
 
 TEST_F(IdentifyLoggerCli, TimeNamesTheTimeColumn) {
   const auto log = logger_log();
-  expect_identified(log.string() + " --time time" + kUnits +
-                        " --output-quantity position --estimator h1 --segment-samples 8192",
-                    0.045);
+  expect_identified(log.string() + " --time time" + kUnits + " --output-quantity position", 0.001);
 }
 
 TEST_F(IdentifyLoggerCli, LpmWithoutExcitationMetadataUsesTheLinesBelowNyquist) {
   const auto log = logger_log();
-  expect_identified(log.string() + " --time time" + kUnits + " --output-quantity position", 0.05);
+  expect_identified(log.string() + " --time time" + kUnits + " --output-quantity position", 0.001);
 }
 
 TEST_F(IdentifyLoggerCli, OutputOfAnotherNameNeedsItsQuantity) {
@@ -97,9 +96,8 @@ TEST_F(IdentifyLoggerCli, FsIsCheckedAgainstTheTimeColumn) {
                  2,
                  "frfkit identify: --fs: 999 Hz disagrees with the time column of " + log.string() +
                      " (1000 Hz)");
-  expect_identified(log.string() + " --time time --fs 1000" + kUnits +
-                        " --output-quantity position --estimator h1 --segment-samples 8192",
-                    0.045);
+  expect_identified(
+      log.string() + " --time time --fs 1000" + kUnits + " --output-quantity position", 0.001);
 }
 
 TEST_F(IdentifyLoggerCli, FsIsCheckedAgainstTheSampleRateMetadata) {

@@ -20,6 +20,11 @@ Frf average_records(const std::vector<Frf>& parts);
 /// (times 1) or position (times 2) FRF becomes the acceleration FRF, exactly (docs/MATH.md §6).
 void differentiate(Frf& frf, int times);
 
+/// Multiplies G by e^{jω·seconds}: removes a delay of `seconds` from the response (a sensor's
+/// half sample under a zoh torque, docs/MATH.md §6.5). std_re and std_im are those of a
+/// circular error and stay as they are. O(lines).
+void advance(Frf& frf, double seconds);
+
 /// Keeps the lines with lo_hz ≤ freq_hz ≤ hi_hz (G, coherence and std with them); metadata
 /// unchanged. O(lines).
 void keep_band(Frf& frf, double lo_hz, double hi_hz);

@@ -49,6 +49,12 @@ void differentiate(Frf& frf, int times) {
   }
 }
 
+void advance(Frf& frf, double seconds) {
+  for (std::size_t i = 0; i < frf.G.size(); ++i) {
+    frf.G[i] *= std::polar(1.0, 2.0 * std::numbers::pi * frf.freq_hz[i] * seconds);
+  }
+}
+
 void keep_band(Frf& frf, double lo_hz, double hi_hz) {
   std::size_t kept = 0;
   for (std::size_t i = 0; i < frf.freq_hz.size(); ++i) {

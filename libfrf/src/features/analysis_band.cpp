@@ -47,7 +47,12 @@ std::vector<double> running_median(const std::vector<double>& x, std::size_t w) 
 std::vector<double> noise_to_level(const Frf& frf) {
   const std::size_t n = frf.freq_hz.size();
   std::vector<double> magnitude(n);
-  for (std::size_t i = 0; i < n; ++i) magnitude[i] = std::abs(frf.G[i]);
+  // |Ĝ| less its noise, √max(|Ĝ|² − σ², 0): E|Ĝ|² = |G|² + σ², so where the noise is as large
+  // as the response |Ĝ| itself would overstate the level and the band run on into noise.
+  for (std::size_t i = 0; i < n; ++i) {
+    const double var = frf.std_re[i] * frf.std_re[i] + frf.std_im[i] * frf.std_im[i];
+    magnitude[i] = std::sqrt(std::max(std::norm(frf.G[i]) - var, 0.0));
+  }
   std::vector<double> out(n);
   std::vector<double> window;
   std::size_t lo = 0, hi = 0;

@@ -207,6 +207,9 @@ FitOptions options_for(const frf::Frf& frf, FitOptions base) {
     }
     base.hold = *h;
   }
+  // A sensor output of a zoh log with its half-sample delay removed is the continuous response
+  // to O((ωT)²), as a foh log's is (docs/MATH.md §6.5).
+  if (frf::find_meta(meta, "half_sample_removed_s")) base.hold = frf::Hold::foh;
   if (const auto rate = frf::meta_number(meta, "sample_rate_hz")) {
     if (!(*rate > 0.0)) {
       throw frf::InputError(meta.file, meta.line("sample_rate_hz"), "sample_rate_hz",

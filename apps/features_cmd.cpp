@@ -54,18 +54,19 @@ Command add_features(CLI::App& root) {
             human << "frfkit features: " << feat.message << "\n  dc_gain "
                   << frf::format_double(feat.dc_gain) << ", hf_gain "
                   << frf::format_double(feat.hf_gain) << " (rad/s²)/(N·m)\n";
-            for (const auto& p : feat.resonances) {
-              human << "  resonance " << frf::format_double(p.freq_hz) << " Hz, zeta "
-                    << frf::format_double(p.zeta) << "\n";
-            }
-            for (const auto& z : feat.anti_resonances) {
-              human << "  anti-resonance " << frf::format_double(z.freq_hz) << " Hz, zeta "
-                    << frf::format_double(z.zeta) << "\n";
-            }
+            const auto section = [&](const char* what, const frf::Section& s) {
+              human << "  " << what << " " << frf::format_double(s.freq_hz) << " Hz, zeta "
+                    << frf::format_double(s.zeta) << ", evidence " << frf::format_double(s.evidence)
+                    << " (rank " << s.evidence_rank << ")\n";
+            };
+            for (const auto& p : feat.resonances) section("resonance", p);
+            for (const auto& z : feat.anti_resonances) section("anti-resonance", z);
+            if (!feat.collocated) human << "  collocated: false\n";
             for (const auto& w : feat.warnings) human << "  warning: " << w << "\n";
             out.summary["dc_gain"] = feat.dc_gain;
             out.summary["hf_gain"] = feat.hf_gain;
             out.summary["pairs"] = feat.resonances.size();
+            out.summary["collocated"] = feat.collocated;
             out.summary["output"] = f.out_file;
             out.human = human.str();
             return out;

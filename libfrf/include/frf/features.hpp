@@ -35,9 +35,14 @@ struct Section {
   double freq_hz;      ///< the same in Hz
   double zeta;         ///< damping ratio ζ = −Re s / |s|
   double peak_freq_hz;  ///< the section's |G| extremum ω_n √(1 − 2ζ²)/(2π); NaN when ζ² ≥ ½
+  /// How much the fit needs the section: the rise of RSS/(ĉ L), the BIC's data term, when it is
+  /// removed and the rest refitted (docs/MATH.md §7.3). Compare with ln(n/L) per parameter.
+  double evidence = 0.0;
+  int evidence_rank = 0;  ///< 1 for the largest evidence among all reported sections, 2, …
 };
 
-/// Resonances and anti-resonances of a collocated FRF, motor acceleration over torque.
+/// Resonances and anti-resonances of an FRF: of a collocated one (motor acceleration over
+/// torque) in interlacing pairs, or of a non-collocated one (a link-side output) as found.
 struct Features {
   enum class Status {
     ok,               ///< at least one pair fitted; the fields below are the result
@@ -48,10 +53,13 @@ struct Features {
   double band_lo_hz = 0.0, band_hi_hz = 0.0;  ///< the band used [Hz]
   /// Why this band: "--band", or analysis_band()'s reason when no band was given.
   std::string band_reason;
-  double dc_gain = 0.0;                  ///< 1/J_tot from the fit [(rad/s²)/(N·m)]
-  double hf_gain = 0.0;                  ///< 1/J_m = Π(ω_p²/ω_z²)/J_tot [(rad/s²)/(N·m)]
+  double dc_gain = 0.0;  ///< 1/J_tot from the fit [(rad/s²)/(N·m)]
+  double hf_gain = 0.0;  ///< 1/J_m = Π(ω_p²/ω_z²)/J_tot [(rad/s²)/(N·m)]; 0 when n_z < n_p
   std::vector<Section> anti_resonances;  ///< zeros, sorted by frequency
   std::vector<Section> resonances;       ///< poles, sorted by frequency
+  /// As many anti-resonances as resonances, interlacing ω_z1 < ω_p1 < ω_z2 < … (docs/MATH.md
+  /// §7.2). The inverse models of libmatch need it. True in a Features made by hand.
+  bool collocated = true;
   /// Not interlacing, low coherence around a pair, a close pair, a rejected (cancelling) fit,
   /// the pair count chosen by the criterion, picks dropped at the band's edges.
   std::vector<std::string> warnings;
@@ -67,13 +75,17 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 
 /// Resonances and anti-resonances of `frf` in the band (docs/MATH.md §7, §8).
 ///
-/// The FRF must be motor acceleration over torque of a collocated chain,
+/// For motor acceleration over torque of a collocated chain,
 ///
-///     G(s) = (1/J_tot) Π_i (s²/ω_zi² + 2ζ_zi s/ω_zi + 1) / (s²/ω_pi² + 2ζ_pi s/ω_pi + 1).
+///     G(s) = (1/J_tot) Π_i (s²/ω_zi² + 2ζ_zi s/ω_zi + 1) / (s²/ω_pi² + 2ζ_pi s/ω_pi + 1);
+///
+/// any other output (a link side) is fitted with n_z < n_p sections and n_p − n_z real zeros
+/// and reported with collocated = false (docs/MATH.md §7.2).
 ///
 /// 1. Local minima and maxima of log|G| on the coherence-gated lines in the band, ranked by
-///    persistence (the adjacent min/max couple with the smallest level difference goes first;
-///    wiggles at the band edges against the edge value), paired as z1 < p1 < z2 < p2 ….
+///    persistence in units of the lines' log uncertainty 1/√w (the adjacent min/max couple with
+///    the smallest weighted level difference goes first; wiggles at the band edges against the
+///    edge value; docs/MATH.md §7.3), paired as z1 < p1 < z2 < p2 ….
 /// 2. For m = 1 … max_pairs (the m most persistent pairs), Levenberg–Marquardt on
 ///    Σ w_k |log G_θ(jω_k) − log Ĝ_k|², θ = (log J_tot, log ω_zi, ζ_zi, log ω_pi, ζ_pi),
 ///    w_k = γ_k²/(1 − min(γ_k², 0.999)) (1 without coherence), started from the picks with ζ
@@ -87,6 +99,10 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 ///    variances). A fit with a pair whose zero and pole cancel (|ω_z − ω_p|/ω_p < 1e-3, ζ
 ///    within half of each other) or that leaves the band is rejected as spurious, and an
 ///    interlacing fit is preferred to any fit that does not interlace.
+/// 4. The non-collocated fits (n_p = 1 … max_pairs poles at the maxima, zeros at the minima
+///    whose phase rises) replace that choice when their BIC on the scale of every fit is lower.
+/// 5. A section with no gated line within max(ζ ω_n, 2 line spacings) is not reported (a
+///    warning says so); each reported one gets its evidence (Section::evidence).
 ///
 /// Returns status no_pair_in_band (with a message) when the band holds no min/max pair or no
 /// fit survives; never an empty success. Throws InputError ("--band", "frf") when the band is
@@ -95,10 +111,10 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 Features extract_features(const Frf& frf, const FeatureOptions& options);
 
 /// Writes docs/FORMATS.md §3 atomically ("-" for stdout): format, band_hz, dc_gain, hf_gain,
-/// anti_resonances and resonances (omega_rad_s, freq_hz, zeta, and peak_freq_hz where
-/// defined), warnings, plus "hold" (from `source`'s metadata, omitted when absent),
-/// "model_selection" and "status". Writes nothing when f.status is not ok (the caller reports).
-/// Throws InputError when it cannot write.
+/// collocated, anti_resonances and resonances (omega_rad_s, freq_hz, zeta, peak_freq_hz where
+/// defined, evidence, evidence_rank), warnings, plus "hold" (from `source`'s metadata, omitted when
+/// absent), "model_selection" and "status". Writes nothing when f.status is not ok (the caller
+/// reports). Throws InputError when it cannot write.
 void write_features(const std::string& path, const Features& f, const Frf& source);
 
 }  // namespace frf

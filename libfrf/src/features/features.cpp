@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <ostream>
@@ -13,13 +14,13 @@
 #include <tuple>
 #include <utility>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
 #include "common/enum_names.hpp"
 #include "common/text.hpp"
+#include "features/product_model.hpp"
 #include "frf/analysis_band.hpp"
 #include "frf/error.hpp"
 #include "frf/metadata.hpp"
@@ -27,18 +28,20 @@
 namespace frf {
 namespace {
 
-using Complex = std::complex<double>;
+using detail::Complex;
+using detail::kZetaMax;
+using detail::kZetaMin;
+using detail::Line;
+using detail::Model;
+using detail::Sections;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kMaxPairsLimit = 10;
 constexpr double kCancelOmega = 1e-3;    // |ω_z − ω_p|/ω_p below this: a cancelling pair
 constexpr double kCancelZeta = 0.5;      // … with |ζ_z − ζ_p| ≤ this · max(ζ_z, ζ_p)
 constexpr double kCloseSections = 0.05;  // neighbouring sections closer than 5 %: a warning
 constexpr double kRmsFloor = 1e-10;      // rms log residual treated as exact in the BIC
-constexpr double kZetaMin = 1e-7;        // ζ kept in [kZetaMin, kZetaMax] during the fit
-constexpr double kZetaMax = 10.0;
-constexpr double kBoundSlack = 10.0;   // ζ within this factor of a bound is at the bound
-constexpr double kZetaDefault = 0.05;  // start when the half-power width is not found
-constexpr int kMaxIterations = 200;
+constexpr double kBoundSlack = 10.0;     // ζ within this factor of a bound is at the bound
+constexpr double kZetaDefault = 0.05;    // start when the half-power width is not found
 constexpr std::size_t kMinLines = 6;     // fewer gated lines in band: nothing to pick
 constexpr std::size_t kMinFrfLines = 3;  // check_frf: fewer lines is not an FRF to look at
 // Half-power ζ (docs/MATH.md §7): the crossing is looked for within this factor in ω of the
@@ -47,17 +50,6 @@ constexpr std::size_t kMinFrfLines = 3;  // check_frf: fewer lines is not an FRF
 constexpr double kHalfPowerReach = 2.0;
 constexpr double kHalfPowerZetaMin = 1e-4;
 constexpr double kHalfPowerZetaMax = 0.7;
-// Levenberg–Marquardt: λ starts at kLambdaStart, is divided by kLambdaFactor after an accepted
-// step (not below kLambdaMin) and multiplied by it after a rejected one; no step is found once
-// λ reaches kLambdaMax. kScaleFloor keeps Marquardt's diagonal scaling positive for a parameter
-// the lines do not see; kConverged is the relative cost gain and the step size (in θ) below
-// which the fit has converged.
-constexpr double kLambdaStart = 1e-3;
-constexpr double kLambdaMin = 1e-15;
-constexpr double kLambdaMax = 1e16;
-constexpr double kLambdaFactor = 4.0;
-constexpr double kScaleFloor = 1e-24;
-constexpr double kConverged = 1e-12;
 // A section that moved more than this factor in ω below the first or above the last line used
 // is not something the lines measure: the fit is rejected.
 constexpr double kBandReach = 2.0;
@@ -72,15 +64,13 @@ constexpr double kMinWeightedDispersion = 1.0;
 // frequency f: twice its half-power half-width, at least 2 %.
 constexpr double kNearZetas = 2.0;
 constexpr double kNearMin = 0.02;
-
-/// A line used for picking and fitting: ω [rad/s], the measured G, its weight (docs/MATH.md §8).
-struct Line {
-  double omega;
-  Complex g;
-  double weight;
-  Complex log_g = std::log(g);  // log Ĝ, once
-  double sqrt_weight = std::sqrt(weight);
-};
+// A section with no gated line within max(ζ ω_n, kGapSpacings line spacings) of ω_n lies in a
+// gap of the lines: not a feature (docs/MATH.md §7.4). An anti-resonance's notch is where the
+// output is smallest and coherence lowest, so for zeros the reach is kNotchReach times that: on
+// the bundled 20 dB logs real notches have their nearest kept line up to 6.8 ζ ω (9.5 spacings)
+// away, a spurious pair in a gap 12 ζ ω (244 spacings).
+constexpr double kGapSpacings = 2.0;
+constexpr double kNotchReach = 10.0;
 
 /// A local extremum of log|G| at line `index` of the gated lines.
 struct Extremum {
@@ -110,35 +100,62 @@ std::vector<Extremum> turning_points(const std::vector<double>& y) {
   return out;
 }
 
-/// Persistence simplification: repeatedly drop the adjacent min/max couple with the smallest
-/// level difference, or an extremum at either end whose difference to the end line's level is
-/// the smallest. Returns, for each pair count m = floor(size/2), the most simplified sequence
-/// with that count (index m; entry 0 unused).
-std::vector<std::vector<Extremum>> simplify(const std::vector<double>& y, std::vector<Extremum> e) {
+/// One step of the persistence simplification: drops the adjacent min/max couple with the
+/// smallest level difference, or an extremum at either end whose difference to the end line's
+/// level is the smallest. A difference is counted in units of the lines' log uncertainty
+/// 1/√w, the larger of its two ends' (docs/MATH.md §7.3): a tall wiggle on lines of low
+/// coherence goes before a real pair. Without coherence (w = 1) the plain level difference.
+void simplify_step(const std::vector<double>& y, const std::vector<double>& sw,
+                   std::vector<Extremum>& e) {
+  const std::size_t end = y.size() - 1;
+  const auto level = [&](std::size_t a, std::size_t b) {
+    return std::abs(y[a] - y[b]) * std::min(sw[a], sw[b]);
+  };
+  double best = level(0, e.front().index);
+  std::size_t where = 0;
+  bool couple = false;
+  for (std::size_t i = 0; i + 1 < e.size(); ++i) {
+    const double d = level(e[i].index, e[i + 1].index);
+    if (d < best) {
+      best = d;
+      where = i;
+      couple = true;
+    }
+  }
+  if (level(end, e.back().index) < best) {
+    where = e.size() - 1;
+    couple = false;
+  }
+  const auto at = e.begin() + static_cast<std::ptrdiff_t>(where);
+  e.erase(at, at + (couple ? 2 : 1));
+}
+
+/// Persistence simplification (simplify_step until nothing is left). Returns, for each pair
+/// count m = floor(size/2), the most simplified sequence with that count (index m; entry 0
+/// unused).
+std::vector<std::vector<Extremum>> simplify(const std::vector<double>& y,
+                                            const std::vector<double>& sw,
+                                            std::vector<Extremum> e) {
   std::vector<std::vector<Extremum>> by_count(e.size() / 2 + 1);
   while (!e.empty()) {
     by_count[e.size() / 2] = e;
-    const double first = y.front();
-    const double last = y.back();
-    double best = std::abs(first - y[e.front().index]);
-    std::size_t where = 0;
-    bool couple = false;
-    for (std::size_t i = 0; i + 1 < e.size(); ++i) {
-      const double d = std::abs(y[e[i].index] - y[e[i + 1].index]);
-      if (d < best) {
-        best = d;
-        where = i;
-        couple = true;
-      }
-    }
-    if (std::abs(last - y[e.back().index]) < best) {
-      where = e.size() - 1;
-      couple = false;
-    }
-    const auto at = e.begin() + static_cast<std::ptrdiff_t>(where);
-    e.erase(at, at + (couple ? 2 : 1));
+    simplify_step(y, sw, e);
   }
   return by_count;
+}
+
+/// The same simplification, for each count n = 1 … max_poles of maxima the most simplified
+/// sequence with n maxima (index n; empty where none has n).
+std::vector<std::vector<Extremum>> simplify_by_maxima(const std::vector<double>& y,
+                                                      const std::vector<double>& sw,
+                                                      std::vector<Extremum> e, int max_poles) {
+  std::vector<std::vector<Extremum>> by_maxima(static_cast<std::size_t>(max_poles) + 1);
+  while (!e.empty()) {
+    const auto n = std::count_if(e.begin(), e.end(), [](const Extremum& x) { return x.is_max; });
+    if (n >= 1 && n <= max_poles) by_maxima[static_cast<std::size_t>(n)] = e;
+    simplify_step(y, sw, e);
+  }
+  return by_maxima;
 }
 
 /// ζ from the half-power width around extremum `x` (docs/MATH.md §7: ζ ≈ Δω/(2ω)); the crossing of
@@ -181,130 +198,6 @@ double half_power_zeta(const std::vector<Line>& lines, const std::vector<double>
   return std::clamp(zeta, kHalfPowerZetaMin, kHalfPowerZetaMax);
 }
 
-/// The product model's sections: θ = [log J_tot, (log ω_z, ζ_z, log ω_p, ζ_p) per pair].
-struct Model {
-  Eigen::VectorXd theta;
-  int pairs() const { return static_cast<int>((theta.size() - 1) / 4); }
-  double omega_z(int i) const { return std::exp(theta(1 + 4 * i)); }
-  double zeta_z(int i) const { return theta(2 + 4 * i); }
-  double omega_p(int i) const { return std::exp(theta(3 + 4 * i)); }
-  double zeta_p(int i) const { return theta(4 + 4 * i); }
-};
-
-/// s²/ω_n² + 2ζ s/ω_n + 1 at s = jω.
-// NOLINTBEGIN(bugprone-easily-swappable-parameters): ω, ω_n, ζ in the order of s²/ω_n² + 2ζ s/ω_n +
-// 1
-Complex section(double omega, double omega_n, double zeta) {
-  // NOLINTEND(bugprone-easily-swappable-parameters)
-  const double x = omega / omega_n;
-  return {1.0 - x * x, 2.0 * zeta * x};
-}
-
-/// The weighted complex log residuals √w (log G_θ − log Ĝ), real parts then imaginary parts
-/// (wrapped into (−π, π]), and optionally the Jacobian. G_θ = Z/(J_tot P) with Z, P the products
-/// of the zero and pole sections, so each line takes one log, ½ ln(|Z|²/|P|²), and one atan2,
-/// arg(Z P̄ conj(Ĝ)): the sum of the sections' arguments modulo 2π, which the wrap needs
-/// anyway. Z and P stay far inside double range: |q| ≤ (ω/ω_n)² per section, ≤ 10 sections.
-void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& r,
-               Eigen::MatrixXd* jac) {
-  const auto k = static_cast<Eigen::Index>(lines.size());
-  const int n = m.pairs();
-  r.resize(2 * k);
-  if (jac != nullptr) jac->resize(2 * k, m.theta.size());
-  // ω_n and ζ of each section: pair p's zero at 2p, its pole at 2p + 1.
-  std::vector<std::pair<double, double>> sections;
-  sections.reserve(2 * static_cast<std::size_t>(n));
-  for (int p = 0; p < n; ++p) {
-    sections.emplace_back(m.omega_z(p), m.zeta_z(p));
-    sections.emplace_back(m.omega_p(p), m.zeta_p(p));
-  }
-  for (Eigen::Index i = 0; i < k; ++i) {
-    const Line& l = lines[static_cast<std::size_t>(i)];
-    const double sw = l.sqrt_weight;
-    Complex zeros = 1.0;
-    Complex poles = 1.0;
-    for (std::size_t j = 0; j < sections.size(); ++j) {
-      const bool is_zero = j % 2 == 0;
-      const auto [wn, zeta] = sections[j];
-      const Complex q = section(l.omega, wn, zeta);
-      (is_zero ? zeros : poles) *= q;
-      if (jac != nullptr) {
-        const double sign = is_zero ? 1.0 : -1.0;
-        const double x = l.omega / wn;
-        const Complex inv_q = std::conj(q) / std::norm(q);
-        const Complex d_log_omega = Complex(2.0 * x * x, -2.0 * zeta * x) * inv_q;
-        const Complex d_zeta = Complex(0.0, 2.0 * x) * inv_q;
-        const auto col = static_cast<Eigen::Index>(1 + 2 * j);
-        (*jac)(i, col) = sw * sign * d_log_omega.real();
-        (*jac)(i + k, col) = sw * sign * d_log_omega.imag();
-        (*jac)(i, col + 1) = sw * sign * d_zeta.real();
-        (*jac)(i + k, col + 1) = sw * sign * d_zeta.imag();
-      }
-    }
-    const Complex phase = zeros * std::conj(poles) * std::conj(l.g);
-    r(i) = sw * (0.5 * std::log(std::norm(zeros) / std::norm(poles)) - m.theta(0) - l.log_g.real());
-    r(i + k) = sw * std::atan2(phase.imag(), phase.real());
-    if (jac != nullptr) {
-      (*jac)(i, 0) = -sw;
-      (*jac)(i + k, 0) = 0.0;
-    }
-  }
-}
-
-void clamp_zetas(Model& m) {
-  for (int p = 0; p < m.pairs(); ++p) {
-    m.theta(2 + 4 * p) = std::clamp(m.theta(2 + 4 * p), kZetaMin, kZetaMax);
-    m.theta(4 + 4 * p) = std::clamp(m.theta(4 + 4 * p), kZetaMin, kZetaMax);
-  }
-}
-
-/// Levenberg–Marquardt (Marquardt's diagonal scaling, each step from the damped normal
-/// equations; at most 25 parameters). Returns the final sum of squares and the iteration count.
-std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& lines) {
-  Eigen::VectorXd r;
-  Eigen::MatrixXd jac;
-  residuals(m, lines, r, &jac);
-  double cost = r.squaredNorm();
-  double lambda = kLambdaStart;
-  int iter = 0;
-  for (; iter < kMaxIterations; ++iter) {
-    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(jac.cols(), jac.cols());
-    normal.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
-    normal.triangularView<Eigen::StrictlyUpper>() = normal.transpose();
-    const Eigen::VectorXd gradient = jac.transpose() * r;
-    const Eigen::VectorXd scale = normal.diagonal().cwiseMax(kScaleFloor);
-    bool accepted = false;
-    Eigen::VectorXd step;
-    while (lambda < kLambdaMax) {
-      Eigen::MatrixXd damped = normal;
-      damped.diagonal() += lambda * scale;
-      step = -damped.ldlt().solve(gradient);
-      Model trial{m.theta + step};
-      clamp_zetas(trial);
-      Eigen::VectorXd r_trial;
-      residuals(trial, lines, r_trial, nullptr);
-      const double c = r_trial.squaredNorm();
-      if (std::isfinite(c) && c <= cost) {
-        step = trial.theta - m.theta;
-        m = std::move(trial);
-        const double gain = cost - c;
-        cost = c;
-        lambda = std::max(lambda / kLambdaFactor, kLambdaMin);
-        accepted = true;
-        // Converged: the step is negligible, or the cost no longer falls (a noisy minimum).
-        if (gain <= kConverged * (cost + gain) || step.lpNorm<Eigen::Infinity>() < kConverged) {
-          return {cost, iter + 1};
-        }
-        break;
-      }
-      lambda *= kLambdaFactor;
-    }
-    if (!accepted) break;
-    residuals(m, lines, r, &jac);
-  }
-  return {cost, iter};
-}
-
 /// The pairs of one candidate count: the picks and the notes about dropped edge extrema.
 struct Picks {
   std::vector<std::pair<Extremum, Extremum>> pairs;  // (anti-resonance, resonance)
@@ -336,11 +229,27 @@ Picks make_pairs(std::vector<Extremum> seq, const std::vector<Line>& lines) {
   return out;
 }
 
+/// log J_tot of a start: the weighted mean of the log residual of m's sections (θ_0 = 0).
+double start_log_gain(const Model& m, const std::vector<Line>& lines) {
+  Eigen::VectorXd r;
+  detail::residuals(m, lines, r, nullptr);  // with log J_tot = 0: r_re = √w (Re log P − ln|Ĝ|)
+  double sum = 0.0;
+  double wsum = 0.0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const double sw = lines[i].sqrt_weight;
+    if (sw > 0.0) {
+      sum += sw * r(static_cast<Eigen::Index>(i));
+      wsum += lines[i].weight;
+    }
+  }
+  return sum / wsum;
+}
+
 /// The start of the fit: sections from the picks, log J_tot the weighted mean of the rest.
 Model start_model(const Picks& picks, const std::vector<Line>& lines,
                   const std::vector<double>& y) {
   const auto n = static_cast<Eigen::Index>(picks.pairs.size());
-  Model m{Eigen::VectorXd::Zero(1 + 4 * n)};
+  Model m{Eigen::VectorXd::Zero(1 + 4 * n), static_cast<int>(n), static_cast<int>(n), 0};
   for (Eigen::Index p = 0; p < n; ++p) {
     const auto& [z, pk] = picks.pairs[static_cast<std::size_t>(p)];
     const double zz = half_power_zeta(lines, y, z);
@@ -351,18 +260,7 @@ Model start_model(const Picks& picks, const std::vector<Line>& lines,
     m.theta(3 + 4 * p) = std::log(lines[pk.index].omega / std::sqrt(1.0 - 2.0 * zp * zp));
     m.theta(4 + 4 * p) = zp;
   }
-  Eigen::VectorXd r;
-  residuals(m, lines, r, nullptr);  // with log J_tot = 0: r_re = √w (Re log P − ln|Ĝ|)
-  double sum = 0.0;
-  double wsum = 0.0;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const double sw = lines[i].sqrt_weight;
-    if (sw > 0.0) {
-      sum += sw * r(static_cast<Eigen::Index>(i));
-      wsum += lines[i].weight;
-    }
-  }
-  m.theta(0) = sum / wsum;
+  m.theta(0) = start_log_gain(m, lines);
   return m;
 }
 
@@ -374,16 +272,17 @@ struct Candidate {
   double rss = 0.0;
   double bic = 0.0;
   int iterations = 0;
-  std::string rejected;       // why it was rejected, or empty
-  bool extended = false;      // started from the previous fit and its residual, not from picks
-  bool beyond_picks = false;  // more pairs than |G| has extremum pairs
+  std::string rejected;        // why it was rejected, or empty
+  bool extended = false;       // started from the previous fit and its residual, not from picks
+  bool beyond_picks = false;   // more pairs than |G| has extremum pairs
+  bool noncollocated = false;  // n_z < n_p zero and pole sections and n_p − n_z real zeros
 };
 
 /// The model plus one pair started where it misses most: a pole at the largest excess of
 /// ln|Ĝ| over the model, a zero at the largest deficit, ζ = 0.05.
 Model extend(const Model& m, const std::vector<Line>& lines) {
   Eigen::VectorXd r;
-  residuals(m, lines, r, nullptr);
+  detail::residuals(m, lines, r, nullptr);
   std::size_t over = 0;
   std::size_t under = 0;
   double best_over = -std::numeric_limits<double>::infinity();
@@ -400,7 +299,7 @@ Model extend(const Model& m, const std::vector<Line>& lines) {
       under = i;
     }
   }
-  Model out{Eigen::VectorXd(m.theta.size() + 4)};
+  Model out{Eigen::VectorXd(m.theta.size() + 4), m.n_z + 1, m.n_p + 1, 0};
   out.theta.head(m.theta.size()) = m.theta;
   out.theta.tail(4) << std::log(lines[under].omega), kZetaDefault, std::log(lines[over].omega),
       kZetaDefault;
@@ -412,7 +311,7 @@ Model extend(const Model& m, const std::vector<Line>& lines) {
 /// (Geyer's initial positive sequence) and L kept within [1, K/10] for K lines.
 double correlation_length(const Model& m, const std::vector<Line>& lines) {
   Eigen::VectorXd r;
-  residuals(m, lines, r, nullptr);
+  detail::residuals(m, lines, r, nullptr);
   const auto k = static_cast<Eigen::Index>(lines.size());
   const double r0 = r.squaredNorm();
   if (!(r0 > 0.0)) return 1.0;
@@ -432,10 +331,8 @@ std::pair<std::vector<std::pair<double, double>>, std::vector<std::pair<double, 
 sorted_sections(const Model& m) {
   std::vector<std::pair<double, double>> zeros;
   std::vector<std::pair<double, double>> poles;
-  for (int p = 0; p < m.pairs(); ++p) {
-    zeros.emplace_back(m.omega_z(p), m.zeta_z(p));
-    poles.emplace_back(m.omega_p(p), m.zeta_p(p));
-  }
+  for (int i = 0; i < m.n_z; ++i) zeros.emplace_back(m.omega_z(i), m.zeta_z(i));
+  for (int i = 0; i < m.n_p; ++i) poles.emplace_back(m.omega_p(i), m.zeta_p(i));
   std::sort(zeros.begin(), zeros.end());
   std::sort(poles.begin(), poles.end());
   return {zeros, poles};
@@ -457,36 +354,58 @@ Section make_section(double omega, double zeta) {
           c > 0.0 ? hz(omega * std::sqrt(c)) : std::numeric_limits<double>::quiet_NaN()};
 }
 
+/// Zero i and pole i (where the model has them), as (ω, ζ, name).
+std::vector<std::tuple<double, double, const char*>> sections_at(const Model& m, int i) {
+  std::vector<std::tuple<double, double, const char*>> out;
+  if (i < m.n_z) out.emplace_back(m.omega_z(i), m.zeta_z(i), "anti-resonance");
+  if (i < m.n_p) out.emplace_back(m.omega_p(i), m.zeta_p(i), "resonance");
+  return out;
+}
+
+/// Why zero i cancels a pole of the model, or empty.
+std::string cancelling(const Model& m, int i) {
+  for (int j = 0; j < m.n_p; ++j) {
+    const double wz = m.omega_z(i);
+    const double wp = m.omega_p(j);
+    const double zz = m.zeta_z(i);
+    const double zp = m.zeta_p(j);
+    if (std::abs(wz - wp) / wp < kCancelOmega &&
+        std::abs(zz - zp) <= kCancelZeta * std::max(zz, zp)) {
+      return "the anti-resonance at " + num(hz(wz)) + " Hz and the resonance at " + num(hz(wp)) +
+             " Hz cancel (spurious pair)";
+    }
+  }
+  return {};
+}
+
 std::string why_rejected(const Model& m, double omega_lo, double omega_hi) {
   for (Eigen::Index i = 0; i < m.theta.size(); ++i) {
     if (!std::isfinite(m.theta(i))) return "the fit diverged";
   }
-  for (int i = 0; i < m.pairs(); ++i) {
-    for (const double w : {m.omega_z(i), m.omega_p(i)}) {
+  for (int i = 0; i < std::max(m.n_z, m.n_p); ++i) {
+    const auto at = sections_at(m, i);
+    for (const auto& [w, zeta, name] : at) {
       if (w < omega_lo / kBandReach || w > kBandReach * omega_hi) {
         return "a section moved out of the band, to " + num(hz(w)) + " Hz";
       }
     }
     // A section whose damping the fit drove within kBoundSlack of a bound (ζ ≤ 1e-6, a spike or
     // a step in the data; ζ ≥ 1, no resonance at all) is not a feature.
-    for (const auto& [w, zeta, name] : {std::tuple(m.omega_z(i), m.zeta_z(i), "anti-resonance"),
-                                        std::tuple(m.omega_p(i), m.zeta_p(i), "resonance")}) {
+    for (const auto& [w, zeta, name] : at) {
       if (zeta <= kZetaMin * kBoundSlack || zeta >= kZetaMax / kBoundSlack) {
         return std::string("the ") + name + " at " + num(hz(w)) + " Hz has zeta " + num(zeta) +
                ", outside " + num(kZetaMin * kBoundSlack) + "…" + num(kZetaMax / kBoundSlack) +
                ": not a mode";
       }
     }
-    for (int j = 0; j < m.pairs(); ++j) {
-      const double wz = m.omega_z(i);
-      const double wp = m.omega_p(j);
-      const double zz = m.zeta_z(i);
-      const double zp = m.zeta_p(j);
-      if (std::abs(wz - wp) / wp < kCancelOmega &&
-          std::abs(zz - zp) <= kCancelZeta * std::max(zz, zp)) {
-        return "the anti-resonance at " + num(hz(wz)) + " Hz and the resonance at " + num(hz(wp)) +
-               " Hz cancel (spurious pair)";
-      }
+    if (i < m.n_z) {
+      if (std::string why = cancelling(m, i); !why.empty()) return why;
+    }
+  }
+  // A real zero is a spring's k/d (docs/MATH.md §7.2): above its mode, never below the band.
+  for (int r = 0; r < m.n_r; ++r) {
+    if (m.tau(r) * omega_lo > kBandReach) {
+      return "a real zero moved below the band, to " + num(hz(1.0 / m.tau(r))) + " Hz";
     }
   }
   return {};
@@ -503,6 +422,7 @@ struct Band {
 struct GatedLines {
   std::vector<Line> lines;
   std::size_t in_band = 0;
+  std::vector<double> band_omega;  // ω of every line in the band
 };
 
 /// Step 1a: the band's lines with coherence ≥ min_coherence, weighted (docs/MATH.md §8).
@@ -512,6 +432,7 @@ GatedLines gate_lines(const Frf& frf, const Band& band, double min_coherence) {
     const double f = frf.freq_hz[i];
     if (!band.contains(f)) continue;
     ++out.in_band;
+    out.band_omega.push_back(kTwoPi * f);
     double w = 1.0;
     if (!frf.coherence.empty()) {
       const double c = frf.coherence[i];
@@ -523,19 +444,27 @@ GatedLines gate_lines(const Frf& frf, const Band& band, double min_coherence) {
   return out;
 }
 
-/// The lines the fits use, log|Ĝ| on them and the first and last line's ω.
+/// The lines the fits use, log|Ĝ| and √w on them, the first and last line's ω, and the ω of
+/// every line in the band (gated or not).
 struct FitLines {
   std::vector<Line> lines;
   std::vector<double> y;
+  std::vector<double> sw;
   double omega_lo = 0.0;
   double omega_hi = 0.0;
+  std::vector<double> band_omega;
 
-  explicit FitLines(std::vector<Line> gated)
+  FitLines(std::vector<Line> gated, std::vector<double> band)
       : lines(std::move(gated)),
         y(lines.size()),
+        sw(lines.size()),
         omega_lo(lines.front().omega),
-        omega_hi(lines.back().omega) {
-    for (std::size_t i = 0; i < lines.size(); ++i) y[i] = std::log(std::abs(lines[i].g));
+        omega_hi(lines.back().omega),
+        band_omega(std::move(band)) {
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      y[i] = std::log(std::abs(lines[i].g));
+      sw[i] = lines[i].sqrt_weight;
+    }
   }
   /// n, the number of real log residuals (a real and an imaginary part per line).
   double n_res() const { return 2.0 * static_cast<double>(lines.size()); }
@@ -543,7 +472,7 @@ struct FitLines {
 
 /// Fits a candidate from its start model and records why it is rejected, if it is.
 void fit(Candidate& c, const FitLines& d) {
-  const auto [rss, iterations] = levenberg_marquardt(c.model, d.lines);
+  const auto [rss, iterations] = detail::levenberg_marquardt(c.model, d.lines);
   c.rss = rss;
   c.iterations = iterations;
   c.rejected = why_rejected(c.model, d.omega_lo, d.omega_hi);
@@ -554,7 +483,7 @@ void fit(Candidate& c, const FitLines& d) {
 /// each count is also started from the previous fit plus one pair where it misses most, and
 /// the better fit kept.
 std::vector<Candidate> fit_picked_counts(const FitLines& d, int max_pairs) {
-  const std::vector<std::vector<Extremum>> by_count = simplify(d.y, turning_points(d.y));
+  const std::vector<std::vector<Extremum>> by_count = simplify(d.y, d.sw, turning_points(d.y));
   const int available = static_cast<int>(by_count.size()) - 1;
   std::vector<Candidate> candidates;
   for (int m = 1; m <= std::min(max_pairs, available); ++m) {
@@ -593,16 +522,19 @@ struct CriterionScale {
 /// least 1 (no estimate is believed better than its coherence says); without, the weights are
 /// 1 and ĉ is the variance itself.
 CriterionScale criterion_scale(const std::vector<Candidate>& candidates, const FitLines& d,
-                               bool weighted) {
+                               bool weighted, const std::vector<Candidate>& more = {}) {
   const Candidate* flexible = nullptr;
-  for (const Candidate& c : candidates) {
-    if (c.rejected.empty() && (flexible == nullptr || c.rss <= flexible->rss)) flexible = &c;
+  for (const auto* family : {&candidates, &more}) {
+    for (const Candidate& c : *family) {
+      if (c.rejected.empty() && (flexible == nullptr || c.rss <= flexible->rss)) flexible = &c;
+    }
   }
   CriterionScale s;
   if (flexible == nullptr) return s;
   s.corr_length = correlation_length(flexible->model, d.lines);
   const double floor = weighted ? kMinWeightedDispersion : kRmsFloor * kRmsFloor;
-  s.dispersion = std::max(floor, flexible->rss / (d.n_res() - 1.0 - 4.0 * flexible->pairs));
+  const auto params = static_cast<double>(flexible->model.theta.size());
+  s.dispersion = std::max(floor, flexible->rss / (d.n_res() - params));
   return s;
 }
 
@@ -610,7 +542,7 @@ CriterionScale criterion_scale(const std::vector<Candidate>& candidates, const F
 /// are independent.
 double bic(const Candidate& c, const CriterionScale& s, double n_res) {
   return c.rss / (s.dispersion * s.corr_length) +
-         (1.0 + 4.0 * c.pairs) * std::log(n_res / s.corr_length);
+         static_cast<double>(c.model.theta.size()) * std::log(n_res / s.corr_length);
 }
 
 /// Step 2, continued: pairs that leave no extremum in |G| (a zero and pole close together,
@@ -635,6 +567,59 @@ void add_pairs_beyond_picks(std::vector<Candidate>& candidates, const FitLines& 
     c.bic = bic(c, s, n_res);
     candidates.push_back(std::move(c));
   }
+}
+
+/// Whether the phase rises across the minimum at line i, over the lines within a factor
+/// 1 ± kNearMin of its ω (at least one line each side): a zero's signature. A valley between
+/// two resonances, where there is no zero, has the phase falling (docs/MATH.md §7.2).
+bool phase_rises(const std::vector<Line>& lines, std::size_t i) {
+  const double w = lines[i].omega;
+  std::size_t lo = i == 0 ? 0 : i - 1;
+  while (lo > 0 && lines[lo - 1].omega >= w * (1.0 - kNearMin)) --lo;
+  std::size_t hi = std::min(i + 1, lines.size() - 1);
+  while (hi + 1 < lines.size() && lines[hi + 1].omega <= w * (1.0 + kNearMin)) ++hi;
+  return std::arg(lines[hi].g / lines[lo].g) > 0.0;
+}
+
+/// The start of a non-collocated fit from a sequence of extrema: a pole at each maximum, a
+/// zero at each minimum whose phase rises, and n_p − n_z real zeros above the band
+/// (τ_r = 1/(2^(r+1) ω_hi)). An empty model when it would not have fewer zeros than poles.
+Model noncollocated_start(const std::vector<Extremum>& seq, const FitLines& d) {
+  Sections zeros;
+  Sections poles;
+  for (const Extremum& x : seq) {
+    if (!x.is_max && !phase_rises(d.lines, x.index)) continue;
+    const double zeta = half_power_zeta(d.lines, d.y, x);
+    // The section's |G| extremum lies at ω_n √(1 − 2ζ²) (docs/MATH.md §7).
+    const double w = d.lines[x.index].omega / std::sqrt(1.0 - 2.0 * zeta * zeta);
+    (x.is_max ? poles : zeros).emplace_back(w, zeta);
+  }
+  if (zeros.size() >= poles.size()) return {};
+  std::vector<double> taus;
+  double tau = 1.0 / (kBandReach * d.omega_hi);
+  for (std::size_t r = zeros.size(); r < poles.size(); ++r, tau /= kBandReach) taus.push_back(tau);
+  Model m = detail::make_model(0.0, zeros, poles, taus);
+  m.theta(0) = start_log_gain(m, d.lines);
+  return m;
+}
+
+/// Step 2b (docs/MATH.md §7.2): for n_p = 1 … max_pairs, the most simplified extremum sequence
+/// with n_p maxima, and one non-collocated fit from each that has fewer zeros than poles.
+std::vector<Candidate> fit_noncollocated(const FitLines& d, int max_pairs) {
+  const std::vector<std::vector<Extremum>> by_maxima =
+      simplify_by_maxima(d.y, d.sw, turning_points(d.y), max_pairs);
+  std::vector<Candidate> out;
+  for (const std::vector<Extremum>& seq : by_maxima) {
+    if (seq.empty()) continue;
+    Candidate c;
+    c.noncollocated = true;
+    c.model = noncollocated_start(seq, d);
+    if (c.model.n_p == 0) continue;
+    c.pairs = c.model.n_p;
+    fit(c, d);
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 /// The chosen fit (nullptr when every fit was rejected) and the account of the choice.
@@ -675,7 +660,40 @@ Selection select_count(const std::vector<Candidate>& candidates, const Criterion
   return {best, sel.str()};
 }
 
-using Sections = std::vector<std::pair<double, double>>;  // (ω, ζ) of zeros or of poles
+/// Step 3b: a non-collocated fit replaces the collocated family's choice when its BIC, on the
+/// scale `all` of every fit, is lower, or when nothing of that family survived
+/// (docs/MATH.md §7.2). Appends the account to sel.text.
+void choose_family(Selection& sel, const std::vector<Candidate>& noncollocated,
+                   const CriterionScale& all, const FitLines& d) {
+  if (noncollocated.empty()) return;
+  const double n_res = d.n_res();
+  std::ostringstream t;
+  t << "; non-collocated fits (n_z < n_p sections and n_p - n_z real zeros), BIC on the scale of "
+       "every fit (L = "
+    << num(all.corr_length) << ", c = " << num(all.dispersion) << "):";
+  const Candidate* best = nullptr;
+  double best_bic = std::numeric_limits<double>::infinity();
+  for (const Candidate& c : noncollocated) {
+    t << " n_z=" << c.model.n_z << " n_p=" << c.model.n_p << ": ";
+    if (!c.rejected.empty()) {
+      t << "rejected (" << c.rejected << ");";
+      continue;
+    }
+    const double b = bic(c, all, n_res);
+    t << "BIC " << num(b) << ", rms log error " << num(std::sqrt(c.rss / n_res)) << ", "
+      << c.iterations << " iterations;";
+    if (b < best_bic) std::tie(best, best_bic) = std::pair(&c, b);
+  }
+  const double collocated_bic =
+      sel.best == nullptr ? std::numeric_limits<double>::infinity() : bic(*sel.best, all, n_res);
+  if (best != nullptr && best_bic < collocated_bic) {
+    t << " chosen n_z=" << best->model.n_z << " n_p=" << best->model.n_p;
+    sel.best = best;
+  } else if (sel.best != nullptr) {
+    t << " none below the collocated choice (BIC " << num(collocated_bic) << ")";
+  }
+  sel.text += t.str();
+}
 
 /// The warning for fitted sections that do not interlace.
 // NOLINTBEGIN(bugprone-easily-swappable-parameters): zeros, then poles, as in every Features field
@@ -730,32 +748,160 @@ void add_count_warnings(const Candidate& best, const std::vector<Candidate>& can
   }
 }
 
-/// Step 4: the chosen fit's sections, gains and error, and the warnings about it.
-void report(const Candidate& best, const std::vector<Candidate>& candidates, double n_res,
-            Features& out) {
+/// A section of the chosen fit: (ω, ζ), zero or pole, its index in the model, its evidence.
+struct Found {
+  double omega;
+  double zeta;
+  bool is_zero;
+  int index;
+  double evidence = 0.0;
+};
+
+/// Whether a gated line lies within max(ζ ω_n, kGapSpacings line spacings) of ω_n (kNotchReach
+/// times that for a zero), the spacing that of the band's lines around ω_n (docs/MATH.md §7.4).
+bool supported(const Found& f, const FitLines& d) {
+  const std::vector<double>& b = d.band_omega;
+  const auto j =
+      std::clamp<std::ptrdiff_t>(std::lower_bound(b.begin(), b.end(), f.omega) - b.begin(), 1,
+                                 static_cast<std::ptrdiff_t>(b.size()) - 1);
+  const double spacing = b[static_cast<std::size_t>(j)] - b[static_cast<std::size_t>(j) - 1];
+  const double h =
+      (f.is_zero ? kNotchReach : 1.0) * std::max(f.zeta * f.omega, kGapSpacings * spacing);
+  const auto it = std::lower_bound(d.lines.begin(), d.lines.end(), f.omega - h,
+                                   [](const Line& l, double w) { return l.omega < w; });
+  return it != d.lines.end() && it->omega <= f.omega + h;
+}
+
+/// The evidence of section f: ΔRSS/(ĉ L), the rise of the criterion's data term when f is
+/// removed from the chosen fit and the rest refitted (docs/MATH.md §7.3).
+double evidence(const Candidate& best, const Found& f, const FitLines& d, const CriterionScale& s) {
   const Model& m = best.model;
-  const auto [zeros, poles] = sorted_sections(m);
+  Sections zeros;
+  Sections poles;
+  std::vector<double> taus;
+  for (int i = 0; i < m.n_z; ++i) {
+    if (!(f.is_zero && f.index == i)) zeros.emplace_back(m.omega_z(i), m.zeta_z(i));
+  }
+  for (int i = 0; i < m.n_p; ++i) {
+    if (!(!f.is_zero && f.index == i)) poles.emplace_back(m.omega_p(i), m.zeta_p(i));
+  }
+  for (int r = 0; r < m.n_r; ++r) taus.push_back(m.tau(r));
+  Model without = detail::make_model(m.theta(0), zeros, poles, taus);
+  const double rss = detail::levenberg_marquardt(without, d.lines).first;
+  return std::max(0.0, rss - best.rss) / (s.dispersion * s.corr_length);
+}
+
+/// The chosen fit's sections that the gated lines support, sorted by frequency, with their
+/// evidence; a warning for each that lies in a gap of the lines.
+std::vector<Found> found_sections(const Candidate& best, const FitLines& d, const CriterionScale& s,
+                                  std::vector<std::string>& warnings) {
+  const Model& m = best.model;
+  std::vector<Found> all;
+  for (int i = 0; i < m.n_z; ++i) all.push_back({m.omega_z(i), m.zeta_z(i), true, i});
+  for (int i = 0; i < m.n_p; ++i) all.push_back({m.omega_p(i), m.zeta_p(i), false, i});
+  std::sort(all.begin(), all.end(), [](const Found& a, const Found& b) {
+    return std::pair(a.omega, a.zeta) < std::pair(b.omega, b.zeta);
+  });
+  std::vector<Found> kept;
+  for (Found& f : all) {
+    if (!supported(f, d)) {
+      warnings.push_back(std::string("the ") + (f.is_zero ? "anti-resonance" : "resonance") +
+                         " fitted at " + num(hz(f.omega)) + " Hz (zeta " + num(f.zeta) +
+                         ") lies in a gap of the lines used: not reported");
+      continue;
+    }
+    f.evidence = evidence(best, f, d, s);
+    kept.push_back(f);
+  }
+  return kept;
+}
+
+/// Fills the features' sections from `kept`, with the rank of their evidence (1: the most).
+void add_sections(const std::vector<Found>& kept, Features& out) {
+  std::vector<double> by_evidence;
+  for (const Found& f : kept) by_evidence.push_back(f.evidence);
+  std::sort(by_evidence.begin(), by_evidence.end(), std::greater<>());
+  for (const Found& f : kept) {
+    Section sec = make_section(f.omega, f.zeta);
+    sec.evidence = f.evidence;
+    sec.evidence_rank = static_cast<int>(
+        std::find(by_evidence.begin(), by_evidence.end(), f.evidence) - by_evidence.begin() + 1);
+    (f.is_zero ? out.anti_resonances : out.resonances).push_back(sec);
+  }
+}
+
+/// The warning for a non-collocated fit.
+std::string noncollocated_warning(const Model& m, const Features& out) {
+  std::ostringstream w;
+  w << "non-collocated FRF (collocated: false): " << out.anti_resonances.size()
+    << " anti-resonances and " << out.resonances.size()
+    << " resonances (a link-side output, docs/MATH.md §7.2)";
+  if (m.n_r > 0) w << ", " << m.n_r << (m.n_r == 1 ? " real zero" : " real zeros") << " fitted";
+  for (int r = 0; r < m.n_r; ++r) {
+    if (m.tau(r) > 0.0) w << (r == 0 ? " at " : ", ") << num(hz(1.0 / m.tau(r))) << " Hz";
+  }
+  return w.str();
+}
+
+/// Step 4: the chosen fit's sections, gains and error, and the warnings about it.
+void report(const Candidate& best, const std::vector<Candidate>& candidates, const FitLines& d,
+            const CriterionScale& s, Features& out) {
+  const Model& m = best.model;
   double ratio = 1.0;
-  for (int p = 0; p < m.pairs(); ++p) {
+  for (int p = 0; p < m.paired(); ++p) {
     ratio *= (m.omega_p(p) * m.omega_p(p)) / (m.omega_z(p) * m.omega_z(p));
   }
-  for (const auto& [w, z] : zeros) out.anti_resonances.push_back(make_section(w, z));
-  for (const auto& [w, z] : poles) out.resonances.push_back(make_section(w, z));
+  std::vector<std::string> gaps;
+  add_sections(found_sections(best, d, s, gaps), out);
   const double j_tot = std::exp(m.theta(0));
   out.dc_gain = 1.0 / j_tot;
-  out.hf_gain = ratio / j_tot;
-  out.rms_log_error = std::sqrt(best.rss / n_res);
+  // With fewer zeros than poles |G| falls off above the last pole: its limit is 0.
+  out.hf_gain = best.noncollocated ? 0.0 : ratio / j_tot;
+  out.rms_log_error = std::sqrt(best.rss / d.n_res());
   out.status = Features::Status::ok;
 
+  Sections zeros;
+  Sections poles;
+  for (const Section& z : out.anti_resonances) zeros.emplace_back(z.omega_rad_s, z.zeta);
+  for (const Section& p : out.resonances) poles.emplace_back(p.omega_rad_s, p.zeta);
+  out.collocated = zeros.size() == poles.size() && interlaced(zeros, poles);
   for (const std::string& note : best.picks.notes) out.warnings.push_back(note);
   if (best.picks.pole_first) {
     out.warnings.emplace_back(
         "the lowest extremum in the band is a maximum: the band starts above an "
         "anti-resonance, or the plant is not collocated");
   }
-  if (!interlaced(zeros, poles)) out.warnings.push_back(interlacing_warning(zeros, poles));
+  if (best.noncollocated) {
+    out.warnings.push_back(noncollocated_warning(m, out));
+  } else if (!interlaced(zeros, poles)) {
+    out.warnings.push_back(interlacing_warning(zeros, poles));
+  }
   add_close_pair_warnings(zeros, poles, out.warnings);
-  add_count_warnings(best, candidates, out.warnings);
+  if (!best.noncollocated) add_count_warnings(best, candidates, out.warnings);
+  out.warnings.insert(out.warnings.end(), gaps.begin(), gaps.end());
+}
+
+/// Every fit of steps 2–3 and the choice among them.
+struct Fits {
+  std::vector<Candidate> collocated;
+  std::vector<Candidate> noncollocated;
+  CriterionScale scale;  // of every fit
+  Selection selection;   // points into the two families
+};
+
+/// Steps 2–3: the collocated family chosen as by select_count, on its own scale, then the
+/// non-collocated family against it (choose_family).
+void run_fits(const FitLines& d, int max_pairs, bool weighted, Fits& f) {
+  f.collocated = fit_picked_counts(d, max_pairs);
+  // The criterion's scale from the pick-started fits, then their BIC and the fits beyond them.
+  const CriterionScale scale = criterion_scale(f.collocated, d, weighted);
+  for (Candidate& c : f.collocated) c.bic = bic(c, scale, d.n_res());
+  add_pairs_beyond_picks(f.collocated, d, scale, max_pairs);
+  f.noncollocated = fit_noncollocated(d, max_pairs);
+  f.scale = criterion_scale(f.collocated, d, weighted, f.noncollocated);
+  if (f.collocated.empty() && f.noncollocated.empty()) return;
+  f.selection = select_count(f.collocated, scale, d);
+  choose_family(f.selection, f.noncollocated, f.scale, d);
 }
 
 /// Lines gated out by coherence around a section: what it reports there is less certain.
@@ -828,29 +974,33 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
                   " lines have coherence >= " + num(options.min_coherence);
     return out;
   }
-  const FitLines d(std::move(gated.lines));
-  std::vector<Candidate> candidates = fit_picked_counts(d, options.max_pairs);
-  // The criterion's scale from the pick-started fits, then their BIC and the fits beyond them.
-  const CriterionScale scale = criterion_scale(candidates, d, !frf.coherence.empty());
-  for (Candidate& c : candidates) c.bic = bic(c, scale, d.n_res());
-  add_pairs_beyond_picks(candidates, d, scale, options.max_pairs);
-  if (candidates.empty()) {
+  const FitLines d(std::move(gated.lines), std::move(gated.band_omega));
+  Fits fits;
+  run_fits(d, options.max_pairs, !frf.coherence.empty(), fits);
+  if (fits.collocated.empty() && fits.noncollocated.empty()) {
     out.message = none + "|G| has no local minimum and maximum on the " +
                   std::to_string(d.lines.size()) + " lines used";
     return out;
   }
-
-  Selection selection = select_count(candidates, scale, d);
-  out.model_selection = std::move(selection.text);
-  if (selection.best == nullptr) {
-    out.message = none + "every fit was rejected as spurious (" + candidates.back().rejected + ")";
+  out.model_selection = fits.selection.text;
+  if (fits.selection.best == nullptr) {
+    const Candidate& last =
+        fits.collocated.empty() ? fits.noncollocated.back() : fits.collocated.back();
+    out.message = none + "every fit was rejected as spurious (" + last.rejected + ")";
     return out;
   }
-  const Candidate& best = *selection.best;
-  report(best, candidates, d.n_res(), out);
+  const Candidate& best = *fits.selection.best;
+  report(best, fits.collocated, d, fits.scale, out);
   if (!frf.coherence.empty()) add_coherence_warnings(frf, band, options.min_coherence, out);
-  out.message = std::to_string(best.pairs) + (best.pairs == 1 ? " pair" : " pairs") + " in " +
-                band_name + " (chosen by BIC), rms log error " + num(out.rms_log_error);
+  if (best.noncollocated) {
+    out.message =
+        "non-collocated (collocated: false): " + std::to_string(out.anti_resonances.size()) +
+        " anti-resonances and " + std::to_string(out.resonances.size()) + " resonances in " +
+        band_name + " (chosen by BIC), rms log error " + num(out.rms_log_error);
+  } else {
+    out.message = std::to_string(best.pairs) + (best.pairs == 1 ? " pair" : " pairs") + " in " +
+                  band_name + " (chosen by BIC), rms log error " + num(out.rms_log_error);
+  }
   return out;
 }
 
@@ -862,6 +1012,7 @@ void write_features(const std::string& path, const Features& f, const Frf& sourc
   j["band_reason"] = f.band_reason;
   j["dc_gain"] = f.dc_gain;
   j["hf_gain"] = f.hf_gain;
+  j["collocated"] = f.collocated;
   auto sections = [](const std::vector<Section>& list) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (const Section& s : list) {
@@ -870,6 +1021,8 @@ void write_features(const std::string& path, const Features& f, const Frf& sourc
       e["freq_hz"] = s.freq_hz;
       e["zeta"] = s.zeta;
       if (std::isfinite(s.peak_freq_hz)) e["peak_freq_hz"] = s.peak_freq_hz;
+      e["evidence"] = s.evidence;
+      e["evidence_rank"] = s.evidence_rank;
       a.push_back(std::move(e));
     }
     return a;

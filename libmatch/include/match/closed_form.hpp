@@ -15,6 +15,7 @@ namespace match {
 enum class MatchStatus {
   ok,
   no_pair_in_band,       ///< the features hold fewer pairs than the model or strategy needs
+  non_collocated,        ///< the features are of a non-collocated FRF (collocated: false)
   not_interlacing,       ///< the pairs do not satisfy ω_z1 < ω_p1 < ω_z2 < ω_p2
   no_positive_solution,  ///< the closed form gives a non-positive inertia or stiffness
   diverged,              ///< Appendix E.1 diverges (J_g < J_m, docs/MATH.md §8)
@@ -100,12 +101,13 @@ struct AppendixE1Options {
 TwoMassMatch appendix_e1(const TwoMassPair& pair, const AppendixE1Options& options = {});
 
 /// The two-mass match of features by a strategy: the pair it names (natural frequencies),
-/// the features' DC gain, and d_g from the anti-resonance's ζ. Status no_pair_in_band when
-/// the features hold no pair (or are not ok).
+/// the features' DC gain, and d_g from the anti-resonance's ζ. Status non_collocated when the
+/// features are not collocated and hold unequal numbers of anti-resonances and resonances
+/// (docs/MATH.md §7.2), no_pair_in_band when they hold no pair (or are not ok).
 TwoMassMatch match_two_mass(const frf::Features& features, Strategy strategy);
 
-/// The three-mass match of features: their two lowest pairs and DC gain. Status
-/// no_pair_in_band with fewer than two pairs.
+/// The three-mass match of features: their two lowest pairs and DC gain. Status non_collocated
+/// as match_two_mass, no_pair_in_band with fewer than two pairs.
 ThreeMassMatch match_three_mass(const frf::Features& features);
 
 }  // namespace match

@@ -24,9 +24,10 @@ std::string hz(double omega) {
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
-constexpr frfkit::EnumNames<MatchStatus, 7> kStatusNames{
+constexpr frfkit::EnumNames<MatchStatus, 8> kStatusNames{
     {{{MatchStatus::ok, "ok"},
       {MatchStatus::no_pair_in_band, "no_pair_in_band"},
+      {MatchStatus::non_collocated, "non_collocated"},
       {MatchStatus::not_interlacing, "not_interlacing"},
       {MatchStatus::no_positive_solution, "no_positive_solution"},
       {MatchStatus::diverged, "diverged"},
@@ -184,7 +185,35 @@ TwoMassMatch appendix_e1(const TwoMassPair& pair, const AppendixE1Options& optio
   return m;
 }
 
+/// Whether `features` are of a non-collocated FRF with unequal counts (docs/MATH.md §7.2); `m`
+/// then says so (non_collocated). Equal counts that do not interlace go to the closed form,
+/// which reports not_interlacing.
+template <class Match>
+bool refuse_non_collocated(const frf::Features& features, const char* model, Match& m) {
+  if (features.status != frf::Features::Status::ok || features.collocated ||
+      features.anti_resonances.size() == features.resonances.size()) {
+    return false;
+  }
+  m.status = MatchStatus::non_collocated;
+  m.message =
+      "non-collocated FRF (collocated: false): " + std::to_string(features.anti_resonances.size()) +
+      " anti-resonances and " + std::to_string(features.resonances.size()) + " resonances; a " +
+      model +
+      " inverse model is matched to the motor-side (collocated) FRF tau_m -> acc_m, "
+      "whose anti-resonances and resonances interlace";
+  return true;
+}
+
+/// Appends the collocated flag to a not_interlacing message of non-collocated features.
+template <class Match>
+void name_non_collocated(const frf::Features& features, Match& m) {
+  if (!features.collocated && m.status == MatchStatus::not_interlacing) {
+    m.message += " (non-collocated FRF, collocated: false)";
+  }
+}
+
 TwoMassMatch match_two_mass(const frf::Features& features, Strategy strategy) {
+  if (TwoMassMatch m; refuse_non_collocated(features, "two_mass", m)) return m;
   const auto n = features.anti_resonances.size();
   if (features.status != frf::Features::Status::ok || n == 0 || features.resonances.size() != n) {
     TwoMassMatch m;
@@ -202,10 +231,12 @@ TwoMassMatch match_two_mass(const frf::Features& features, Strategy strategy) {
                                          .omega_p = p.omega_rad_s,
                                          .zeta_z = z.zeta});
   if (m.status == MatchStatus::ok) m.message += " (" + std::string(to_string(strategy)) + ")";
+  name_non_collocated(features, m);
   return m;
 }
 
 ThreeMassMatch match_three_mass(const frf::Features& features) {
+  if (ThreeMassMatch m; refuse_non_collocated(features, "three_mass", m)) return m;
   if (features.status != frf::Features::Status::ok || features.anti_resonances.size() < 2 ||
       features.resonances.size() < 2) {
     ThreeMassMatch m;
@@ -215,11 +246,13 @@ ThreeMassMatch match_three_mass(const frf::Features& features) {
         std::to_string(std::min(features.anti_resonances.size(), features.resonances.size()));
     return m;
   }
-  return closed_form_three_mass({.dc_gain = features.dc_gain,
-                                 .omega_z1 = features.anti_resonances[0].omega_rad_s,
-                                 .omega_z2 = features.anti_resonances[1].omega_rad_s,
-                                 .omega_p1 = features.resonances[0].omega_rad_s,
-                                 .omega_p2 = features.resonances[1].omega_rad_s});
+  ThreeMassMatch m = closed_form_three_mass({.dc_gain = features.dc_gain,
+                                             .omega_z1 = features.anti_resonances[0].omega_rad_s,
+                                             .omega_z2 = features.anti_resonances[1].omega_rad_s,
+                                             .omega_p1 = features.resonances[0].omega_rad_s,
+                                             .omega_p2 = features.resonances[1].omega_rad_s});
+  name_non_collocated(features, m);
+  return m;
 }
 
 }  // namespace match

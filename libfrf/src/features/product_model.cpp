@@ -1,0 +1,194 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "features/product_model.hpp"
+
+#include <cmath>
+#include <cstddef>
+
+#include <Eigen/Cholesky>
+
+namespace frf::detail {
+namespace {
+
+// Levenberg–Marquardt: λ starts at kLambdaStart, is divided by kLambdaFactor after an accepted
+// step (not below kLambdaMin) and multiplied by it after a rejected one; no step is found once
+// λ reaches kLambdaMax. kScaleFloor keeps Marquardt's diagonal scaling positive for a parameter
+// the lines do not see; kConverged is the relative cost gain and the step size (in θ) below
+// which the fit has converged.
+constexpr int kMaxIterations = 200;
+constexpr double kLambdaStart = 1e-3;
+constexpr double kLambdaMin = 1e-15;
+constexpr double kLambdaMax = 1e16;
+constexpr double kLambdaFactor = 4.0;
+constexpr double kScaleFloor = 1e-24;
+constexpr double kConverged = 1e-12;
+
+/// s²/ω_n² + 2ζ s/ω_n + 1 at s = jω.
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): ω, ω_n, ζ in the order of s²/ω_n² + 2ζ s/ω_n +
+// 1
+Complex section(double omega, double omega_n, double zeta) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
+  const double x = omega / omega_n;
+  return {1.0 - x * x, 2.0 * zeta * x};
+}
+
+/// A section of the model: ω_n, ζ, whether it is a zero, and its θ index (log ω_n; ζ next).
+struct SectionAt {
+  double omega_n;
+  double zeta;
+  bool is_zero;
+  Eigen::Index col;
+};
+
+/// The model's sections in θ order: pair p's zero then its pole, then the unpaired ones.
+std::vector<SectionAt> sections_of(const Model& m) {
+  std::vector<SectionAt> out;
+  out.reserve(static_cast<std::size_t>(m.n_z + m.n_p));
+  for (int p = 0; p < m.paired(); ++p) {
+    out.push_back({m.omega_z(p), m.zeta_z(p), true, m.zero_index(p)});
+    out.push_back({m.omega_p(p), m.zeta_p(p), false, m.pole_index(p)});
+  }
+  for (int i = m.paired(); i < m.n_z; ++i) {
+    out.push_back({m.omega_z(i), m.zeta_z(i), true, m.zero_index(i)});
+  }
+  for (int i = m.paired(); i < m.n_p; ++i) {
+    out.push_back({m.omega_p(i), m.zeta_p(i), false, m.pole_index(i)});
+  }
+  return out;
+}
+
+/// Multiplies line i's real zeros into `zeros`, with their Jacobian columns.
+void real_zeros(const Model& m, const Line& l, Eigen::Index i, Eigen::Index k, Complex& zeros,
+                Eigen::MatrixXd* jac) {
+  for (int r = 0; r < m.n_r; ++r) {
+    const Complex q(1.0, l.omega * m.tau(r));
+    zeros *= q;
+    if (jac != nullptr) {
+      const Complex d_tau = Complex(0.0, l.omega) * std::conj(q) / std::norm(q);
+      (*jac)(i, m.real_index(r)) = l.sqrt_weight * d_tau.real();
+      (*jac)(i + k, m.real_index(r)) = l.sqrt_weight * d_tau.imag();
+    }
+  }
+}
+
+void clamp_bounds(Model& m) {
+  for (int i = 0; i < m.n_z; ++i) {
+    m.theta(m.zero_index(i) + 1) = std::clamp(m.theta(m.zero_index(i) + 1), kZetaMin, kZetaMax);
+  }
+  for (int i = 0; i < m.n_p; ++i) {
+    m.theta(m.pole_index(i) + 1) = std::clamp(m.theta(m.pole_index(i) + 1), kZetaMin, kZetaMax);
+  }
+  for (int r = 0; r < m.n_r; ++r)
+    m.theta(m.real_index(r)) = std::max(m.theta(m.real_index(r)), 0.0);
+}
+
+}  // namespace
+
+Model make_model(double log_j_tot, const Sections& zeros, const Sections& poles,
+                 const std::vector<double>& taus) {
+  Model m;
+  m.n_z = static_cast<int>(zeros.size());
+  m.n_p = static_cast<int>(poles.size());
+  m.n_r = static_cast<int>(taus.size());
+  m.theta = Eigen::VectorXd::Zero(1 + 2 * (m.n_z + m.n_p) + m.n_r);
+  m.theta(0) = log_j_tot;
+  for (int i = 0; i < m.n_z; ++i) {
+    m.theta(m.zero_index(i)) = std::log(zeros[static_cast<std::size_t>(i)].first);
+    m.theta(m.zero_index(i) + 1) = zeros[static_cast<std::size_t>(i)].second;
+  }
+  for (int i = 0; i < m.n_p; ++i) {
+    m.theta(m.pole_index(i)) = std::log(poles[static_cast<std::size_t>(i)].first);
+    m.theta(m.pole_index(i) + 1) = poles[static_cast<std::size_t>(i)].second;
+  }
+  for (int r = 0; r < m.n_r; ++r) m.theta(m.real_index(r)) = taus[static_cast<std::size_t>(r)];
+  return m;
+}
+
+/// G_θ = Z/(J_tot P) with Z, P the products of the zero and pole factors, so each line takes
+/// one log, ½ ln(|Z|²/|P|²), and one atan2, arg(Z P̄ conj(Ĝ)): the sum of the sections'
+/// arguments modulo 2π, which the wrap needs anyway. Z and P stay far inside double range:
+/// |q| ≤ (ω/ω_n)² per section, ≤ 20 sections.
+void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& r,
+               Eigen::MatrixXd* jac) {
+  const auto k = static_cast<Eigen::Index>(lines.size());
+  r.resize(2 * k);
+  if (jac != nullptr) jac->resize(2 * k, m.theta.size());
+  const std::vector<SectionAt> sections = sections_of(m);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Line& l = lines[static_cast<std::size_t>(i)];
+    const double sw = l.sqrt_weight;
+    Complex zeros = 1.0;
+    Complex poles = 1.0;
+    for (const SectionAt& s : sections) {
+      const Complex q = section(l.omega, s.omega_n, s.zeta);
+      (s.is_zero ? zeros : poles) *= q;
+      if (jac != nullptr) {
+        const double sign = s.is_zero ? 1.0 : -1.0;
+        const double x = l.omega / s.omega_n;
+        const Complex inv_q = std::conj(q) / std::norm(q);
+        const Complex d_log_omega = Complex(2.0 * x * x, -2.0 * s.zeta * x) * inv_q;
+        const Complex d_zeta = Complex(0.0, 2.0 * x) * inv_q;
+        (*jac)(i, s.col) = sw * sign * d_log_omega.real();
+        (*jac)(i + k, s.col) = sw * sign * d_log_omega.imag();
+        (*jac)(i, s.col + 1) = sw * sign * d_zeta.real();
+        (*jac)(i + k, s.col + 1) = sw * sign * d_zeta.imag();
+      }
+    }
+    real_zeros(m, l, i, k, zeros, jac);
+    const Complex phase = zeros * std::conj(poles) * std::conj(l.g);
+    r(i) = sw * (0.5 * std::log(std::norm(zeros) / std::norm(poles)) - m.theta(0) - l.log_g.real());
+    r(i + k) = sw * std::atan2(phase.imag(), phase.real());
+    if (jac != nullptr) {
+      (*jac)(i, 0) = -sw;
+      (*jac)(i + k, 0) = 0.0;
+    }
+  }
+}
+
+/// Marquardt's diagonal scaling, each step from the damped normal equations (at most 41
+/// parameters).
+std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& lines) {
+  Eigen::VectorXd r;
+  Eigen::MatrixXd jac;
+  residuals(m, lines, r, &jac);
+  double cost = r.squaredNorm();
+  double lambda = kLambdaStart;
+  int iter = 0;
+  for (; iter < kMaxIterations; ++iter) {
+    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(jac.cols(), jac.cols());
+    normal.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
+    normal.triangularView<Eigen::StrictlyUpper>() = normal.transpose();
+    const Eigen::VectorXd gradient = jac.transpose() * r;
+    const Eigen::VectorXd scale = normal.diagonal().cwiseMax(kScaleFloor);
+    bool accepted = false;
+    Eigen::VectorXd step;
+    while (lambda < kLambdaMax) {
+      Eigen::MatrixXd damped = normal;
+      damped.diagonal() += lambda * scale;
+      step = -damped.ldlt().solve(gradient);
+      Model trial{m.theta + step, m.n_z, m.n_p, m.n_r};
+      clamp_bounds(trial);
+      Eigen::VectorXd r_trial;
+      residuals(trial, lines, r_trial, nullptr);
+      const double c = r_trial.squaredNorm();
+      if (std::isfinite(c) && c <= cost) {
+        step = trial.theta - m.theta;
+        m = std::move(trial);
+        const double gain = cost - c;
+        cost = c;
+        lambda = std::max(lambda / kLambdaFactor, kLambdaMin);
+        accepted = true;
+        // Converged: the step is negligible, or the cost no longer falls (a noisy minimum).
+        if (gain <= kConverged * (cost + gain) || step.lpNorm<Eigen::Infinity>() < kConverged) {
+          return {cost, iter + 1};
+        }
+        break;
+      }
+      lambda *= kLambdaFactor;
+    }
+    if (!accepted) break;
+    residuals(m, lines, r, &jac);
+  }
+  return {cost, iter};
+}
+
+}  // namespace frf::detail

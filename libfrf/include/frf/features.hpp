@@ -83,9 +83,8 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 /// and reported with collocated = false (docs/MATH.md §7.2).
 ///
 /// 1. Local minima and maxima of log|G| on the coherence-gated lines in the band, ranked by
-///    persistence in units of the lines' log uncertainty 1/√w (the adjacent min/max couple with
-///    the smallest weighted level difference goes first; wiggles at the band edges against the
-///    edge value; docs/MATH.md §7.3), paired as z1 < p1 < z2 < p2 ….
+///    persistence (the adjacent min/max couple with the smallest level difference goes first;
+///    wiggles at the band edges against the edge value), paired as z1 < p1 < z2 < p2 ….
 /// 2. For m = 1 … max_pairs (the m most persistent pairs), Levenberg–Marquardt on
 ///    Σ w_k |log G_θ(jω_k) − log Ĝ_k|², θ = (log J_tot, log ω_zi, ζ_zi, log ω_pi, ζ_pi),
 ///    w_k = γ_k²/(1 − min(γ_k², 0.999)) (1 without coherence), started from the picks with ζ
@@ -99,8 +98,8 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 ///    variances). A fit with a pair whose zero and pole cancel (|ω_z − ω_p|/ω_p < 1e-3, ζ
 ///    within half of each other) or that leaves the band is rejected as spurious, and an
 ///    interlacing fit is preferred to any fit that does not interlace.
-/// 4. The non-collocated fits (n_p = 1 … max_pairs poles at the maxima, zeros at the minima
-///    whose phase rises) replace that choice when their BIC on the scale of every fit is lower.
+/// 4. The non-collocated fits (n_p = 1 … max_pairs poles at the maxima of the least simplified
+///    sequence with n_p of them, zeros at its minima whose phase rises) replace that choice when their BIC on the scale of every fit is lower.
 /// 5. A section with no gated line within max(ζ ω_n, 2 line spacings) is not reported (a
 ///    warning says so); each reported one gets its evidence (Section::evidence).
 ///

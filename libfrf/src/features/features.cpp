@@ -102,15 +102,10 @@ std::vector<Extremum> turning_points(const std::vector<double>& y) {
 
 /// One step of the persistence simplification: drops the adjacent min/max couple with the
 /// smallest level difference, or an extremum at either end whose difference to the end line's
-/// level is the smallest. A difference is counted in units of the lines' log uncertainty
-/// 1/√w, the larger of its two ends' (docs/MATH.md §7.3): a tall wiggle on lines of low
-/// coherence goes before a real pair. Without coherence (w = 1) the plain level difference.
-void simplify_step(const std::vector<double>& y, const std::vector<double>& sw,
-                   std::vector<Extremum>& e) {
+/// level is the smallest.
+void simplify_step(const std::vector<double>& y, std::vector<Extremum>& e) {
   const std::size_t end = y.size() - 1;
-  const auto level = [&](std::size_t a, std::size_t b) {
-    return std::abs(y[a] - y[b]) * std::min(sw[a], sw[b]);
-  };
+  const auto level = [&](std::size_t a, std::size_t b) { return std::abs(y[a] - y[b]); };
   double best = level(0, e.front().index);
   std::size_t where = 0;
   bool couple = false;
@@ -133,27 +128,27 @@ void simplify_step(const std::vector<double>& y, const std::vector<double>& sw,
 /// Persistence simplification (simplify_step until nothing is left). Returns, for each pair
 /// count m = floor(size/2), the most simplified sequence with that count (index m; entry 0
 /// unused).
-std::vector<std::vector<Extremum>> simplify(const std::vector<double>& y,
-                                            const std::vector<double>& sw,
-                                            std::vector<Extremum> e) {
+std::vector<std::vector<Extremum>> simplify(const std::vector<double>& y, std::vector<Extremum> e) {
   std::vector<std::vector<Extremum>> by_count(e.size() / 2 + 1);
   while (!e.empty()) {
     by_count[e.size() / 2] = e;
-    simplify_step(y, sw, e);
+    simplify_step(y, e);
   }
   return by_count;
 }
 
-/// The same simplification, for each count n = 1 … max_poles of maxima the most simplified
-/// sequence with n maxima (index n; empty where none has n).
+/// The same simplification, for each count n = 1 … max_poles of maxima the least simplified
+/// sequence with n maxima (the minima of a collocated FRF's notches stay in it) (index n; empty
+/// where none has n).
 std::vector<std::vector<Extremum>> simplify_by_maxima(const std::vector<double>& y,
-                                                      const std::vector<double>& sw,
                                                       std::vector<Extremum> e, int max_poles) {
   std::vector<std::vector<Extremum>> by_maxima(static_cast<std::size_t>(max_poles) + 1);
   while (!e.empty()) {
     const auto n = std::count_if(e.begin(), e.end(), [](const Extremum& x) { return x.is_max; });
-    if (n >= 1 && n <= max_poles) by_maxima[static_cast<std::size_t>(n)] = e;
-    simplify_step(y, sw, e);
+    if (n >= 1 && n <= max_poles && by_maxima[static_cast<std::size_t>(n)].empty()) {
+      by_maxima[static_cast<std::size_t>(n)] = e;
+    }
+    simplify_step(y, e);
   }
   return by_maxima;
 }
@@ -444,12 +439,11 @@ GatedLines gate_lines(const Frf& frf, const Band& band, double min_coherence) {
   return out;
 }
 
-/// The lines the fits use, log|Ĝ| and √w on them, the first and last line's ω, and the ω of
+/// The lines the fits use, log|Ĝ| on them, the first and last line's ω, and the ω of
 /// every line in the band (gated or not).
 struct FitLines {
   std::vector<Line> lines;
   std::vector<double> y;
-  std::vector<double> sw;
   double omega_lo = 0.0;
   double omega_hi = 0.0;
   std::vector<double> band_omega;
@@ -457,14 +451,10 @@ struct FitLines {
   FitLines(std::vector<Line> gated, std::vector<double> band)
       : lines(std::move(gated)),
         y(lines.size()),
-        sw(lines.size()),
         omega_lo(lines.front().omega),
         omega_hi(lines.back().omega),
         band_omega(std::move(band)) {
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-      y[i] = std::log(std::abs(lines[i].g));
-      sw[i] = lines[i].sqrt_weight;
-    }
+    for (std::size_t i = 0; i < lines.size(); ++i) y[i] = std::log(std::abs(lines[i].g));
   }
   /// n, the number of real log residuals (a real and an imaginary part per line).
   double n_res() const { return 2.0 * static_cast<double>(lines.size()); }
@@ -483,7 +473,7 @@ void fit(Candidate& c, const FitLines& d) {
 /// each count is also started from the previous fit plus one pair where it misses most, and
 /// the better fit kept.
 std::vector<Candidate> fit_picked_counts(const FitLines& d, int max_pairs) {
-  const std::vector<std::vector<Extremum>> by_count = simplify(d.y, d.sw, turning_points(d.y));
+  const std::vector<std::vector<Extremum>> by_count = simplify(d.y, turning_points(d.y));
   const int available = static_cast<int>(by_count.size()) - 1;
   std::vector<Candidate> candidates;
   for (int m = 1; m <= std::min(max_pairs, available); ++m) {
@@ -603,11 +593,11 @@ Model noncollocated_start(const std::vector<Extremum>& seq, const FitLines& d) {
   return m;
 }
 
-/// Step 2b (docs/MATH.md §7.2): for n_p = 1 … max_pairs, the most simplified extremum sequence
+/// Step 2b (docs/MATH.md §7.2): for n_p = 1 … max_pairs, the least simplified extremum sequence
 /// with n_p maxima, and one non-collocated fit from each that has fewer zeros than poles.
 std::vector<Candidate> fit_noncollocated(const FitLines& d, int max_pairs) {
   const std::vector<std::vector<Extremum>> by_maxima =
-      simplify_by_maxima(d.y, d.sw, turning_points(d.y), max_pairs);
+      simplify_by_maxima(d.y, turning_points(d.y), max_pairs);
   std::vector<Candidate> out;
   for (const std::vector<Extremum>& seq : by_maxima) {
     if (seq.empty()) continue;

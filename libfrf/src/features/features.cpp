@@ -326,6 +326,8 @@ std::pair<std::vector<std::pair<double, double>>, std::vector<std::pair<double, 
 sorted_sections(const Model& m) {
   std::vector<std::pair<double, double>> zeros;
   std::vector<std::pair<double, double>> poles;
+  zeros.reserve(static_cast<std::size_t>(m.n_z));
+  poles.reserve(static_cast<std::size_t>(m.n_p));
   for (int i = 0; i < m.n_z; ++i) zeros.emplace_back(m.omega_z(i), m.zeta_z(i));
   for (int i = 0; i < m.n_p; ++i) poles.emplace_back(m.omega_p(i), m.zeta_p(i));
   std::sort(zeros.begin(), zeros.end());
@@ -775,6 +777,7 @@ double evidence(const Candidate& best, const Found& f, const FitLines& d, const 
   for (int i = 0; i < m.n_p; ++i) {
     if (!(!f.is_zero && f.index == i)) poles.emplace_back(m.omega_p(i), m.zeta_p(i));
   }
+  taus.reserve(static_cast<std::size_t>(m.n_r));
   for (int r = 0; r < m.n_r; ++r) taus.push_back(m.tau(r));
   Model without = detail::make_model(m.theta(0), zeros, poles, taus);
   const double rss = detail::levenberg_marquardt(without, d.lines).first;
@@ -787,6 +790,7 @@ std::vector<Found> found_sections(const Candidate& best, const FitLines& d, cons
                                   std::vector<std::string>& warnings) {
   const Model& m = best.model;
   std::vector<Found> all;
+  all.reserve(static_cast<std::size_t>(m.n_z) + static_cast<std::size_t>(m.n_p));
   for (int i = 0; i < m.n_z; ++i) all.push_back({m.omega_z(i), m.zeta_z(i), true, i});
   for (int i = 0; i < m.n_p; ++i) all.push_back({m.omega_p(i), m.zeta_p(i), false, i});
   std::sort(all.begin(), all.end(), [](const Found& a, const Found& b) {
@@ -809,6 +813,7 @@ std::vector<Found> found_sections(const Candidate& best, const FitLines& d, cons
 /// Fills the features' sections from `kept`, with the rank of their evidence (1: the most).
 void add_sections(const std::vector<Found>& kept, Features& out) {
   std::vector<double> by_evidence;
+  by_evidence.reserve(kept.size());
   for (const Found& f : kept) by_evidence.push_back(f.evidence);
   std::sort(by_evidence.begin(), by_evidence.end(), std::greater<>());
   for (const Found& f : kept) {

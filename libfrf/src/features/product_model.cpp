@@ -42,7 +42,7 @@ struct SectionAt {
 /// The model's sections in θ order: pair p's zero then its pole, then the unpaired ones.
 std::vector<SectionAt> sections_of(const Model& m) {
   std::vector<SectionAt> out;
-  out.reserve(static_cast<std::size_t>(m.n_z + m.n_p));
+  out.reserve(static_cast<std::size_t>(m.n_z) + static_cast<std::size_t>(m.n_p));
   for (int p = 0; p < m.paired(); ++p) {
     out.push_back({m.omega_z(p), m.zeta_z(p), true, m.zero_index(p)});
     out.push_back({m.omega_p(p), m.zeta_p(p), false, m.pole_index(p)});

@@ -99,9 +99,11 @@ std::optional<Features::Status> features_status_from_string(std::string_view nam
 ///    within half of each other) or that leaves the band is rejected as spurious, and an
 ///    interlacing fit is preferred to any fit that does not interlace.
 /// 4. The non-collocated fits (n_p = 1 … max_pairs poles at the maxima of the least simplified
-///    sequence with n_p of them, zeros at its minima whose phase rises) replace that choice when their BIC on the scale of every fit is lower.
-/// 5. A section with no gated line within max(ζ ω_n, 2 line spacings) is not reported (a
-///    warning says so); each reported one gets its evidence (Section::evidence).
+///    sequence with n_p of them, zeros at its minima whose phase rises, n_p − n_z real zeros)
+///    replace that choice when their BIC on the scale of every fit is lower.
+/// 5. A resonance with no gated line within max(ζ ω_n, 2 line spacings), an anti-resonance
+///    with none within 10 times that, is not reported (a warning says so); each reported
+///    section gets its evidence (Section::evidence, docs/MATH.md §7.3–§7.4).
 ///
 /// Returns status no_pair_in_band (with a message) when the band holds no min/max pair or no
 /// fit survives; never an empty success. Throws InputError ("--band", "frf") when the band is

@@ -317,6 +317,71 @@ frf::Frf welch_frf(const std::vector<Record>& records, const std::vector<std::st
   return result;
 }
 
+// The flags' own rules (docs/FORMATS.md §5); throws InputError naming the flag.
+void check_flags(const EstimateFlags& f) {
+  if (!(f.input_scale != 0.0 && std::isfinite(f.input_scale))) {
+    throw frf::InputError("", 0, "--input-scale", "must be a non-zero number");
+  }
+  if (f.input_unit.find_first_of("\n#,") != std::string::npos) {
+    throw frf::InputError("", 0, "--input-unit", "must not hold a line break, '#' or ','");
+  }
+  if (!(f.output_scale != 0.0 && std::isfinite(f.output_scale))) {
+    throw frf::InputError("", 0, "--output-scale", "must be a non-zero number");
+  }
+  if (f.sample_rate_hz && !(*f.sample_rate_hz > 0.0 && std::isfinite(*f.sample_rate_hz))) {
+    throw frf::InputError(
+        "", 0, "--fs", "must be positive and finite, got " + frf::format_double(*f.sample_rate_hz));
+  }
+  const bool may_be_periodic = f.estimator == "auto" || f.estimator == "periodic";
+  if (!may_be_periodic && (f.period_samples != 0 || f.skip_periods)) {
+    throw frf::InputError("", 0, f.period_samples != 0 ? "--period-samples" : "--skip-periods",
+                          "needs --estimator periodic or auto, got " + f.estimator);
+  }
+}
+
+// The FRF of a speed (order 1) or of a position's second difference (order 2) as the
+// acceleration FRF, exactly (docs/MATH.md §6), with a sensor's half-sample delay under a zoh
+// torque removed (§6.5).
+void to_acceleration(frf::Frf& result, int order, const std::string& hold, double fs,
+                     LoadNotes& notes) {
+  if (order == 2) {
+    frf::undo_second_difference(result, fs);
+  } else {
+    frf::differentiate(result, order);
+  }
+  if (order > 0 && hold == "zoh") {
+    const double half = 0.5 / fs;
+    frf::advance(result, half);
+    result.set_meta("half_sample_removed_s", frf::format_double(half));
+    notes.summary += "  " + notes.output_name +
+                     " is sampled after the zoh torque step: its half-sample delay (" +
+                     frf::num(half * 1e3) + " ms) is removed and the FRF fitted as continuous\n";
+  }
+}
+
+// The excited band and the period used, in the FRF's metadata and the summary.
+void note_excitation(const Record& rec, const std::string& estimator, frf::Frf& result,
+                     LoadNotes& notes) {
+  if (const auto& band = rec.band_hz) {
+    result.set_meta("excited_band_hz",
+                    frf::format_double(band->first) + ":" + frf::format_double(band->second));
+    result.set_meta("excited_band_from", rec.band_source);
+    if (rec.band_source == "input spectrum") {
+      notes.summary += "  excited band " + frf::num(band->first) + "-" + frf::num(band->second) +
+                       " Hz, read from the input's spectrum (the log states none)\n";
+    }
+  }
+  if (estimator == "periodic") {
+    result.set_meta("period_from", rec.period_source);
+    notes.summary +=
+        "  periodic excitation: " + frf::find_meta(result.metadata, "periods").value_or("") +
+        " periods of " + std::to_string(*rec.period) + " samples used (period from the " +
+        rec.period_source + "), " +
+        frf::find_meta(result.metadata, "periods_skipped").value_or("0") +
+        " skipped as transient\n";
+  }
+}
+
 }  // namespace
 
 void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
@@ -369,24 +434,7 @@ void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
 }
 
 EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFlags& f) {
-  if (!(f.input_scale != 0.0 && std::isfinite(f.input_scale))) {
-    throw frf::InputError("", 0, "--input-scale", "must be a non-zero number");
-  }
-  if (f.input_unit.find_first_of("\n#,") != std::string::npos) {
-    throw frf::InputError("", 0, "--input-unit", "must not hold a line break, '#' or ','");
-  }
-  if (!(f.output_scale != 0.0 && std::isfinite(f.output_scale))) {
-    throw frf::InputError("", 0, "--output-scale", "must be a non-zero number");
-  }
-  if (f.sample_rate_hz && !(*f.sample_rate_hz > 0.0 && std::isfinite(*f.sample_rate_hz))) {
-    throw frf::InputError(
-        "", 0, "--fs", "must be positive and finite, got " + frf::format_double(*f.sample_rate_hz));
-  }
-  const bool may_be_periodic = f.estimator == "auto" || f.estimator == "periodic";
-  if (!may_be_periodic && (f.period_samples != 0 || f.skip_periods)) {
-    throw frf::InputError("", 0, f.period_samples != 0 ? "--period-samples" : "--skip-periods",
-                          "needs --estimator periodic or auto, got " + f.estimator);
-  }
+  check_flags(f);
   LoadNotes notes;
   std::vector<Record> records;
   records.reserve(logs.size());
@@ -413,21 +461,7 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
   frf::Frf result =
       per_record ? per_record_frf(records, logs, chosen, fs) : welch_frf(records, logs, chosen, fs);
 
-  // A velocity or position is converted to the acceleration FRF exactly (docs/MATH.md §6), and
-  // a sensor's half-sample delay under a zoh torque removed (§6.5).
-  if (order == 2) {
-    frf::undo_second_difference(result, fs);
-  } else {
-    frf::differentiate(result, order);
-  }
-  if (order > 0 && records.front().hold == "zoh") {
-    const double half = 0.5 / fs;
-    frf::advance(result, half);
-    result.set_meta("half_sample_removed_s", frf::format_double(half));
-    notes.summary += "  " + output_name +
-                     " is sampled after the zoh torque step: its half-sample delay (" +
-                     frf::num(half * 1e3) + " ms) is removed and the FRF fitted as continuous\n";
-  }
+  to_acceleration(result, order, records.front().hold, fs, notes);
   if (output_name != "acc_m" && output_name != "acc_l") {
     result.set_meta("measured_output", output_name);
   }
@@ -438,24 +472,7 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
   result.set_meta("output_side", side);
   result.set_meta("sample_rate_hz", frf::format_double(fs));
   result.set_meta("hold", records.front().hold);
-  if (const auto& band = records.front().band_hz) {
-    result.set_meta("excited_band_hz",
-                    frf::format_double(band->first) + ":" + frf::format_double(band->second));
-    result.set_meta("excited_band_from", records.front().band_source);
-    if (records.front().band_source == "input spectrum") {
-      notes.summary += "  excited band " + frf::num(band->first) + "-" + frf::num(band->second) +
-                       " Hz, read from the input's spectrum (the log states none)\n";
-    }
-  }
-  if (chosen.estimator == "periodic") {
-    result.set_meta("period_from", records.front().period_source);
-    notes.summary +=
-        "  periodic excitation: " + frf::find_meta(result.metadata, "periods").value_or("") +
-        " periods of " + std::to_string(*records.front().period) +
-        " samples used (period from the " + records.front().period_source + "), " +
-        frf::find_meta(result.metadata, "periods_skipped").value_or("0") +
-        " skipped as transient\n";
-  }
+  note_excitation(records.front(), chosen.estimator, result, notes);
   return {std::move(result),    chosen.estimator, output_name, order > 0, fs,
           records.front().hold, notes.summary};
 }

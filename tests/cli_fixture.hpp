@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "frf/frf.hpp"
+
 namespace frfkit::test {
 
 inline std::string slurp(const std::filesystem::path& p) {
@@ -53,6 +55,14 @@ class CliTest : public ::testing::Test {
     const int rc = std::system(cmd.c_str());
     return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(path("stdout.txt")),
             slurp(path("stderr.txt"))};
+  }
+
+  // `frfkit estimate LOG FLAGS` into frf.csv, which must succeed, read back.
+  frf::Frf estimate(const std::filesystem::path& log, const std::string& flags) const {
+    const CliRun r =
+        run("estimate " + log.string() + " " + flags + " -o " + path("frf.csv").string());
+    EXPECT_EQ(r.status, 0) << flags << "\n" << r.err;
+    return frf::read_frf(path("frf.csv").string());
   }
 
   // Exit `status`, exactly this one line on stderr, and no output file.

@@ -36,13 +36,6 @@ class PeriodicCli : public frfkit::test::CliTest {
     return path(name);
   }
 
-  frf::Frf estimate(const fs::path& log_file, const std::string& flags) const {
-    const CliRun r =
-        run("estimate " + log_file.string() + " " + flags + " -o " + path("frf.csv").string());
-    EXPECT_EQ(r.status, 0) << flags << "\n" << r.err;
-    return frf::read_frf(path("frf.csv").string());
-  }
-
   // The worst relative parameter error of `identify --model two_mass` with its defaults.
   double worst_identified_error(const fs::path& log_file, const std::string& flags = "") const {
     const CliRun r = run("identify " + log_file.string() + " --model two_mass " + flags + " -o " +

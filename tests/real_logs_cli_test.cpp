@@ -35,13 +35,6 @@ class RealLogsCli : public frfkit::test::CliTest {
     EXPECT_EQ(r.status, 0) << r.err;
     return path(name);
   }
-
-  frf::Frf estimate(const fs::path& log_file, const std::string& flags) const {
-    const CliRun r =
-        run("estimate " + log_file.string() + " " + flags + " -o " + path("frf.csv").string());
-    EXPECT_EQ(r.status, 0) << flags << "\n" << r.err;
-    return frf::read_frf(path("frf.csv").string());
-  }
 };
 
 // Was: LPM (the default of identify) stopped with "--f1: must be below the Nyquist frequency"

@@ -88,7 +88,7 @@ void set_period(const frf::Metadata& metadata, const Flags& f, Record& rec) {
     rec.period_source = "excitation metadata";
   } else if (const auto found = frf::detect_period(rec.r.empty() ? rec.u : rec.r)) {
     rec.period = found->samples;
-    rec.period_source = "input";
+    rec.period_source = rec.r.empty() ? "input" : "reference";
   }
 }
 

@@ -101,6 +101,8 @@ TEST_F(PeriodicCli, InClosedLoopThePeriodicEstimateIsUnbiased) {
                           "--closed-loop --inject torque --noise-snr-db 40 --input-noise-snr-db 40 "
                           "--seed 4 --no-metadata");
   EXPECT_LT(worst_identified_error(cl), 0.003);
+  // The period is read from the reference, the excitation itself.
+  EXPECT_EQ(frf::find_meta(estimate(cl, "").metadata, "period_from"), "reference");
 }
 
 // Repeated log sweeps, an encoder's angle the only output: measured J_m +0.70 %, J_g +0.20 %,

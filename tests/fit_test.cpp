@@ -54,12 +54,13 @@ frf::Frf exact_frf(const Params& p) {
   return out;
 }
 
-/// The sampled-data FRF of the plant with a zero-order hold (docs/MATH.md §6), acc_m row.
+/// The sampled-data FRF of the plant with `hold` (docs/MATH.md §6), acc_m row, by the discretised
+/// state space (frf::discretise: the matrix exponential, not partial fractions).
 template <class Params>
-frf::Frf zoh_frf(const Params& p, double fs) {
+frf::Frf sampled_frf(const Params& p, double fs, frf::Hold hold) {
   frf::Frf out;
   out.freq_hz = test_freqs();
-  const auto d = frf::discretise(frf::physical_state_space(p.chain()), 1.0 / fs, frf::Hold::zoh);
+  const auto d = frf::discretise(frf::physical_state_space(p.chain()), 1.0 / fs, hold);
   const Eigen::MatrixXcd h = frf::frequency_response(d, omegas(out.freq_hz));
   for (Eigen::Index i = 0; i < h.cols(); ++i) out.G.push_back(h(2, i));
   return out;
@@ -186,39 +187,73 @@ TEST(FitCeres, RecoversTheAppendixCThreeMassSetsFromTheirExactFrfs) {
   }
 }
 
-TEST(FitZoh, PartialFractionModelEqualsTheDiscretisedStateSpace) {
+/// The worst relative difference between the partial-fraction model and the state space.
+template <class Params>
+double worst_model_difference(const Params& p, frf::Hold hold) {
   const std::vector<double> w = omegas(test_freqs());
-  auto check = [&](const auto& p) {
-    const auto model = match::zoh_motor_frf(p, w, 1e-3);
-    const frf::Frf ref = zoh_frf(p, 1000.0);
-    double worst = 0.0;
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      worst = std::max(worst, std::abs(model[i] - ref.G[i]) / std::abs(ref.G[i]));
-    }
-    EXPECT_LT(worst, 1e-9);
-  };
-  check(kFig27);
-  check(kFig210);
-  check(appendix_c(65));
+  const auto model = match::sampled_motor_frf(p, w, 1e-3, hold);
+  const frf::Frf ref = sampled_frf(p, 1000.0, hold);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    worst = std::max(worst, std::abs(model[i] - ref.G[i]) / std::abs(ref.G[i]));
+  }
+  return worst;
+}
+
+TEST(FitZoh, PartialFractionModelEqualsTheDiscretisedStateSpace) {
+  EXPECT_LT(worst_model_difference(kFig27, frf::Hold::zoh), 1e-9);
+  EXPECT_LT(worst_model_difference(kFig210, frf::Hold::zoh), 1e-9);
+  EXPECT_LT(worst_model_difference(appendix_c(65), frf::Hold::zoh), 1e-9);
+}
+
+// The foh model, (1 − z⁻¹)²/(T z⁻¹) Z{G/s²} with G/s²'s double pole at 0, against the triangle
+// hold's matrix exponential (frf::discretise's Γ1): the same to rounding.
+TEST(FitFoh, PartialFractionModelEqualsTheDiscretisedStateSpace) {
+  EXPECT_LT(worst_model_difference(kFig27, frf::Hold::foh), 1e-9);
+  EXPECT_LT(worst_model_difference(kFig210, frf::Hold::foh), 1e-9);
+  EXPECT_LT(worst_model_difference(appendix_c(65), frf::Hold::foh), 1e-9);
 }
 
 template <class Params>
-void expect_zoh_recovery(const Params& truth) {
+void expect_sampled_recovery(const Params& truth, frf::Hold hold) {
   FitOptions o;
-  o.hold = frf::Hold::zoh;
+  o.hold = hold;
   o.sample_rate_hz = 1000.0;
-  const FitResult r = fit(zoh_frf(truth, 1000.0), damped_start(truth), o);
+  const FitResult r = fit(sampled_frf(truth, 1000.0, hold), damped_start(truth), o);
   ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
   expect_relative(values(r), values(truth), 1e-6);
 }
 
 TEST(FitZoh, HoldAwareFitRecoversTheParametersFromZohData) {
-  expect_zoh_recovery(kFig27);
-  expect_zoh_recovery(kFig210);
+  expect_sampled_recovery(kFig27, frf::Hold::zoh);
+  expect_sampled_recovery(kFig210, frf::Hold::zoh);
+}
+
+// The hold as a source of bias (issue 15): a foh log's FRF departs from G(jω) by O((ωT)²),
+// most near the anti-resonances. Fitted with the continuous model, the exact foh FRF of the
+// Appendix C k_g = 65 set at 1 kHz gives J_m +0.090 %, k_g +0.072 %, d_g +0.081 % (measured);
+// the foh model recovers every parameter to 1e-6.
+TEST(FitFoh, HoldAwareFitRecoversTheParametersFromFohData) {
+  expect_sampled_recovery(kFig27, frf::Hold::foh);
+  expect_sampled_recovery(kFig210, frf::Hold::foh);
+  expect_sampled_recovery(appendix_c(65), frf::Hold::foh);
+}
+
+TEST(FitFoh, ContinuousFitOfFohDataIsOffByTheHoldsSecondOrderTerm) {
+  const ThreeMassParams truth = appendix_c(65);
+  FitOptions o;
+  o.continuous = true;
+  o.hold = frf::Hold::foh;
+  o.sample_rate_hz = 1000.0;
+  const FitResult r = fit(sampled_frf(truth, 1000.0, frf::Hold::foh), damped_start(truth), o);
+  ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
+  const auto& got = std::get<ThreeMassParams>(r.model);
+  EXPECT_NEAR(got.J_m / truth.J_m - 1.0, 9.0e-4, 1.0e-4);
+  EXPECT_NEAR(got.k_g / truth.k_g - 1.0, 7.2e-4, 1.0e-4);
 }
 
 TEST(FitZoh, ContinuousFitOfZohDataGetsTheDampingWrongByMoreThanTenPercent) {
-  const FitResult r = fit(zoh_frf(kFig27, 1000.0), damped_start(kFig27), {});
+  const FitResult r = fit(sampled_frf(kFig27, 1000.0, frf::Hold::zoh), damped_start(kFig27), {});
   ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
   EXPECT_GT(std::abs(std::get<TwoMassParams>(r.model).d_g / kFig27.d_g - 1.0), 0.1)
       << std::get<TwoMassParams>(r.model).d_g;

@@ -35,6 +35,12 @@ void write_frf(const std::string& path, const Frf& frf);
 /// e.g. "frf: line 7 (2.5 Hz): the response must be finite and non-zero". O(lines).
 void check_frf(const Frf& frf, std::size_t min_lines);
 
+/// The weight of line i in a fit of log Ĝ (docs/MATH.md §8): the inverse variance of the real
+/// and of the imaginary part of ln Ĝ_i, 1/((σ_re² + σ_im²)/(2|Ĝ_i|²) + 0.01²), when the FRF gives
+/// a positive std there (no line is believed better than 1 %); otherwise the coherence weight
+/// γ²/(1 − min(γ², 0.999)), or 1 without a coherence.
+double log_weight(const Frf& frf, std::size_t i);
+
 /// Checks a `--band LO:HI` option [Hz] on its own (0:0 takes the whole FRF): throws
 /// InputError("", 0, "--band", …) for a limit that is not finite or negative ("the limits must
 /// be finite and non-negative, got -1:5") or LO ≥ HI ("LO must be below HI, got 5:2").

@@ -55,6 +55,9 @@ struct ModelFile {
   double dc_gain = 0.0;                                         ///< [(rad/s²)/(N·m)]
   /// `std`: standard deviations in docs/FORMATS.md §4's names; empty writes no `std` object.
   std::vector<std::pair<std::string, double>> std;
+  /// `covariance`: the parameters' covariance, row-major in std's order (docs/MATH.md §8.4);
+  /// written as {"parameters": [names], "matrix": [[…], …]} when it has std's size squared.
+  std::vector<double> covariance;
   /// `fit`: `method` is the `--method` used, `start` what it started from.
   std::string method, start;
   double band_lo_hz = 0.0, band_hi_hz = 0.0;

@@ -23,6 +23,7 @@
 #include "features/product_model.hpp"
 #include "frf/analysis_band.hpp"
 #include "frf/error.hpp"
+#include "frf/line_correlation.hpp"
 #include "frf/metadata.hpp"
 
 namespace frf {
@@ -301,24 +302,13 @@ Model extend(const Model& m, const std::vector<Line>& lines) {
   return out;
 }
 
-/// The integrated autocorrelation length L = 1 + 2 Σ_{d≥1} ρ(d) of the fit's residuals along
-/// the lines (real and imaginary parts together), the sum stopped at the first ρ(d) ≤ 0
-/// (Geyer's initial positive sequence) and L kept within [1, K/10] for K lines.
+/// The integrated autocorrelation length of the fit's residuals along the lines
+/// (frf::line_correlation), kept within [1, K/10] for K lines.
 double correlation_length(const Model& m, const std::vector<Line>& lines) {
   Eigen::VectorXd r;
   detail::residuals(m, lines, r, nullptr);
-  const auto k = static_cast<Eigen::Index>(lines.size());
-  const double r0 = r.squaredNorm();
-  if (!(r0 > 0.0)) return 1.0;
-  const double cap = std::max(1.0, static_cast<double>(k) / kCorrelationCapDivisor);
-  double length = 1.0;
-  for (Eigen::Index d = 1; d < k && length < cap; ++d) {
-    const double rho =
-        (r.head(k - d).dot(r.segment(d, k - d)) + r.segment(k, k - d).dot(r.tail(k - d))) / r0;
-    if (rho <= 0.0) break;
-    length += 2.0 * rho;
-  }
-  return std::min(length, cap);
+  const double cap = static_cast<double>(lines.size()) / kCorrelationCapDivisor;
+  return line_correlation({r.data(), static_cast<std::size_t>(r.size())}, cap).length;
 }
 
 /// Sorted sections (ω, ζ) of the model's zeros and poles.

@@ -9,11 +9,16 @@
 #include <string>
 
 #include "common/atomic_file.hpp"
+#include "common/text.hpp"
 #include "csv_table.hpp"
 #include "frf/error.hpp"
 
 namespace frf {
 namespace {
+
+// log_weight(): no line's log error is taken as smaller than 1 % (the estimator's and the model's
+// own error floor, docs/MATH.md §8).
+constexpr double kLogErrorFloor = 0.01;
 
 constexpr std::string_view kFormat = "frfkit.frf/1";
 
@@ -71,6 +76,16 @@ Frf frf_from_table(detail::CsvTable table, const std::string& file) {
 }
 
 }  // namespace
+
+double log_weight(const Frf& frf, std::size_t i) {
+  if (!frf.std_re.empty() && !frf.std_im.empty()) {
+    const double variance = frf.std_re[i] * frf.std_re[i] + frf.std_im[i] * frf.std_im[i];
+    if (variance > 0.0) {
+      return 1.0 / (variance / (2.0 * std::norm(frf.G[i])) + kLogErrorFloor * kLogErrorFloor);
+    }
+  }
+  return frf.coherence.empty() ? 1.0 : coherence_weight(frf.coherence[i]);
+}
 
 void check_frf(const Frf& frf, std::size_t min_lines) {
   const auto fail = [](const std::string& reason) { throw InputError("", 0, "frf", reason); };

@@ -254,6 +254,20 @@ ordered_json fit_of(const ModelFile& m) {
   return fit;
 }
 
+/// `covariance`: the names in std's order, and the matrix by rows.
+ordered_json covariance_of(const ModelFile& m) {
+  ordered_json names = ordered_json::array();
+  for (const auto& [name, value] : m.std) names.push_back(name);
+  ordered_json rows = ordered_json::array();
+  const std::size_t p = m.std.size();
+  for (std::size_t a = 0; a < p; ++a) {
+    ordered_json row = ordered_json::array();
+    for (std::size_t b = 0; b < p; ++b) row.push_back(m.covariance[a * p + b]);
+    rows.push_back(std::move(row));
+  }
+  return {{"parameters", names}, {"matrix", rows}};
+}
+
 }  // namespace
 
 void write_model_file(const std::string& path, const ModelFile& m) {
@@ -275,6 +289,9 @@ void write_model_file(const std::string& path, const ModelFile& m) {
                   {"resonances_rad_s", array_of(m.resonances_rad_s)},
                   {"dc_gain", m.dc_gain}};
   if (!m.std.empty()) j["std"] = object_of(m.std);
+  if (!m.std.empty() && m.covariance.size() == m.std.size() * m.std.size()) {
+    j["covariance"] = covariance_of(m);
+  }
   j["fit"] = fit_of(m);
   j["source"] = {{"file", m.source_file}, {"sha256", m.source_sha256}};
   if (!m.frf_unit.empty()) j["source"]["frf_unit"] = m.frf_unit;

@@ -32,12 +32,17 @@ struct FitOptions {
   FitMethod method = FitMethod::ceres;
   /// Band [Hz]; 0, 0 takes every line of the FRF. Otherwise within the FRF's lines.
   double band_lo_hz = 0.0, band_hi_hz = 0.0;
-  /// The model is evaluated as the sampled-data FRF of the plant discretised with this hold
-  /// at `sample_rate_hz` when it is zoh (docs/MATH.md §6: a zoh log inflates apparent damping);
-  /// continuous otherwise. Taken from the FRF's `hold` and `sample_rate_hz` metadata by
+  /// The model is evaluated as the sampled-data FRF of the plant discretised with this hold at
+  /// `sample_rate_hz` (docs/MATH.md §6: a zoh log inflates apparent damping, a foh log departs
+  /// from G(jω) by O((ωT)²), 1.6 % near an anti-resonance of the Appendix C k_g = 65 set at
+  /// 1 kHz), or as the continuous G(jω) when `continuous` is set or a foh FRF states no rate.
+  /// Taken from the FRF's `hold`, `sample_rate_hz` and `half_sample_removed_s` metadata by
   /// options_for().
   frf::Hold hold = frf::Hold::foh;
   double sample_rate_hz = 0.0;
+  /// G(jω) whatever the hold: a converted position or speed of a zoh log with its half-sample
+  /// delay removed (docs/MATH.md §6.5), which is neither hold's sampled-data FRF.
+  bool continuous = false;
   /// false: only the dampings (d_g, d_l) are fitted, the frequencies and inertias held at
   /// the start (the thesis's damping step, done from data).
   bool fit_all = true;
@@ -56,6 +61,9 @@ struct FitOptions {
   /// Throws frf::InputError("", 0, FLAG, REASON) for an empty or inverted band, a zoh hold
   /// without a positive sample rate, or max_iterations < 1.
   void validate() const;
+
+  /// The sample period [s] of the sampled-data model, or 0 for the continuous one.
+  double sampled_period_s() const;
 };
 
 /// The options a fit of `frf` should use: its hold and sample rate from the metadata.
@@ -67,14 +75,17 @@ struct FitResult {
   std::string message;
   InverseModel model;  ///< the parameters found
   /// Standard deviation of each fitted parameter, in docs/FORMATS.md §4's names and order (only the
-  /// dampings with fit_all = false), then "delay_s" and "d_m" when those extras are fitted:
-  /// the covariance (JᵀJ)⁻¹ of the weighted residuals at the solution in log θ (computed from
-  /// the Jacobian, column-equilibrated, by an eigen-decomposition of JᵀJ), scaled by
-  /// the residual variance s² = Σ r²/(2K − p) = 2·final_cost/(2K − p) (2K real residuals of
-  /// K lines, p fitted variables; docs/MATH.md §8), σ_θ = θ σ_{log θ}. Empty (with a note in the
-  /// message; status unchanged) when the Jacobian is rank deficient at the solution (reciprocal
-  /// condition of the equilibrated JᵀJ below 1e-14).
+  /// dampings with fit_all = false), then "delay_s" and "d_m" when those extras are fitted: the
+  /// square roots of `covariance`'s diagonal. Empty (with a note in the message; status
+  /// unchanged) when the Jacobian is rank deficient at the solution (reciprocal condition of the
+  /// column-equilibrated JᵀJ below 1e-14).
   std::vector<std::pair<std::string, double>> std;
+  /// The covariance of those parameters, row-major in std's order (docs/MATH.md §8.4): the
+  /// sandwich of the weighted residuals at the solution, which holds when neighbouring lines'
+  /// errors are correlated (LPM windows, leakage) and when the weights are not exact inverse
+  /// variances. Empty with std.
+  std::vector<double> covariance;
+  double correlation_length = 1.0;  ///< the residuals' along the lines (frf::line_correlation)
   double delay_s = 0.0;                         ///< T_d when delay was fitted
   double friction = 0.0;                        ///< d_m [N·m·s/rad] when friction was fitted
   double initial_cost = 0.0, final_cost = 0.0;  ///< ½ Σ w |r|² at the start and the end
@@ -89,26 +100,26 @@ struct FitResult {
   std::string start = "closed_form";          ///< what the fit started from
 };
 
-/// The motor-acceleration FRF of `p` sampled with a zero-order hold at `period_s` (docs/MATH.md
-/// §6), at z = e^{jωT} for each ω [rad/s]: the model the fits use for hold zoh. By partial
-/// fractions, G(s)/s = 1/(J_tot s) + Σ_i r_i/(s − p_i) over the roots p_i of D (G is biproper, so
-/// G/s is strictly proper), G_zoh(z) = (1 − z⁻¹) Σ_i r_i/(1 − e^{p_i T} z⁻¹); the same as the acc_m
-/// row of frf::frequency_response(frf::discretise(physical_state_space(p.chain()), T, zoh), ω). NaN
+/// The motor-acceleration FRF of `p` sampled with `hold` at `period_s` (docs/MATH.md §6), at
+/// z = e^{jωT} for each ω [rad/s]: the model the fits use for a sampled FRF. By partial fractions
+/// (zoh: of G(s)/s, foh: of G(s)/s², docs/MATH.md §6); the same as the acc_m row of
+/// frf::frequency_response(frf::discretise(physical_state_space(p.chain()), T, hold), ω). NaN
 /// where the poles repeat (a critically damped mode).
-std::vector<std::complex<double>> zoh_motor_frf(const TwoMassParams& p,
-                                                std::span<const double> omega_rad_s,
-                                                double period_s);
+std::vector<std::complex<double>> sampled_motor_frf(const TwoMassParams& p,
+                                                    std::span<const double> omega_rad_s,
+                                                    double period_s, frf::Hold hold);
 /// The same for a three-mass model.
-std::vector<std::complex<double>> zoh_motor_frf(const ThreeMassParams& p,
-                                                std::span<const double> omega_rad_s,
-                                                double period_s);
+std::vector<std::complex<double>> sampled_motor_frf(const ThreeMassParams& p,
+                                                    std::span<const double> omega_rad_s,
+                                                    double period_s, frf::Hold hold);
 
 /// Fits a two-mass model to `frf` (motor acceleration over torque) from `start`.
 ///
 /// The residuals are r_k = √w_k (log G_θ − log Ĝ_k), real and imaginary (wrapped into
-/// (−π, π]) parts, over the lines of the band with w_k > 0, in the variables log θ: Ceres
-/// Levenberg–Marquardt with the analytic Jacobian (one residual block for all lines) for the
-/// continuous model, with or without extras, and central differences for the zoh model; or, with
+/// (−π, π]) parts, over the lines of the band with w_k > 0 (frf::log_weight), in the variables
+/// log θ: Ceres Levenberg–Marquardt with the analytic Jacobian (one residual block for all lines)
+/// for the continuous model, with or without extras, and central differences for the sampled
+/// one; or, with
 /// FitMethod::nlopt, GN_DIRECT_L over a box of a factor 10 around the start in every θ (T_d ≤ half
 /// a period of the band's top line, d_m/J_tot ≤ 10 × its lowest ω) and LN_BOBYQA from the better of
 /// its best point and the start. A damping that starts at 0 starts at ζ = 0.02 instead (d = 2ζ√(J

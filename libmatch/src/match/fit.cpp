@@ -51,17 +51,14 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
       frf::resolve_band(frf, options.band_lo_hz, options.band_hi_hz);
   const double lo = result.band_lo_hz * (1.0 - kBandTolerance);
   const double hi = result.band_hi_hz * (1.0 + kBandTolerance);
-  const bool zoh = options.hold == frf::Hold::zoh;
   FitLines lines;
-  lines.period_s = zoh ? 1.0 / options.sample_rate_hz : 0.0;
+  lines.period_s = options.sampled_period_s();
+  lines.hold = options.hold;
+  const bool sampled = lines.period_s > 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double f = frf.freq_hz[i];
     if (f < lo || f > hi) continue;
-    double w = 1.0;
-    if (!frf.coherence.empty()) {
-      const double c = frf.coherence[i];
-      w = frf::coherence_weight(c);
-    }
+    const double w = frf::log_weight(frf, i);
     if (!(w > 0.0)) continue;  // coherence 0: the line carries nothing
     const double omega = detail::kTwoPi * f;
     lines.omega.push_back(omega);
@@ -71,9 +68,9 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
     const double inv_abs = 1.0 / std::sqrt(norm);  // e^{−j arg Ĝ} = conj(Ĝ)/|Ĝ|, no trig
     lines.unwind_re.push_back(frf.G[i].real() * inv_abs);
     lines.unwind_im.push_back(-frf.G[i].imag() * inv_abs);
-    if (zoh) lines.phase.push_back(std::arg(frf.G[i]));  // only ZohResiduals uses it
+    if (sampled) lines.phase.push_back(std::arg(frf.G[i]));  // only SampledResiduals uses it
     lines.sqrt_w.push_back(std::sqrt(w));
-    if (zoh) lines.z_inv.push_back(std::polar(1.0, -omega * lines.period_s));
+    if (sampled) lines.z_inv.push_back(std::polar(1.0, -omega * lines.period_s));
   }
   if (lines.size() < static_cast<std::size_t>(parameters)) {
     fail("frf", "the band " + band_text(result.band_lo_hz, result.band_hi_hz) + " holds " +
@@ -116,7 +113,8 @@ FitResult fit(const frf::Frf& frf, const typename Api<M>::Params& start,
 }
 
 template <class Params>
-std::vector<Complex> zoh_frf_of(const Params& p, std::span<const double> omega, double period_s) {
+std::vector<Complex> sampled_frf_of(const Params& p, std::span<const double> omega, double period_s,
+                                    frf::Hold hold) {
   constexpr ModelType m =
       std::is_same_v<Params, TwoMassParams> ? ModelType::two_mass : ModelType::three_mass;
   using Model = detail::Model<m>;
@@ -127,7 +125,7 @@ std::vector<Complex> zoh_frf_of(const Params& p, std::span<const double> omega, 
   std::vector<Complex> z_inv(omega.size());
   for (std::size_t i = 0; i < omega.size(); ++i) z_inv[i] = std::polar(1.0, -omega[i] * period_s);
   std::vector<Complex> out(omega.size());
-  if (!detail::zoh_frf(n, d, 0.0, period_s, z_inv, out)) {
+  if (!detail::sampled_frf(n, d, 0.0, period_s, hold, z_inv, out)) {
     for (Complex& v : out) {
       if (!(std::isfinite(v.real()) && std::isfinite(v.imag()))) {
         v = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
@@ -150,35 +148,6 @@ double cost_at(const ceres::CostFunction& cost, const double* x, std::vector<dou
   return std::isfinite(sum) ? 0.5 * sum : std::numeric_limits<double>::infinity();
 }
 
-bool inverse_normal_matrix(const ceres::CostFunction& cost, const double* x, int size,
-                           const std::vector<int>& free_index, Eigen::MatrixXd& out) {
-  constexpr double kMinReciprocalCondition = 1e-14;
-  const auto rows = static_cast<Eigen::Index>(cost.num_residuals());
-  const auto p = static_cast<Eigen::Index>(free_index.size());
-  std::vector<double> r(static_cast<std::size_t>(rows));
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(rows, size);
-  const double* blocks[] = {x};
-  double* jacobians[] = {jac.data()};
-  if (!cost.Evaluate(blocks, r.data(), jacobians) || !jac.allFinite()) return false;
-  Eigen::MatrixXd j(rows, p);
-  Eigen::VectorXd scale(p);
-  for (Eigen::Index c = 0; c < p; ++c) {
-    j.col(c) = jac.col(free_index[static_cast<std::size_t>(c)]);
-    const double norm = j.col(c).norm();
-    if (!(norm > 0.0)) return false;
-    scale(c) = 1.0 / norm;
-    j.col(c) *= scale(c);
-  }
-  const Eigen::MatrixXd h = j.transpose() * j;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(h);
-  if (eigen.info() != Eigen::Success) return false;
-  const Eigen::VectorXd& lambda = eigen.eigenvalues();  // ascending
-  if (!(lambda(0) > kMinReciprocalCondition * lambda(p - 1))) return false;
-  out = scale.asDiagonal() * eigen.eigenvectors() * lambda.cwiseInverse().asDiagonal() *
-        eigen.eigenvectors().transpose() * scale.asDiagonal();
-  return true;
-}
-
 }  // namespace detail
 
 std::string_view to_string(FitMethod m) { return kMethodNames.name(m); }
@@ -197,6 +166,10 @@ void FitOptions::validate() const {
   }
 }
 
+double FitOptions::sampled_period_s() const {
+  return !continuous && sample_rate_hz > 0.0 ? 1.0 / sample_rate_hz : 0.0;
+}
+
 FitOptions options_for(const frf::Frf& frf, FitOptions base) {
   const frf::Metadata& meta = frf.metadata;
   if (const auto hold = frf::find_meta(meta, "hold")) {
@@ -208,8 +181,8 @@ FitOptions options_for(const frf::Frf& frf, FitOptions base) {
     base.hold = *h;
   }
   // A sensor output of a zoh log with its half-sample delay removed is the continuous response
-  // to O((ωT)²), as a foh log's is (docs/MATH.md §6.5).
-  if (frf::find_meta(meta, "half_sample_removed_s")) base.hold = frf::Hold::foh;
+  // to O((ωT)²), neither hold's sampled-data FRF (docs/MATH.md §6.5).
+  if (frf::find_meta(meta, "half_sample_removed_s")) base.continuous = true;
   if (const auto rate = frf::meta_number(meta, "sample_rate_hz")) {
     if (!(*rate > 0.0)) {
       throw frf::InputError(meta.file, meta.line("sample_rate_hz"), "sample_rate_hz",
@@ -220,14 +193,15 @@ FitOptions options_for(const frf::Frf& frf, FitOptions base) {
   return base;
 }
 
-std::vector<Complex> zoh_motor_frf(const TwoMassParams& p, std::span<const double> omega_rad_s,
-                                   double period_s) {
-  return zoh_frf_of(p, omega_rad_s, period_s);
+std::vector<Complex> sampled_motor_frf(const TwoMassParams& p, std::span<const double> omega_rad_s,
+                                       double period_s, frf::Hold hold) {
+  return sampled_frf_of(p, omega_rad_s, period_s, hold);
 }
 
-std::vector<Complex> zoh_motor_frf(const ThreeMassParams& p, std::span<const double> omega_rad_s,
-                                   double period_s) {
-  return zoh_frf_of(p, omega_rad_s, period_s);
+std::vector<Complex> sampled_motor_frf(const ThreeMassParams& p,
+                                       std::span<const double> omega_rad_s, double period_s,
+                                       frf::Hold hold) {
+  return sampled_frf_of(p, omega_rad_s, period_s, hold);
 }
 
 FitResult fit_two_mass(const frf::Frf& frf, const TwoMassParams& start, const FitOptions& options) {

@@ -19,18 +19,20 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include "frf/hold.hpp"
 #include "log_error.hpp"
 #include "match/params.hpp"
 
 namespace match::detail {
 
 /// The lines of the band with a non-zero weight: ω [rad/s], ln|Ĝ|, |Ĝ|², arg Ĝ, e^{−j arg Ĝ}
-/// (as cos, sin), √w_k and, for the sampled-data model, z⁻¹ = e^{−jωT}.
+/// (as cos, sin), √w_k and, for the sampled-data model (period_s > 0), z⁻¹ = e^{−jωT} and the hold.
 struct FitLines {
   std::vector<double> omega, log_mag, mag2, phase, sqrt_w;
   std::vector<double> unwind_re, unwind_im;
   std::vector<std::complex<double>> z_inv;
   double period_s = 0.0;
+  frf::Hold hold = frf::Hold::zoh;
   std::size_t size() const { return omega.size(); }
 };
 
@@ -452,20 +454,23 @@ class ContinuousCost final : public ceres::CostFunction {
 std::vector<std::complex<double>> polynomial_roots(std::span<const double> c);
 
 /// The sampled-data FRF at z_k = e^{jω_k T} of G = sN/(sD + d_m N) (d_m = 0: G = N/D) with the
-/// input held by a zero-order hold (docs/MATH.md §6), by partial fractions:
-/// G(s)/s = N(s)/Q(s) = Σ_i r_i/(s − p_i), Q = sD + d_m N (a pole at 0 when d_m = 0),
-/// r_i = N(p_i)/Q'(p_i), G_zoh(z) = (1 − z⁻¹) Σ_i r_i/(1 − e^{p_i T} z⁻¹). Writes `out` (one
-/// value per line); returns false when a value is not finite (repeated poles).
+/// input held by `hold` (docs/MATH.md §6), by partial fractions with Q = sD + d_m N: zoh,
+/// G_zoh(z) = (1 − z⁻¹) Z{G(s)/s} over G/s = N/Q = Σ_i r_i/(s − p_i) (a pole at 0 when d_m = 0);
+/// foh (the triangle hold), G_foh(z) = (1 − z⁻¹)²/(T z⁻¹) Z{G(s)/s²} over
+/// G/s² = N/(sQ) = Σ_i r_i/(s − p_i) + c₁/s + c₂/s², with Z{1/(s − p)} = 1/(1 − e^{pT} z⁻¹),
+/// Z{1/s} = 1/(1 − z⁻¹), Z{1/s²} = T z⁻¹/(1 − z⁻¹)². Writes `out` (one value per line); returns
+/// false when a value is not finite (repeated poles).
 // NOLINTBEGIN(bugprone-easily-swappable-parameters): N then D of docs/MATH.md §2–§3, d_m then the
 // period T, as in §6's formula
-bool zoh_frf(std::span<const double> n, std::span<const double> d, double d_m, double period_s,
-             std::span<const std::complex<double>> z_inv, std::span<std::complex<double>> out);
+bool sampled_frf(std::span<const double> n, std::span<const double> d, double d_m, double period_s,
+                 frf::Hold hold, std::span<const std::complex<double>> z_inv,
+                 std::span<std::complex<double>> out);
 // NOLINTEND(bugprone-easily-swappable-parameters)
 
-/// The residuals of ContinuousCost for the zero-order-hold sampled-data model (zoh_frf),
+/// The residuals of ContinuousCost for the sampled-data model (sampled_frf with the lines' hold),
 /// times e^{−jωT_d} with the delay extra. Double only (numeric derivatives).
 template <ModelType M, bool kExtras>
-struct ZohResiduals {
+struct SampledResiduals {
   using L = Layout<M, kExtras>;
   const FitLines* lines;
 
@@ -480,7 +485,7 @@ struct ZohResiduals {
     const double delay = kExtras ? x[L::kDelay] : 0.0;
     const std::size_t k = lines->size();
     std::vector<std::complex<double>> g(k);
-    if (!zoh_frf(n, d, d_m, lines->period_s, lines->z_inv, g)) return false;
+    if (!sampled_frf(n, d, d_m, lines->period_s, lines->hold, lines->z_inv, g)) return false;
     for (std::size_t i = 0; i < k; ++i) {
       const std::complex<double> e = std::log(g[i]);
       const double im = e.imag() - lines->omega[i] * delay - lines->phase[i];

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "common/text.hpp"
+#include "covariance.hpp"
 #include "fit_model.hpp"
 #include "frf/error.hpp"
 #include "match/fit.hpp"
@@ -74,7 +75,7 @@ Cost make_cost(const FitLines& lines) {
   using L = Layout<M, kExtras>;
   const int residuals = 2 * static_cast<int>(lines.size());
   if (lines.period_s > 0.0) {
-    using F = ZohResiduals<M, kExtras>;
+    using F = SampledResiduals<M, kExtras>;
     return {new ceres::NumericDiffCostFunction<F, ceres::CENTRAL, ceres::DYNAMIC, L::kSize>(
                 new F{&lines}, ceres::TAKE_OWNERSHIP, residuals),
             F{&lines}};
@@ -82,13 +83,6 @@ Cost make_cost(const FitLines& lines) {
   auto* cost = new ContinuousCost<M, kExtras>(&lines);
   return {cost, [cost](const double* x, double* r) { return cost->line_residuals(x, r); }};
 }
-
-/// (JᵀJ)⁻¹ over the free columns of the Jacobian of `cost` at x (p × p, in free_index's
-/// order), by the eigen-decomposition of the column-equilibrated JᵀJ; false when it cannot be
-/// evaluated or is rank deficient (reciprocal condition of the equilibrated JᵀJ below 1e-14,
-/// Ceres' DENSE_SVD default).
-bool inverse_normal_matrix(const ceres::CostFunction& cost, const double* x, int size,
-                           const std::vector<int>& free_index, Eigen::MatrixXd& out);
 
 /// Which variables a solve fits: every θ with fit_all, else only the dampings; and the extras
 /// asked for. free_index lists them, held the others.
@@ -202,32 +196,38 @@ inline void error_figures(const FitLines& lines, const Cost& cost, const double*
   result.rms_deg = e.deg;
 }
 
-/// Standard deviations: the covariance (J^T J)^{-1} of the weighted residuals at the solution x,
-/// scaled by the residual variance s² = 2·cost/(2K − p) = Σ r²/(n − p) over the n = 2K real
-/// residuals of K lines and p free variables (docs/MATH.md §8), then σ_θ = θ σ_{log θ} with θ = p.
+/// The covariance of the fitted parameters (docs/MATH.md §8.4: fit_covariance in log θ, then
+/// Cov_θ = diag(θ) Cov_{log θ} diag(θ) with θ = p; T_d and d_m as they are) and their standard
+/// deviations, in FORMATS.md §4's names and order.
 template <ModelType M, bool kExtras>
-void standard_deviations(const ceres::CostFunction& cost, const std::vector<double>& x,
-                         const std::array<double, Model<M>::kParams>& theta,
-                         const std::vector<int>& free_index, std::size_t lines, FitResult& result) {
+void covariance(const Cost& cost, const std::vector<double>& x,
+                const std::array<double, Model<M>::kParams>& theta,
+                const std::vector<int>& free_index, std::size_t lines, FitResult& result) {
   using L = Layout<M, kExtras>;
-  const double dof = 2.0 * static_cast<double>(lines) - static_cast<double>(free_index.size());
-  Eigen::MatrixXd c;
-  if (dof <= 0.0 || !inverse_normal_matrix(cost, x.data(), L::kSize, free_index, c)) {
+  FitCovariance c;
+  if (!fit_covariance(cost.line_residuals, x, free_index, lines, c)) {
     result.message += "; no standard deviations: the Jacobian is rank deficient at the solution";
     return;
   }
-  const double variance = 2.0 * result.final_cost / dof;
-  for (std::size_t f = 0; f < free_index.size(); ++f) {
+  const std::size_t p = free_index.size();
+  std::vector<double> factor(p);
+  for (std::size_t f = 0; f < p; ++f) {
     const int i = free_index[f];
-    const auto e = static_cast<Eigen::Index>(f);
-    const double sd = std::sqrt(variance * c(e, e));
-    if (i < L::kParams) {
-      result.std.emplace_back(Model<M>::kNames[static_cast<std::size_t>(i)],
-                              theta[static_cast<std::size_t>(i)] * sd);
-    } else {
-      result.std.emplace_back(i == L::kDelay ? "delay_s" : "d_m", sd);
-    }
+    factor[f] = i < L::kParams ? theta[static_cast<std::size_t>(i)] : 1.0;
+    result.std.emplace_back(i < L::kParams   ? Model<M>::kNames[static_cast<std::size_t>(i)]
+                            : i == L::kDelay ? "delay_s"
+                                             : "d_m",
+                            0.0);
   }
+  result.covariance.resize(p * p);
+  for (std::size_t a = 0; a < p; ++a) {
+    for (std::size_t b = 0; b < p; ++b) {
+      result.covariance[a * p + b] = factor[a] * factor[b] *
+                                     c.matrix(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+    }
+    result.std[a].second = std::sqrt(result.covariance[a * p + a]);
+  }
+  result.correlation_length = c.length;
 }
 
 /// The solve on prepared lines from the start θ (dampings already positive).
@@ -288,7 +288,7 @@ void solve(const FitLines& lines, const Theta<M>& theta, double total_inertia,
   }
   result.status = MatchStatus::ok;
   result.message = how + "; rms log error " + frf::format_double(result.rms_log_error);
-  standard_deviations<M, kExtras>(*cost, x, p, v.free_index, lines.size(), result);
+  covariance<M, kExtras>(made, x, p, v.free_index, lines.size(), result);
 }
 
 extern template void solve<ModelType::two_mass, false>(const FitLines&,

@@ -72,8 +72,8 @@ void closed_form(const frf::Features& feat, const MatchOptions& o, MatchOutcome&
 }
 
 /// Unweighted rms errors of the model's FRF against `frf` on the lines in [lo, hi] (as the fit
-/// reports them): the sampled-data FRF when the FRF's hold is zoh at a known rate (docs/MATH.md
-/// §6), continuous otherwise.
+/// reports them): the sampled-data FRF of the FRF's hold at a known rate (docs/MATH.md §6),
+/// continuous otherwise (FitOptions::sampled_period_s).
 frf::RmsFigures model_errors(const frf::Frf& frf, const InverseModel& model, double lo, double hi) {
   std::vector<double> omega;
   std::vector<std::complex<double>> measured;
@@ -86,9 +86,8 @@ frf::RmsFigures model_errors(const frf::Frf& frf, const InverseModel& model, dou
   if (omega.empty()) return {};
   const FitOptions o = options_for(frf);
   std::vector<std::complex<double>> G;
-  if (o.hold == frf::Hold::zoh && o.sample_rate_hz > 0.0) {
-    const double T = 1.0 / o.sample_rate_hz;
-    G = std::visit([&](const auto& p) { return zoh_motor_frf(p, omega, T); }, model);
+  if (const double T = o.sampled_period_s(); T > 0.0) {
+    G = std::visit([&](const auto& p) { return sampled_motor_frf(p, omega, T, o.hold); }, model);
   } else {
     for (const double w : omega) G.push_back(motor_frf(model, {0.0, w}));
   }
@@ -325,6 +324,7 @@ frf::ModelFile model_file(const MatchOutcome& outcome, const MatchOptions& optio
   file.dc_gain = outcome.dc_gain;
   file.method = to_string(options.method);
   file.std = r.std;
+  file.covariance = r.covariance;
   file.start = r.start;
   file.rms_log_error = r.rms_log_error;
   file.rms_db = r.rms_db;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>  // getpid
 
 #include <cstdlib>
 #include <filesystem>
@@ -35,7 +36,8 @@ class CliTest : public ::testing::Test {
     dir_ = std::filesystem::temp_directory_path() /
            ("frfkit_cli_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+            std::to_string(getpid()));  // two suites (Release, ASan) may run at once
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

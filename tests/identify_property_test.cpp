@@ -20,10 +20,11 @@
 //  - three_mass on a two-mass plant: none, a two-mass plant has one pair and a second one is
 //    invented, so status ok is itself a violation.
 //
-// Measured (24 cases, kSeed, Release, about 23 s): 12 ok, 12 not ok (no_pair_in_band). The worst
-// ratio among the ok cases within the factor is 1.90 (J_g of case 11, a two_mass model of a
-// three-mass plant on a band starting between p1 and z2, matched to a zero the features placed
-// below the band); damping of a model of the plant's own type is within 1.06 (zoh) and 1.17 (foh).
+// Measured (24 cases, kSeed, Release, about 27 s): 10 ok, 14 not ok (no_pair_in_band,
+// non_collocated, not_converged, diverged). The worst ratio among the ok cases within the factor
+// is 1.90 (J_g of case 11, a two_mass model of a three-mass plant on a band starting between p1
+// and z2, matched to a zero the features placed below the band); damping of a model of the
+// plant's own type is within 1.05 (zoh) and 1.01 (foh; 1.17 before the fit modelled the foh).
 // Case 7, a two_mass model of a three-mass plant whose p1 and z2 are close (5.35 and 6.23 Hz),
 // zoh, 38 dB, gives d_g 0.167 against 0.047 from the true ζ_z1 (3.5x; the lowest_pair
 // damping-only fit on 1.24-5.76 Hz, rms log error 0.45); its J_m, J_g, k_g are within 0.4 %.

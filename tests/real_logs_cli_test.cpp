@@ -123,12 +123,14 @@ TEST_F(RealLogsCli, TheInputsUnitAndTorqueConstantAreRecorded) {
 // no metadata (Appendix B, k_g 32). The angle is estimated through its second difference
 // (docs/MATH.md §6.5), where this noise is blue and fills the record's first sample, so the LPM
 // does not pad the record as one at rest and its lowest lines (0.24–0.5 Hz, below the sweep's
-// start) come out up to 24 times too large with coherence 1. The sanity gate sees the misfit
-// (rms log error 0.99 against the estimate's noise 0.48, docs/MATH.md §8.3) and identify writes
-// nothing: poor_fit, exit 1. (With the angle estimated directly, as before the second
+// start) come out up to 24 times too large with a small std. Weighted by that std
+// (docs/MATH.md §8), the fit runs off to J_m ≈ 1e-45 and is `diverged` (more than 1000× from
+// its closed-form start); with the coherence weights it stopped at rms log error 0.99 against
+// the estimate's noise 0.48 and the sanity gate gave poor_fit (docs/MATH.md §8.3). Either way
+// identify writes nothing and exits 1. (With the angle estimated directly, as before the second
 // difference, a model 4.6 % off was written; an encoder's angle, whose noise is its
 // quantisation, now gives parameters within 0.1 %, RealisticLogs.)
-TEST_F(RealLogsCli, ANoisyPositionLogIsReportedAsAPoorFitNotAWrongModel) {
+TEST_F(RealLogsCli, ANoisyPositionLogIsRefusedNotWrittenAsAWrongModel) {
   const std::string plant = std::string(FRFKIT_DATASETS) + "/plants/thesis_appendix_b_kg32.json";
   ASSERT_EQ(run("simulate --plant " + plant +
                 " --sweep log --f0 0.5 --f1 60 --duration 90 --noise-snr-db 35 --seed 99"
@@ -139,8 +141,8 @@ TEST_F(RealLogsCli, ANoisyPositionLogIsReportedAsAPoorFitNotAWrongModel) {
   const CliRun r = run("identify " + path("pos.csv").string() + " --model two_mass -o " +
                        path("m.json").string());
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find("frfkit identify: poor_fit: poor fit: rms log error"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("frfkit identify: diverged: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the fit is not credible: J_m went from"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("m.json")));
 }
 

@@ -36,8 +36,8 @@ void write_frf(const std::string& path, const Frf& frf);
 void check_frf(const Frf& frf, std::size_t min_lines);
 
 /// The weight of line i in a fit of log Ĝ (docs/MATH.md §8): the inverse variance of the real
-/// and of the imaginary part of ln Ĝ_i, 1/((σ_re² + σ_im²)/(2|Ĝ_i|²) + 0.01²), when the FRF gives
-/// a positive std there (no line is believed better than 1 %); otherwise the coherence weight
+/// and of the imaginary part of ln Ĝ_i, 1/((σ_re² + σ_im²)/(2|Ĝ_i|²) + 0.003²), when the FRF gives
+/// a positive std there (no line is believed better than 0.3 %); otherwise the coherence weight
 /// γ²/(1 − min(γ², 0.999)), or 1 without a coherence.
 double log_weight(const Frf& frf, std::size_t i);
 

@@ -325,9 +325,11 @@ sorted_sections(const Model& m) {
   return {zeros, poles};
 }
 
-/// z1 < p1 < z2 < p2 < …, as a collocated chain's FRF has (docs/MATH.md §7).
+/// z1 < p1 < z2 < p2 < …, as a collocated chain's FRF has (docs/MATH.md §7); false when there are
+/// more zeros than poles (a non-collocated fit's can be, §7.2).
 bool interlaced(const std::vector<std::pair<double, double>>& zeros,
                 const std::vector<std::pair<double, double>>& poles) {
+  if (zeros.size() > poles.size()) return false;
   for (std::size_t i = 0; i < zeros.size(); ++i) {
     if (!(zeros[i].first < poles[i].first)) return false;
     if (i + 1 < zeros.size() && !(poles[i].first < zeros[i + 1].first)) return false;

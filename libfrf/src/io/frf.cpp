@@ -16,9 +16,9 @@
 namespace frf {
 namespace {
 
-// log_weight(): no line's log error is taken as smaller than 1 % (the estimator's and the model's
+// log_weight(): no line's log error is taken as smaller than 0.3 % (the estimator's and the model's
 // own error floor, docs/MATH.md §8).
-constexpr double kLogErrorFloor = 0.01;
+constexpr double kLogErrorFloor = 0.003;
 
 constexpr std::string_view kFormat = "frfkit.frf/1";
 

@@ -81,12 +81,12 @@ bool fit_covariance(const LineResiduals& residuals, std::vector<double> x,
   // g_k = J_kᵀ r_k over the line's real and imaginary rows.
   const Eigen::MatrixXd g = jac.topRows(k).array().colwise() * r.head(k).array() +
                             jac.bottomRows(k).array().colwise() * r.tail(k).array();
-  const frf::LineCorrelation corr = frf::line_correlation(
-      {r.data(), static_cast<std::size_t>(r.size())},
-      static_cast<double>(lines) / kBandwidthCapDivisor);
+  const frf::LineCorrelation corr =
+      frf::line_correlation({r.data(), static_cast<std::size_t>(r.size())},
+                            static_cast<double>(lines) / kBandwidthCapDivisor);
   out.length = corr.length;
-  out.bandwidth = std::min(2 * corr.lag,
-                           static_cast<std::size_t>(static_cast<double>(lines) / kBandwidthCapDivisor));
+  out.bandwidth = std::min(
+      2 * corr.lag, static_cast<std::size_t>(static_cast<double>(lines) / kBandwidthCapDivisor));
   out.matrix = scale.asDiagonal() * (h_inv * middle(g, out.bandwidth) * h_inv) *
                scale.asDiagonal() * (n / (n - static_cast<double>(p)));
   return out.matrix.allFinite();

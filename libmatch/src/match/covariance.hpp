@@ -16,8 +16,8 @@ using LineResiduals = std::function<bool(const double*, double*)>;
 
 /// What `fit_covariance` found.
 struct FitCovariance {
-  Eigen::MatrixXd matrix;   ///< p × p over the free variables, in free_index's order
-  double length = 1.0;      ///< the residuals' correlation length along the lines
+  Eigen::MatrixXd matrix;     ///< p × p over the free variables, in free_index's order
+  double length = 1.0;        ///< the residuals' correlation length along the lines
   std::size_t bandwidth = 0;  ///< the lags the sandwich's middle sums (Bartlett weights)
 };
 

@@ -222,8 +222,9 @@ void covariance(const Cost& cost, const std::vector<double>& x,
   result.covariance.resize(p * p);
   for (std::size_t a = 0; a < p; ++a) {
     for (std::size_t b = 0; b < p; ++b) {
-      result.covariance[a * p + b] = factor[a] * factor[b] *
-                                     c.matrix(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+      result.covariance[a * p + b] =
+          factor[a] * factor[b] *
+          c.matrix(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
     }
     result.std[a].second = std::sqrt(result.covariance[a * p + a]);
   }

@@ -91,7 +91,7 @@ Fractions fractions(std::span<const double> n, std::span<const double> d, double
     f.residues.push_back(horner(n, p) / (horner_derivative(d, p) * (foh ? p * p : p)));
   }
   if (foh) {
-    f.c2 = n[0] / d[0];                                     // G(0)
+    f.c2 = n[0] / d[0];                                  // G(0)
     f.c1 = (n[1] * d[0] - n[0] * d[1]) / (d[0] * d[0]);  // G'(0)
   } else {
     f.c1 = n[0] / d[0];

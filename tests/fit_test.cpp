@@ -150,16 +150,21 @@ void expect_relative(const std::vector<double>& got, const std::vector<double>& 
 /// Ĝ = G (1 + ε), ε complex with independent N(0, σ_k²) parts; coherence γ² = w/(1 + w) with
 /// w_k ∝ 1/σ_k² (docs/MATH.md §8's weight, below its cap), σ_k from `sigma` to 2·sigma along the
 /// band.
-frf::Frf noisy(const frf::Frf& exact, double sigma, unsigned seed) {
+frf::Frf noisy(const frf::Frf& exact, double sigma, unsigned seed, std::size_t window = 1) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal;
+  // Complex noise averaged over `window` neighbouring lines (an estimator's smoothing, as an LPM
+  // window): the same variance per line, correlated over window − 1 lags, L = window.
+  std::vector<Complex> white(exact.G.size() + window - 1);
+  for (Complex& e : white) e = {normal(rng), normal(rng)};
   frf::Frf out = exact;
   const auto n = static_cast<double>(exact.G.size());
   for (std::size_t i = 0; i < exact.G.size(); ++i) {
+    Complex e = 0.0;
+    for (std::size_t j = 0; j < window; ++j) e += white[i + j];
+    e /= std::sqrt(static_cast<double>(window));
     const double s = sigma * (1.0 + static_cast<double>(i) / n);
-    const double re = normal(rng);
-    const double im = normal(rng);
-    out.G[i] *= Complex(1.0 + s * re, s * im);
+    out.G[i] *= 1.0 + s * e;
     const double w = 100.0 * (sigma / s) * (sigma / s);
     out.coherence.push_back(w / (1.0 + w));
   }
@@ -292,7 +297,7 @@ TEST(FitNlopt, AgreesWithCeresOnNoisyData) {
 
 /// Median reported std over seeded repeats against the observed scatter of the estimates.
 template <class Params>
-void expect_std_matches_scatter(const Params& truth) {
+void expect_std_matches_scatter(const Params& truth, std::size_t window = 1) {
   constexpr int kRepeats = 40;
   const frf::Frf exact = exact_frf(truth);
   const Params start = damped_start(truth);
@@ -300,7 +305,7 @@ void expect_std_matches_scatter(const Params& truth) {
   std::vector<std::vector<double>> est(p);
   std::vector<std::vector<double>> reported(p);
   for (int seed = 1; seed <= kRepeats; ++seed) {
-    const FitResult r = fit(noisy(exact, 0.01, static_cast<unsigned>(seed)), start, {});
+    const FitResult r = fit(noisy(exact, 0.01, static_cast<unsigned>(seed), window), start, {});
     ASSERT_EQ(r.status, MatchStatus::ok) << "seed " << seed << ": " << r.message;
     ASSERT_EQ(r.std.size(), p);
     const std::vector<double> v = values(r);
@@ -325,6 +330,15 @@ void expect_std_matches_scatter(const Params& truth) {
 TEST(FitStd, ReportedStdAgreesWithTheScatterOfNoisyRepeats) {
   expect_std_matches_scatter(kFig27);
   expect_std_matches_scatter(kFig210);
+}
+
+// Errors correlated over 5 neighbouring lines (L = 5, as an LPM window makes them): the
+// covariance that counts every line as independent reports √5 ≈ 2.2 times too small a std
+// (the ratio 0.45); the sandwich of docs/MATH.md §8.4 gives 0.76–1.17 over the 11 parameters
+// (0.85–1.31 with independent lines, the test above).
+TEST(FitStd, ReportedStdAgreesWithTheScatterWhenNeighbouringLinesAreCorrelated) {
+  expect_std_matches_scatter(kFig27, 5);
+  expect_std_matches_scatter(kFig210, 5);
 }
 
 TEST(FitStd, NamesFollowTheModelFileOrder) {

@@ -20,11 +20,11 @@
 //  - three_mass on a two-mass plant: none, a two-mass plant has one pair and a second one is
 //    invented, so status ok is itself a violation.
 //
-// Measured (24 cases, kSeed, Release, about 27 s): 10 ok, 14 not ok (no_pair_in_band,
+// Measured (24 cases, kSeed, Release, about 27 s): 9 ok, 15 not ok (no_pair_in_band,
 // non_collocated, not_converged, diverged). The worst ratio among the ok cases within the factor
-// is 1.90 (J_g of case 11, a two_mass model of a three-mass plant on a band starting between p1
+// is 1.95 (J_g of case 11, a two_mass model of a three-mass plant on a band starting between p1
 // and z2, matched to a zero the features placed below the band); damping of a model of the
-// plant's own type is within 1.05 (zoh) and 1.01 (foh; 1.17 before the fit modelled the foh).
+// plant's own type is within 1.05 (zoh) and 1.00 (foh; 1.17 before the fit modelled the foh).
 // Case 7, a two_mass model of a three-mass plant whose p1 and z2 are close (5.35 and 6.23 Hz),
 // zoh, 38 dB, gives d_g 0.167 against 0.047 from the true ζ_z1 (3.5x; the lowest_pair
 // damping-only fit on 1.24-5.76 Hz, rms log error 0.45); its J_m, J_g, k_g are within 0.4 %.
@@ -61,27 +61,22 @@
 #include "match/inverse_model.hpp"
 #include "match/params.hpp"
 #include "match/pipeline.hpp"
+#include "random_plants.hpp"
 
 namespace {
 
+using frfkit::test::chain_of;
+using frfkit::test::draw_plant;
+using frfkit::test::log_uniform;
+using frfkit::test::true_pairs;
 using frfkit::test::Truth;
+using frfkit::test::uniform;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr double kFs = 1000.0;  // [Hz], the CLI's default rate
+constexpr double kFs = frfkit::test::kFs;
 constexpr std::uint64_t kSeed = 20240611;
 constexpr int kCases = 24;
 /// The property's tolerance: every parameter within this factor of its reference, either way.
 constexpr double kFactor = 2.0;
-
-/// Uniform in [0, 1) from the top 53 bits (the same on every standard library, unlike
-/// std::uniform_real_distribution).
-double uniform(std::mt19937_64& rng) {
-  constexpr int kMantissaBits = 53;
-  return static_cast<double>(rng() >> (64 - kMantissaBits)) * std::ldexp(1.0, -kMantissaBits);
-}
-double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform(rng); }
-double log_uniform(std::mt19937_64& rng, double lo, double hi) {
-  return std::exp(uniform(rng, std::log(lo), std::log(hi)));
-}
 
 /// How the chirp's band covers the true pairs.
 enum class Band {
@@ -106,51 +101,6 @@ struct Case {
 
 bool three_mass_plant(const Case& c) {
   return std::holds_alternative<match::ThreeMassParams>(c.plant);
-}
-
-frf::Chain chain_of(const match::InverseModel& m) {
-  return std::visit([](const auto& p) { return p.chain(); }, m);
-}
-
-void true_pairs(const match::InverseModel& m, std::vector<Truth>& zeros,
-                std::vector<Truth>& poles) {
-  frfkit::test::chain_pairs(chain_of(m), zeros, poles);
-}
-
-/// Stiffness-proportional damping d = βk: every mode of the chain (and of its motor-clamped part,
-/// the zeros) then has ζ = βω/2. β puts ζ_c (drawn 0.01…0.1, the lightly damped range) at
-/// the geometric mean of the lowest zero and the highest pole, and at most kZetaCap on any mode.
-double stiffness_damping_factor(std::mt19937_64& rng, const match::InverseModel& undamped) {
-  constexpr double kZetaLo = 0.01, kZetaHi = 0.1;
-  constexpr double kZetaCap = 0.15;  // the highest mode stays lightly damped
-  std::vector<Truth> zeros, poles;
-  true_pairs(undamped, zeros, poles);
-  const double w_lo = zeros.front().omega, w_hi = poles.back().omega;
-  const double zeta_c = log_uniform(rng, kZetaLo, kZetaHi);
-  return std::min(2.0 * zeta_c / std::sqrt(w_lo * w_hi), 2.0 * kZetaCap / w_hi);
-}
-
-// The ranges: J_m 1e-3…1e-2, J_g and J_l 1e-2…1e-1 kg·m², k 1…50 N·m/rad, all
-// log-uniform.
-constexpr double kJmLo = 1e-3, kJmHi = 1e-2, kJLo = 1e-2, kJHi = 1e-1, kKLo = 1.0, kKHi = 50.0;
-
-match::InverseModel draw_plant(std::mt19937_64& rng, bool three) {
-  if (!three) {
-    match::TwoMassParams p{log_uniform(rng, kJmLo, kJmHi), log_uniform(rng, kJLo, kJHi),
-                           log_uniform(rng, kKLo, kKHi), 0.0};
-    p.d_g = stiffness_damping_factor(rng, p) * p.k_g;
-    return p;
-  }
-  match::ThreeMassParams p;
-  p.J_m = log_uniform(rng, kJmLo, kJmHi);
-  p.J_g = log_uniform(rng, kJLo, kJHi);
-  p.J_l = log_uniform(rng, kJLo, kJHi);
-  p.k_g = log_uniform(rng, kKLo, kKHi);
-  p.k_l = log_uniform(rng, kKLo, kKHi);
-  const double beta = stiffness_damping_factor(rng, p);
-  p.d_g = beta * p.k_g;
-  p.d_l = beta * p.k_l;
-  return p;
 }
 
 /// A frequency [Hz] drawn log-uniformly in the middle of [lo, hi] (rad/s): between 30 % and 70 %
@@ -215,33 +165,10 @@ std::vector<Case> draw_cases() {
   return cases;
 }
 
-/// The FRF `frfkit estimate` would write for the case's log: LPM on the chirp's band, acc_m over
-/// tau_m, with the log's sample rate and hold and the excited band.
+/// The FRF `frfkit estimate` would write for the case's log (frfkit::test::chirp_lpm).
 frf::Frf estimate(const Case& c) {
-  frf::ChirpOptions chirp;
-  chirp.f0_hz = c.f0_hz;
-  chirp.f1_hz = c.f1_hz;
-  chirp.duration_s = c.duration_s;
-  const std::vector<double> tau = frf::chirp(chirp, kFs);
-  frf::LtiPlant plant(frf::decoupled_state_space(chain_of(c.plant)), frf::kChainOutputs,
-                      {.sample_rate_hz = kFs, .hold = c.hold});
-  frf::RunOptions run;
-  run.output_snr_db = c.snr_db;
-  run.seed = c.noise_seed;
-  const frf::RunResult r = frf::run_experiment(plant, tau, run);
-  EXPECT_EQ(r.status, frf::RunResult::Status::ok) << r.message;
-  frf::LpmOptions lpm;
-  lpm.f0_hz = c.f0_hz;
-  lpm.f1_hz = c.f1_hz;
-  frf::Frf g = frf::lpm(r.log.column("tau_m"), r.log.column("acc_m"), kFs, lpm);
-  g.set_meta("input", "tau_m");
-  g.set_meta("output", "acc_m");
-  g.set_meta("hold", std::string(frf::to_string(c.hold)));
-  std::ostringstream band;
-  band << std::setprecision(17) << c.f0_hz << ":" << c.f1_hz;
-  g.set_meta("excited_band_hz", band.str());
-  g.set_meta("excited_band_from", "excitation metadata");
-  return g;
+  return frfkit::test::chirp_lpm(c.plant,
+                                 {c.f0_hz, c.f1_hz, c.duration_s, c.snr_db, c.hold, c.noise_seed});
 }
 
 /// The closed form of the lowest true pair of a three-mass plant in [f0, f1], with the DC gain the

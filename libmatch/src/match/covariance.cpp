@@ -16,41 +16,43 @@ namespace match::detail {
 namespace {
 
 constexpr double kMinReciprocalCondition = 1e-14;
-constexpr double kStep = 1e-6;  // central-difference step in log θ (relative in T_d, d_m)
+constexpr double kStep = 1e-7;  // forward-difference step in log θ (relative in T_d, d_m)
 constexpr double kBandwidthCapDivisor = 10.0;  // b ≤ K/10
 
-/// The per-line Jacobian (2K × p) by central differences of the residuals at x.
+/// The per-line Jacobian (2K × p) by forward differences of the residuals `r0` at x (one sweep
+/// per variable: the covariance needs it to a few digits, and the fit's own cost is a few sweeps).
 bool line_jacobian(const LineResiduals& residuals, std::vector<double>& x,
-                   const std::vector<int>& free_index, Eigen::MatrixXd& jac) {
-  const auto rows = jac.rows();
-  Eigen::VectorXd plus(rows);
-  Eigen::VectorXd minus(rows);
+                   const Eigen::VectorXd& r0, const std::vector<int>& free_index,
+                   Eigen::MatrixXd& jac) {
+  Eigen::VectorXd plus(jac.rows());
   for (std::size_t c = 0; c < free_index.size(); ++c) {
     double& v = x[static_cast<std::size_t>(free_index[c])];
     const double centre = v;
     const double h = kStep * std::max(1.0, std::abs(centre));
     v = centre + h;
-    const bool up = residuals(x.data(), plus.data());
-    v = centre - h;
-    const bool down = residuals(x.data(), minus.data());
+    const bool ok = residuals(x.data(), plus.data());
     v = centre;
-    if (!up || !down) return false;
-    jac.col(static_cast<Eigen::Index>(c)) = (plus - minus) / (2.0 * h);
+    if (!ok) return false;
+    jac.col(static_cast<Eigen::Index>(c)) = (plus - r0) / h;
   }
   return jac.allFinite();
 }
 
-/// The Newey–West middle S = Σ_{|d| ≤ b} (1 − |d|/(b + 1)) Σ_k g_k g_{k+d}ᵀ of scores g (K × p).
+/// The Newey–West middle S = Σ_{|d| ≤ b} (1 − |d|/(b + 1)) Σ_k g_k g_{k+d}ᵀ of scores g (K × p),
+/// as (1/(b + 1)) Σ_m s_m s_mᵀ over the sums s_m of g over the windows [m, m + b] (g taken as 0
+/// outside its K rows, m = −b … K − 1): a pair of lines d apart shares b + 1 − |d| windows, so
+/// the two are the same, in O(K p²) instead of O(K p² b).
 Eigen::MatrixXd middle(const Eigen::MatrixXd& g, std::size_t bandwidth) {
   const auto k = g.rows();
-  Eigen::MatrixXd s = g.transpose() * g;
-  for (std::size_t d = 1; d <= bandwidth && static_cast<Eigen::Index>(d) < k; ++d) {
-    const auto lag = static_cast<Eigen::Index>(d);
-    const double weight = 1.0 - static_cast<double>(d) / static_cast<double>(bandwidth + 1);
-    const Eigen::MatrixXd cross = g.topRows(k - lag).transpose() * g.bottomRows(k - lag);
-    s += weight * (cross + cross.transpose());
+  const auto b = static_cast<Eigen::Index>(bandwidth);
+  Eigen::MatrixXd prefix = Eigen::MatrixXd::Zero(k + 1, g.cols());
+  for (Eigen::Index i = 0; i < k; ++i) prefix.row(i + 1) = prefix.row(i) + g.row(i);
+  Eigen::MatrixXd windows(k + b, g.cols());
+  for (Eigen::Index m = -b; m < k; ++m) {
+    windows.row(m + b) =
+        prefix.row(std::min(m + b + 1, k)) - prefix.row(std::max<Eigen::Index>(m, 0));
   }
-  return s;
+  return windows.transpose() * windows / static_cast<double>(b + 1);
 }
 
 }  // namespace
@@ -64,7 +66,7 @@ bool fit_covariance(const LineResiduals& residuals, std::vector<double> x,
   Eigen::VectorXd r(2 * k);
   if (!residuals(x.data(), r.data()) || !r.allFinite()) return false;
   Eigen::MatrixXd jac(2 * k, p);
-  if (!line_jacobian(residuals, x, free_index, jac)) return false;
+  if (!line_jacobian(residuals, x, r, free_index, jac)) return false;
   Eigen::VectorXd scale(p);
   for (Eigen::Index c = 0; c < p; ++c) {
     const double norm = jac.col(c).norm();

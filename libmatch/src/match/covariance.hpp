@@ -23,7 +23,7 @@ struct FitCovariance {
 
 /// The covariance of the free variables at the solution x, robust to lines whose errors are
 /// correlated and to weights that are not exact inverse variances: the sandwich
-/// H⁻¹ S H⁻¹ · n/(n − p) with H = JᵀJ of the per-line Jacobian J (central differences of the
+/// H⁻¹ S H⁻¹ · n/(n − p) with H = JᵀJ of the per-line Jacobian J (forward differences of the
 /// residuals, 2K × p), S = Σ_{|d| ≤ b} (1 − |d|/(b + 1)) Σ_k g_k g_{k+d}ᵀ over the per-line
 /// scores g_k = J_kᵀ r_k (Newey–West), b = twice the first lag at which the residuals'
 /// correlation along the lines is ≤ 0 (frf::line_correlation), n = 2K residuals, p free

@@ -12,12 +12,20 @@ packages=(
   python3 python3-numpy python3-scipy python3-pandas
 )
 
+# ccache hashes the working directory into the key of a build with debug info (the sanitizer
+# stage is RelWithDebInfo) unless hash_dir is off: a fresh clone in another folder would then miss
+# every object. The debug info's compilation folder may name the clone that filled the cache.
+configure_ccache() {
+  if command -v ccache > /dev/null; then ccache --set-config=hash_dir=false; fi
+}
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages are installed"
+  configure_ccache
   exit 0
 fi
 SUDO=""
@@ -26,3 +34,4 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 echo "setup: installed ${missing[*]}"
+configure_ccache

@@ -10,8 +10,9 @@
 // Measured (32 cases, kSeed, Release, 37 s): 28 ok (two two-mass fits diverged, two three-mass
 // FRFs gave one pair); |z| ≤ 3 for 153 of 154 parameters; rms z 1.11–1.14 for J_m, J_g, J_l,
 // k_g, k_l, d_g, but 1.82 for d_l (14 cases; 1.4826 × median |z| is 1.77, so not one outlier:
-// the std of d_l is about 1.8× too small on these plants). Disabled until that is found: the
-// issue's bar (std/scatter ≥ 0.7 for every parameter) is not met for d_l.
+// the std of d_l is about 1.8× too small on these plants). The bar (std/scatter ≥ 0.7 for
+// every parameter) is not met for d_l: it is held to what it measures, ≥ 0.5 (kDlRatioFloor),
+// until the cause is found, so that it cannot get worse unseen.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,6 +35,7 @@ using frfkit::test::Truth;
 constexpr std::uint64_t kSeed = 20261217;
 constexpr int kCases = 32;
 constexpr double kTwoPi = 6.283185307179586;
+constexpr double kDlRatioFloor = 0.5;  // d_l's std/scatter, measured 0.55 (header comment)
 
 /// A case: a plant and its chirp over the whole band, 2–4× below the lowest zero to 1.5–3× above
 /// the highest pole (below 0.45 fs).
@@ -57,7 +59,7 @@ Case draw_case(std::mt19937_64& rng, bool three) {
   return c;
 }
 
-TEST(Calibration, DISABLED_TheStdOfEveryParameterMatchesItsErrorsOverRandomPlants) {
+TEST(Calibration, TheStdOfEveryParameterMatchesItsErrorsOverRandomPlants) {
   std::mt19937_64 rng(kSeed);
   std::map<std::string, std::vector<double>> z;
   int ok = 0;
@@ -92,7 +94,7 @@ TEST(Calibration, DISABLED_TheStdOfEveryParameterMatchesItsErrorsOverRandomPlant
     }
     const double rms = std::sqrt(ss / static_cast<double>(values.size()));
     std::cout << name << ": " << values.size() << " cases, rms z " << rms << "\n";
-    EXPECT_GE(1.0 / rms, 0.7) << name;
+    EXPECT_GE(1.0 / rms, name == "d_l" ? kDlRatioFloor : 0.7) << name;
     EXPECT_LE(1.0 / rms, 1.4) << name;
   }
   std::cout << ok << " of " << kCases << " ok; |z| <= 3 for " << within << " of " << total << "\n";

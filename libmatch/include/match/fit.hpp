@@ -85,9 +85,8 @@ struct FitResult {
   /// errors are correlated (LPM windows, leakage) and when the weights are not exact inverse
   /// variances. Empty with std.
   std::vector<double> covariance;
-  double correlation_length = 1.0;  ///< the residuals' along the lines (frf::line_correlation)
-  double delay_s = 0.0;             ///< T_d when delay was fitted
-  double friction = 0.0;            ///< d_m [N·m·s/rad] when friction was fitted
+  double delay_s = 0.0;                         ///< T_d when delay was fitted
+  double friction = 0.0;                        ///< d_m [N·m·s/rad] when friction was fitted
   double initial_cost = 0.0, final_cost = 0.0;  ///< ½ Σ w |r|² at the start and the end
   /// Ceres: Levenberg–Marquardt iterations (accepted and rejected steps); NLopt: cost
   /// evaluations of the global and the local stage together.

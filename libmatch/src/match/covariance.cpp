@@ -58,7 +58,7 @@ Eigen::MatrixXd middle(const Eigen::MatrixXd& g, std::size_t bandwidth) {
 }  // namespace
 
 bool fit_covariance(const LineResiduals& residuals, std::vector<double> x,
-                    const std::vector<int>& free_index, std::size_t lines, FitCovariance& out) {
+                    const std::vector<int>& free_index, std::size_t lines, Eigen::MatrixXd& out) {
   const auto k = static_cast<Eigen::Index>(lines);
   const auto p = static_cast<Eigen::Index>(free_index.size());
   const double n = 2.0 * static_cast<double>(lines);
@@ -86,12 +86,11 @@ bool fit_covariance(const LineResiduals& residuals, std::vector<double> x,
   const frf::LineCorrelation corr =
       frf::line_correlation({r.data(), static_cast<std::size_t>(r.size())},
                             static_cast<double>(lines) / kBandwidthCapDivisor);
-  out.length = corr.length;
-  out.bandwidth = std::min(
+  const std::size_t bandwidth = std::min(
       2 * corr.lag, static_cast<std::size_t>(static_cast<double>(lines) / kBandwidthCapDivisor));
-  out.matrix = scale.asDiagonal() * (h_inv * middle(g, out.bandwidth) * h_inv) *
-               scale.asDiagonal() * (n / (n - static_cast<double>(p)));
-  return out.matrix.allFinite();
+  out = scale.asDiagonal() * (h_inv * middle(g, bandwidth) * h_inv) * scale.asDiagonal() *
+        (n / (n - static_cast<double>(p)));
+  return out.allFinite();
 }
 
 }  // namespace match::detail

@@ -14,22 +14,15 @@ namespace match::detail {
 /// cannot be evaluated.
 using LineResiduals = std::function<bool(const double*, double*)>;
 
-/// What `fit_covariance` found.
-struct FitCovariance {
-  Eigen::MatrixXd matrix;     ///< p × p over the free variables, in free_index's order
-  double length = 1.0;        ///< the residuals' correlation length along the lines
-  std::size_t bandwidth = 0;  ///< the lags the sandwich's middle sums (Bartlett weights)
-};
-
-/// The covariance of the free variables at the solution x, robust to lines whose errors are
-/// correlated and to weights that are not exact inverse variances: the sandwich
-/// H⁻¹ S H⁻¹ · n/(n − p) with H = JᵀJ of the per-line Jacobian J (forward differences of the
-/// residuals, 2K × p), S = Σ_{|d| ≤ b} (1 − |d|/(b + 1)) Σ_k g_k g_{k+d}ᵀ over the per-line
+/// The covariance (p × p, in free_index's order) of the free variables at the solution x, robust to
+/// lines whose errors are correlated and to weights that are not exact inverse variances: the
+/// sandwich H⁻¹ S H⁻¹ · n/(n − p) with H = JᵀJ of the per-line Jacobian J (forward differences of
+/// the residuals, 2K × p), S = Σ_{|d| ≤ b} (1 − |d|/(b + 1)) Σ_k g_k g_{k+d}ᵀ over the per-line
 /// scores g_k = J_kᵀ r_k (Newey–West), b = twice the first lag at which the residuals'
 /// correlation along the lines is ≤ 0 (frf::line_correlation), n = 2K residuals, p free
 /// variables. False when the residuals cannot be evaluated, n ≤ p, or JᵀJ is rank deficient
 /// (reciprocal condition of the column-equilibrated JᵀJ below 1e-14, Ceres' DENSE_SVD default).
 bool fit_covariance(const LineResiduals& residuals, std::vector<double> x,
-                    const std::vector<int>& free_index, std::size_t lines, FitCovariance& out);
+                    const std::vector<int>& free_index, std::size_t lines, Eigen::MatrixXd& out);
 
 }  // namespace match::detail

@@ -204,7 +204,7 @@ void covariance(const Cost& cost, const std::vector<double>& x,
                 const std::array<double, Model<M>::kParams>& theta,
                 const std::vector<int>& free_index, std::size_t lines, FitResult& result) {
   using L = Layout<M, kExtras>;
-  FitCovariance c;
+  Eigen::MatrixXd c;
   if (!fit_covariance(cost.line_residuals, x, free_index, lines, c)) {
     result.message += "; no standard deviations: the Jacobian is rank deficient at the solution";
     return;
@@ -223,12 +223,10 @@ void covariance(const Cost& cost, const std::vector<double>& x,
   for (std::size_t a = 0; a < p; ++a) {
     for (std::size_t b = 0; b < p; ++b) {
       result.covariance[a * p + b] =
-          factor[a] * factor[b] *
-          c.matrix(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+          factor[a] * factor[b] * c(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
     }
     result.std[a].second = std::sqrt(result.covariance[a * p + a]);
   }
-  result.correlation_length = c.length;
 }
 
 /// The solve on prepared lines from the start θ (dampings already positive).

@@ -240,7 +240,7 @@ std::vector<Tracking> track(const frf::PlantModel& plant, const match::InverseMo
         t.inverse ? match::ffw::FeedforwardKind::exact : match::ffw::FeedforwardKind::none;
     t.result = match::ffw::validate_tracking(plant.system, t.inverse, options);
     match::ffw::write_validation_result(
-        t.file, {plant.model, match::ffw::inverse_name(t.inverse), options, t.result});
+        t.file, {plant.model, match::ffw::inverse_name(t.inverse), options, t.result, {}, {}});
   }
   return runs;
 }

@@ -15,13 +15,14 @@ namespace frfkit::cli {
 
 /// The matching flags (all but the input and -o).
 struct MatchFlags {
-  std::string model;             ///< two_mass | three_mass (required)
+  std::string model = "auto";    ///< two_mass | three_mass | auto (by predicted tracking)
   std::string strategy;          ///< two_mass only; empty: lowest_pair
   std::string method = "ceres";  ///< closed_form | appendix_e | ceres | nlopt
   std::string band;              ///< LO:HI [Hz] for the features and the fit; empty: automatic
   std::string extras;            ///< "delay,friction", a subset; fits only
   double min_coherence = 0.5;    ///< lines below it are not used for the features
   bool keep_poor = false;        ///< write a poor_fit model, marked so, for inspection
+  double target_error = 0.0;     ///< --target-error [rad]; 0: none
 };
 
 /// Registers --model … --min-coherence on `app`, filling `flags`.

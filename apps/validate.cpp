@@ -2,6 +2,8 @@
 // `frfkit validate`: closed-loop tracking of a plant with an inverse-model feed-forward
 // (docs/FORMATS.md §5–§7; docs/MATH.md §9–§12).
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
@@ -10,6 +12,8 @@
 #include "cli.hpp"
 #include "frf/error.hpp"
 #include "frf/model_file.hpp"
+#include "match/parameter_covariance.hpp"
+#include "match/tracking_uncertainty.hpp"
 #include "match/validate.hpp"
 #include "match/validation_file.hpp"
 
@@ -25,6 +29,8 @@ struct ValidateFlags {
   std::string compensation = "none";
   double k_p = kUnset, k_v = kUnset, T_i = kUnset;
   double fs = 1000.0;
+  std::size_t uncertainty = 0;  ///< models drawn from the covariance; 0: none
+  std::uint64_t seed = 1;
   std::string series, out_file;
 };
 
@@ -34,7 +40,8 @@ std::string flag_of(const std::string& field) {
                                                         {"k_v", "--kv"},
                                                         {"T_i", "--ti"},
                                                         {"sample_rate_hz", "--fs"},
-                                                        {"compensation", "--compensation"}};
+                                                        {"compensation", "--compensation"},
+                                                        {"draws", "--uncertainty"}};
   const auto it = flags.find(field);
   return it == flags.end() ? field : it->second;
 }
@@ -77,6 +84,34 @@ match::ffw::ValidationOptions validation_options(const ValidateFlags& f,
   return options;
 }
 
+std::string quantile_text(double v) { return std::isfinite(v) ? frf::num(v) : "unstable"; }
+
+std::string spread_line(const match::ffw::ValidationReport& report) {
+  const match::ffw::TrackingSpread& s = report.spread;
+  const double nominal = report.result.max_error.angle_rad;
+  return "  uncertainty: max angle error p5 " + quantile_text(s.p5) + ", p50 " +
+         quantile_text(s.p50) + ", p95 " + quantile_text(s.p95) + " rad over " +
+         std::to_string(s.draws) + " inverses drawn from the covariance (seed " +
+         std::to_string(report.draw->seed) + ", " + std::to_string(s.unstable) +
+         " unstable); the nominal run is " +
+         (nominal >= s.p5 && nominal <= s.p95 ? "inside" : "outside") + " p5-p95\n";
+}
+
+/// The draws of --uncertainty: the inverse model file's covariance, or an InputError naming the
+/// flag or the file.
+match::ParameterCovariance uncertainty_covariance(const ValidateFlags& f, bool has_inverse) {
+  if (!has_inverse) {
+    throw frf::InputError("", 0, "--uncertainty", "needs an inverse model (--inverse none)");
+  }
+  auto cov = match::read_parameter_covariance(f.inverse);
+  if (!cov) {
+    throw frf::InputError(f.inverse, 0, "covariance",
+                          "missing: --uncertainty draws from it (a closed-form model has none; "
+                          "match with --method ceres or nlopt)");
+  }
+  return *std::move(cov);
+}
+
 /// The summary and the human text of a run that `report` records.
 Outcome summarise(const ValidateFlags& f, const match::ffw::ValidationReport& report,
                   bool has_inverse) {
@@ -101,6 +136,7 @@ Outcome summarise(const ValidateFlags& f, const match::ffw::ValidationReport& re
         << " Hz, " << frf::format_double(r.duration_s) << " s\n";
   if (r.status == match::ffw::ValidationStatus::ok) {
     human << errors_line("max error", r.max_error) << errors_line("rms error", r.rms_error);
+    if (report.draw) human << spread_line(report);
   } else {
     human << "  unstable: " << r.reason << " (stopped after " << r.samples << " samples)\n";
     out.exit_code = kExitNumerical;
@@ -120,9 +156,19 @@ Outcome validate(const ValidateFlags& f, bool json) {
   const std::optional<match::InverseModel> inverse = match::ffw::read_validation_inverse(f.inverse);
   const match::ffw::ValidationOptions options =
       validation_options(f, plant.model, inverse.has_value());
-  const match::ffw::ValidationReport report{
-      plant.model, match::ffw::inverse_name(inverse), options,
-      match::ffw::validate_tracking(plant.system, inverse, options)};
+  match::ffw::ValidationReport report{
+      plant.model, match::ffw::inverse_name(inverse), options, {}, {}, {}};
+  if (f.uncertainty > 0) {
+    const match::ParameterCovariance cov = uncertainty_covariance(f, inverse.has_value());
+    report.draw = match::ffw::DrawOptions{.draws = f.uncertainty, .seed = f.seed};
+    try {
+      report.draw->validate();
+    } catch (const frf::InputError& e) {
+      throw frf::InputError("", 0, flag_of(e.field()), e.reason());
+    }
+    report.spread = match::ffw::tracking_spread(plant.system, *inverse, cov, options, *report.draw);
+  }
+  report.result = match::ffw::validate_tracking(plant.system, inverse, options);
   match::ffw::write_validation_result(f.out_file, report);
   if (!f.series.empty()) match::ffw::write_validation_series(f.series, report.result);
   return summarise(f, report, inverse.has_value());
@@ -160,6 +206,13 @@ Command add_validate(CLI::App& root) {
   app->add_option("--series", flags->series,
                   "Also write the run's time series (CSV: t, link/motor references and "
                   "measurements, torques)");
+  CLI::Option* uncertainty = app->add_option(
+      "--uncertainty", flags->uncertainty,
+      "Also run N inverse models drawn from the model file's covariance (N >= 20) and report the "
+      "p5, p50 and p95 of their max angle error (docs/MATH.md §13)");
+  app->add_option("--seed", flags->seed, "Seed of the --uncertainty draws")
+      ->needs(uncertainty)
+      ->capture_default_str();
   add_output_option(*app, flags->out_file, "Output result (docs/FORMATS.md §6), - for stdout");
   auto json = add_json_flag(*app);
   return {app,

@@ -26,7 +26,11 @@
 
 #include "chain_truth.hpp"
 #include "match/inverse_model.hpp"
+#include "match/parameter_covariance.hpp"
 #include "match/pipeline.hpp"
+#include "match/servo.hpp"
+#include "match/tracking_uncertainty.hpp"
+#include "match/validate.hpp"
 #include "random_plants.hpp"
 
 namespace {
@@ -59,20 +63,36 @@ Case draw_case(std::mt19937_64& rng, bool three) {
   return c;
 }
 
-TEST(Calibration, TheStdOfEveryParameterMatchesItsErrorsOverRandomPlants) {
+/// A case and what identify made of it.
+struct Identified {
+  Case c;
+  match::MatchOutcome r;
+};
+
+/// The kCases cases, identified.
+std::vector<Identified> identify_cases() {
   std::mt19937_64 rng(kSeed);
+  std::vector<Identified> out;
+  for (int i = 0; i < kCases; ++i) {
+    Identified id{draw_case(rng, i % 2 == 1), {}};
+    match::MatchOptions o;
+    o.model = match::model_type(id.c.plant);
+    o.method = match::MatchOptions::Method::ceres;
+    id.r = match::match_frf(frfkit::test::chirp_lpm(id.c.plant, id.c.chirp), o);
+    if (id.r.status != match::MatchStatus::ok) {
+      std::cout << "#" << i << " " << match::to_string(id.r.status) << ": " << id.r.message << "\n";
+    }
+    out.push_back(std::move(id));
+  }
+  return out;
+}
+
+void check_std_calibration(const std::vector<Identified>& cases) {
   std::map<std::string, std::vector<double>> z;
   int ok = 0;
-  for (int i = 0; i < kCases; ++i) {
-    const Case c = draw_case(rng, i % 2 == 1);
-    match::MatchOptions o;
-    o.model = match::model_type(c.plant);
-    o.method = match::MatchOptions::Method::ceres;
-    const match::MatchOutcome r = match::match_frf(frfkit::test::chirp_lpm(c.plant, c.chirp), o);
-    if (r.status != match::MatchStatus::ok) {
-      std::cout << "#" << i << " " << match::to_string(r.status) << ": " << r.message << "\n";
-      continue;
-    }
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& [c, r] = cases[i];
+    if (r.status != match::MatchStatus::ok) continue;
     ++ok;
     const auto truth = match::named_parameters(c.plant);
     const auto got = match::named_parameters(r.fit.model);
@@ -100,6 +120,66 @@ TEST(Calibration, TheStdOfEveryParameterMatchesItsErrorsOverRandomPlants) {
   std::cout << ok << " of " << kCases << " ok; |z| <= 3 for " << within << " of " << total << "\n";
   EXPECT_GE(ok, kCases * 3 / 4);
   EXPECT_GE(within, 0.95 * total);
+}
+
+// Tracking (issue 15, docs/MATH.md §13): each identified inverse run in closed loop on its true
+// plant (the thesis's lumped gains, the default move), beside the true plant's own inverse (the
+// oracle); and the p5–p95 band of validate --uncertainty's draws (100, seed 1) must hold that
+// true-plant error in at least 90 % of the cases.
+void check_tracking(const std::vector<Identified>& cases) {
+  match::ffw::ValidationOptions options;
+  options.servo.gains = match::ffw::ServoGains::thesis_lumped();
+  int held = 0, predicted_held = 0, ok = 0, near = 0, near_cases = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& [c, r] = cases[i];
+    if (r.status != match::MatchStatus::ok) continue;
+    ++ok;
+    const frf::StateSpace plant = frf::decoupled_state_space(frfkit::test::chain_of(c.plant));
+    const double oracle =
+        match::ffw::validate_tracking(plant, c.plant, options).max_error.angle_rad;
+    const match::ffw::ValidationResult got =
+        match::ffw::validate_tracking(plant, r.fit.model, options);
+    ASSERT_EQ(got.status, match::ffw::ValidationStatus::ok) << "#" << i;
+    const double e = got.max_error.angle_rad;
+    const match::ffw::TrackingSpread band = match::ffw::tracking_spread(
+        plant, r.fit.model, match::parameter_covariance(r.fit.std, r.fit.covariance), options,
+        {.draws = 100, .seed = 1});
+    const bool inside = e >= band.p5 && e <= band.p95;
+    held += inside ? 1 : 0;
+    // What identify predicts, knowing only its model: the band of plants drawn around it.
+    const match::ffw::TrackingSpread predicted = match::ffw::predicted_tracking(
+        r.fit.model, match::parameter_covariance(r.fit.std, r.fit.covariance), r.fit.model, options,
+        {.draws = 100, .seed = 1});
+    predicted_held += e >= predicted.p5 && e <= predicted.p95 ? 1 : 0;
+    const double bar = std::max(3.0 * oracle, 1e-4);
+    const bool is_near = e <= bar;
+    if (c.chirp.snr_db >= 40.0) {
+      ++near_cases;
+      near += is_near ? 1 : 0;
+      // Where the uncertainty predicts near-oracle tracking, the inverse must track so: a bias
+      // the std does not show would break it.
+      if (band.p95 <= bar) {
+        EXPECT_TRUE(is_near) << "#" << i;
+      }
+    }
+    std::cout << "#" << i << " " << match::to_string(match::model_type(c.plant)) << " "
+              << c.chirp.snr_db << " dB: max angle error " << e << " rad, oracle " << oracle
+              << ", p5-p50-p95 " << band.p5 << "-" << band.p50 << "-" << band.p95
+              << (inside ? "" : " (outside)") << ", predicted " << predicted.p5 << "-"
+              << predicted.p50 << "-" << predicted.p95 << "\n";
+  }
+  std::cout << "band holds the true-plant error in " << held << " of " << ok << "; within 3x of "
+            << "the oracle or 1e-4 rad in " << near << " of " << near_cases
+            << " >= 40 dB cases; the predicted band holds it in " << predicted_held << "\n";
+  EXPECT_GE(held, 0.9 * ok);
+  EXPECT_GE(predicted_held, 0.9 * ok);
+}
+
+// One test, so that the cases are identified once (ctest runs each test in its own process).
+TEST(Calibration, TheStdAndTheTrackingBandsMatchTheErrorsOverRandomPlants) {
+  const std::vector<Identified> cases = identify_cases();
+  check_std_calibration(cases);
+  check_tracking(cases);
 }
 
 }  // namespace

@@ -171,15 +171,15 @@ TEST_F(MatchCli, UnknownMethodIsRejected) {
 TEST_F(MatchCli, PlantOnlyModelIsRejected) {
   const fs::path frf = exact_frf(plant("thesis_fig_2_7"));
   expect_failure("match " + frf.string() + " --model multi_mass", 2,
-                 "frfkit match: --model: unknown inverse model 'multi_mass' (expected two_mass "
-                 "or three_mass)");
+                 "frfkit match: --model: unknown inverse model 'multi_mass' (expected two_mass, "
+                 "three_mass or auto)");
 }
 
 TEST_F(MatchCli, StrategyForAThreeMassModelIsRejected) {
   const fs::path frf = exact_frf(plant("thesis_fig_2_10"));
   expect_failure("match " + frf.string() + " --model three_mass --strategy highest_pair", 2,
-                 "frfkit match: --strategy: applies to --model two_mass only (three_mass uses "
-                 "the two lowest pairs)");
+                 "frfkit match: --strategy: applies to --model two_mass or auto only (three_mass "
+                 "uses the two lowest pairs)");
 }
 
 TEST_F(MatchCli, ExtrasWithoutAFitAreRejected) {

@@ -67,7 +67,7 @@ TEST(ValidationFile, BadTrajectoriesNameFileLineAndField) {
 }
 
 match::ffw::ValidationReport report(match::ffw::ValidationStatus status) {
-  match::ffw::ValidationReport r{"three_mass", "two_mass", {}, {}};
+  match::ffw::ValidationReport r{"three_mass", "two_mass", {}, {}, {}, {}};
   r.result.status = status;
   r.result.sample_rate_hz = 1000.0;
   r.result.duration_s = 6.0;

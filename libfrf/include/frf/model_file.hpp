@@ -4,6 +4,8 @@
 // identify) and read back through the same reader, with the same rules for every parameter.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,6 +44,16 @@ PlantModel read_plant_model(const std::string& path);
 /// The same from text; `name` stands for the file in error messages.
 PlantModel parse_plant_model(const std::string& text, const std::string& name);
 
+/// One inverse model's predicted max link angle error on the default move (docs/FORMATS.md §4
+/// `tracking` and `selection`; docs/MATH.md §13) [rad].
+struct PredictedTracking {
+  std::string model, method;              ///< "two_mass" … and the `--method` that made it
+  std::string status = "ok";              ///< or the match status that kept it out
+  double nominal = 0.0;                   ///< on the reference plant itself
+  double p5 = 0.0, p50 = 0.0, p95 = 0.0;  ///< over the plants drawn (+∞: unstable runs)
+  bool chosen = false;
+};
+
 /// Everything `match` and `identify` write (docs/FORMATS.md §4); match::model_file fills it from
 /// a match.
 struct ModelFile {
@@ -77,6 +89,19 @@ struct ModelFile {
   std::string frf_unit;
   /// `generator`, e.g. "frfkit 0.1.0".
   std::string generator;
+  /// `tracking`: this model's prediction (written when `tracking.model` is set), the model and
+  /// method of the reference the plants were drawn around, how many, from which seed, and the
+  /// servo gains; with --target-error the target [rad] and the record-length factor (NaN: more
+  /// data will not reach it).
+  PredictedTracking tracking;
+  std::string reference_model, reference_method;
+  std::size_t draws = 0;
+  std::uint64_t seed = 0;
+  double k_p = 0.0, k_v = 0.0, T_i = 0.0;
+  double target_error_rad = 0.0;  ///< 0: none asked
+  double record_factor = 0.0;
+  /// `selection` (--model auto): every candidate, the chosen one marked; empty writes none.
+  std::vector<PredictedTracking> selection;
 };
 
 /// Writes `m` as docs/FORMATS.md §4 atomically (write_file_atomically; "-" for stdout): format,

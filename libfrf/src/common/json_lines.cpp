@@ -2,11 +2,23 @@
 #include "common/json_lines.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include "frf/error.hpp"
 
 namespace frf {
+
+std::string read_json_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "file", std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 std::size_t line_at(const std::string& text, std::size_t pos) {
   pos = std::min(pos, text.size());

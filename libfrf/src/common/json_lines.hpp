@@ -15,6 +15,10 @@ struct JsonSource {
   std::string name;
 };
 
+/// The whole of the file `path`, the text the readers parse. Throws InputError(path, 0, "file",
+/// "cannot open: …") when it cannot be read.
+std::string read_json_text(const std::string& path);
+
 /// The line (from 1) of byte `pos` of `text` (the last line for pos past the end).
 std::size_t line_at(const std::string& text, std::size_t pos);
 

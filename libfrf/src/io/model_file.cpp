@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
+#include "common/finite_or_null.hpp"
 #include "common/json_lines.hpp"
 #include "frf/beam_fem.hpp"
 #include "frf/error.hpp"
@@ -268,6 +269,40 @@ ordered_json covariance_of(const ModelFile& m) {
   return {{"parameters", names}, {"matrix", rows}};
 }
 
+ordered_json predicted_of(const PredictedTracking& t) {
+  return {{"nominal", finite_or_null(t.nominal)},
+          {"p5", finite_or_null(t.p5)},
+          {"p50", finite_or_null(t.p50)},
+          {"p95", finite_or_null(t.p95)}};
+}
+
+/// `tracking` (docs/FORMATS.md §4).
+ordered_json tracking_of(const ModelFile& m) {
+  ordered_json t = {{"move", "default"},
+                    {"gains", {{"k_p", m.k_p}, {"k_v", m.k_v}, {"T_i", m.T_i}}},
+                    {"reference", {{"model", m.reference_model}, {"method", m.reference_method}}},
+                    {"draws", m.draws},
+                    {"seed", m.seed},
+                    {"max_error_angle_rad", predicted_of(m.tracking)}};
+  if (m.target_error_rad > 0.0) {
+    t["target_error_rad"] = m.target_error_rad;
+    t["record_factor"] = finite_or_null(m.record_factor);
+  }
+  return t;
+}
+
+/// `selection` (docs/FORMATS.md §4).
+ordered_json selection_of(const ModelFile& m) {
+  ordered_json candidates = ordered_json::array();
+  for (const PredictedTracking& c : m.selection) {
+    ordered_json j = {{"model", c.model}, {"method", c.method}, {"status", c.status}};
+    if (c.status == "ok") j["max_error_angle_rad"] = predicted_of(c);
+    j["chosen"] = c.chosen;
+    candidates.push_back(std::move(j));
+  }
+  return {{"by", "smallest predicted p95"}, {"candidates", candidates}};
+}
+
 }  // namespace
 
 void write_model_file(const std::string& path, const ModelFile& m) {
@@ -296,16 +331,14 @@ void write_model_file(const std::string& path, const ModelFile& m) {
   j["source"] = {{"file", m.source_file}, {"sha256", m.source_sha256}};
   if (!m.frf_unit.empty()) j["source"]["frf_unit"] = m.frf_unit;
   j["generator"] = m.generator;
+  if (!m.tracking.model.empty()) j["tracking"] = tracking_of(m);
+  if (!m.selection.empty()) j["selection"] = selection_of(m);
   const std::string text = j.dump(2);
   write_file_atomically(path, [&](std::ostream& os) { os << text << '\n'; });
 }
 
 PlantModel read_plant_model(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "file", std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_plant_model(text.str(), path);
+  return parse_plant_model(read_json_text(path), path);
 }
 
 }  // namespace frf

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <complex>
+#include <span>
 #include <string>
 #include <utility>
 #include <variant>
@@ -23,6 +24,10 @@ ModelType model_type(const InverseModel& m);
 /// The parameters as (name, value) in docs/FORMATS.md §4's order: J_m, J_g, k_g, d_g, or J_m, J_g,
 /// J_l, k_g, k_l, d_g, d_l.
 std::vector<std::pair<std::string, double>> named_parameters(const InverseModel& m);
+
+/// The model of type `type` with the values of named_parameters' order (4 or 7 of them; throws
+/// std::invalid_argument otherwise).
+InverseModel inverse_model(ModelType type, std::span<const double> values);
 
 /// As TwoMassParams::validate and ThreeMassParams::validate.
 void validate(const InverseModel& m);

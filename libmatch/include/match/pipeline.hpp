@@ -77,6 +77,15 @@ struct MatchOutcome {
 /// options.validate(), frf::extract_features and the fits). Thread safe, no file I/O.
 MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options);
 
+/// The features match_frf(frf, options) finds (its band and min_coherence), with its checks of
+/// the options and the FRF.
+frf::Features match_features(const frf::Frf& frf, const MatchOptions& options);
+
+/// match_frf with the features already found (match_features(frf, options), or another model's
+/// match of the same FRF): a second model or method costs only its own matching.
+MatchOutcome match_frf(const frf::Frf& frf, const frf::Features& features,
+                       const MatchOptions& options);
+
 /// What `match` and `identify` write for an ok `outcome` of match_frf(…, options)
 /// (docs/FORMATS.md §4): the parameters, the pairs matched, the std, the fit's method, start,
 /// band and quality, and the extras that were fitted. The source and generator are the

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "match/feedforward.hpp"
+#include "match/tracking_uncertainty.hpp"
 #include "match/trajectory.hpp"
 #include "match/validate.hpp"
 
@@ -40,12 +41,18 @@ struct ValidationReport {
   std::string inverse;        ///< inverse_name()
   ValidationOptions options;  ///< what was run
   ValidationResult result;
+  /// `validate --uncertainty N --seed S`: how the inverse models were drawn from the model
+  /// file's covariance, and the spread of their max angle errors on the same plant.
+  std::optional<DrawOptions> draw;
+  TrackingSpread spread;
 };
 
 /// docs/FORMATS.md §6 as one JSON object's text: format frfkit.validation/1, plant, inverse,
 /// feedforward, compensation, gains {k_p, k_v, T_i}, sample_rate_hz, duration_s, then
 /// max_error and rms_error {angle_rad, speed_rad_s, acceleration_rad_s2} and status "ok", or
-/// status "unstable" and its reason without error figures. Shortest round-trip digits.
+/// status "unstable" and its reason without error figures; with `draw`, `uncertainty` {draws,
+/// seed, unstable_draws, max_error_angle_rad {p5, p50, p95} (null where +∞),
+/// nominal_within_p5_p95}. Shortest round-trip digits.
 std::string validation_result_json(const ValidationReport& report);
 
 /// Writes validation_result_json atomically (frf::write_file_atomically; "-" for stdout).

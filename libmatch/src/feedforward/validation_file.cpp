@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
+#include "common/finite_or_null.hpp"
 #include "common/json_lines.hpp"
 #include "frf/error.hpp"
 #include "match/inverse_model.hpp"
@@ -49,16 +50,6 @@ class Reader {
   const std::string& text_;
   std::string name_;
 };
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw frf::InputError(path, 0, "file", std::string("cannot open: ") + std::strerror(errno));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 ordered_json errors_json(const TrackingErrors& e) {
   return {{"angle_rad", e.angle_rad},
@@ -110,7 +101,7 @@ TrajectoryOptions parse_trajectory(const std::string& text, const std::string& n
 }
 
 TrajectoryOptions read_trajectory_file(const std::string& path) {
-  return parse_trajectory(read_text(path), path);
+  return parse_trajectory(frf::read_json_text(path), path);
 }
 
 std::optional<InverseModel> read_validation_inverse(const std::string& path) {
@@ -127,6 +118,24 @@ std::string inverse_name(const std::optional<InverseModel>& inverse) {
   if (!inverse) return "none";
   return std::string(to_string(model_type(*inverse)));
 }
+
+namespace {
+
+ordered_json uncertainty_json(const ValidationReport& report) {
+  const TrackingSpread& s = report.spread;
+  const double nominal = report.result.max_error.angle_rad;
+  const bool ok = report.result.status == ValidationStatus::ok;
+  return {{"draws", s.draws},
+          {"seed", report.draw->seed},
+          {"unstable_draws", s.unstable},
+          {"max_error_angle_rad",
+           {{"p5", frf::finite_or_null(s.p5)},
+            {"p50", frf::finite_or_null(s.p50)},
+            {"p95", frf::finite_or_null(s.p95)}}},
+          {"nominal_within_p5_p95", ok && nominal >= s.p5 && nominal <= s.p95}};
+}
+
+}  // namespace
 
 std::string validation_result_json(const ValidationReport& report) {
   const ValidationOptions& o = report.options;
@@ -146,6 +155,7 @@ std::string validation_result_json(const ValidationReport& report) {
   }
   j["status"] = std::string(to_string(r.status));
   if (r.status != ValidationStatus::ok) j["reason"] = r.reason;
+  if (report.draw) j["uncertainty"] = uncertainty_json(report);
   return j.dump(2);
 }
 

@@ -1,10 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "match/inverse_model.hpp"
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +22,15 @@ std::vector<std::pair<std::string, double>> named_parameters(const InverseModel&
   const auto& p = std::get<ThreeMassParams>(m);
   return {{"J_m", p.J_m}, {"J_g", p.J_g}, {"J_l", p.J_l}, {"k_g", p.k_g},
           {"k_l", p.k_l}, {"d_g", p.d_g}, {"d_l", p.d_l}};
+}
+
+InverseModel inverse_model(ModelType type, std::span<const double> v) {
+  if (type == ModelType::two_mass && v.size() == 4) return TwoMassParams{v[0], v[1], v[2], v[3]};
+  if (type == ModelType::three_mass && v.size() == 7) {
+    return ThreeMassParams{v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
+  }
+  throw std::invalid_argument("inverse_model: " + std::to_string(v.size()) + " values for " +
+                              std::string(to_string(type)));
 }
 
 void validate(const InverseModel& m) {
@@ -74,13 +80,7 @@ InverseModel parse_inverse_model(const std::string& text, const std::string& nam
 }
 
 InverseModel read_inverse_model(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw frf::InputError(path, 0, "file", std::string("cannot open: ") + std::strerror(errno));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_inverse_model(text.str(), path);
+  return parse_inverse_model(frf::read_json_text(path), path);
 }
 
 }  // namespace match

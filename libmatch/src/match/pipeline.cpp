@@ -263,7 +263,7 @@ std::optional<MatchOptions::Method> match_method_from_string(std::string_view na
   return kMethods.value(name);
 }
 
-MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
+frf::Features match_features(const frf::Frf& frf, const MatchOptions& options) {
   options.validate();
   static_cast<void>(options_for(frf));  // the FRF's hold and rate are read before any work
   if (const auto output = frf::find_meta(frf.metadata, "output"); output && *output != "acc_m") {
@@ -273,12 +273,22 @@ MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
                               "inverse model is matched to the motor-side FRF tau_m -> acc_m "
                               "(docs/MATH.md §2, §3); estimate it from a motor-side output");
   }
-  MatchOutcome out;
   frf::FeatureOptions fo;
   fo.band_lo_hz = options.band_lo_hz;
   fo.band_hi_hz = options.band_hi_hz;
   fo.min_coherence = options.min_coherence;
-  out.features = frf::extract_features(frf, fo);
+  return frf::extract_features(frf, fo);
+}
+
+MatchOutcome match_frf(const frf::Frf& frf, const MatchOptions& options) {
+  return match_frf(frf, match_features(frf, options), options);
+}
+
+MatchOutcome match_frf(const frf::Frf& frf, const frf::Features& features,
+                       const MatchOptions& options) {
+  options.validate();
+  MatchOutcome out;
+  out.features = features;
   const frf::Features& feat = out.features;
   out.fit.start = "features";
   out.fit.band_lo_hz = feat.band_lo_hz;

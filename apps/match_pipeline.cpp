@@ -201,7 +201,7 @@ Outcome success(const MatchSource& source, const match::ModelChoice& mc, const f
 void add_match_options(CLI::App& app, MatchFlags& flags) {
   app.add_option("--model", flags.model,
                  "Inverse model: two_mass, three_mass, or auto (the closed form or the fit of "
-                 "either, whichever predicts the smallest p95 tracking error, docs/MATH.md §13)")
+                 "either, whichever predicts the smallest p95 tracking error, docs/MATH.md §14)")
       ->capture_default_str();
   app.add_option("--strategy", flags.strategy,
                  "Pair a two_mass model is matched to: lowest_pair (default), terminal_pair, "
@@ -219,7 +219,7 @@ void add_match_options(CLI::App& app, MatchFlags& flags) {
                "1 still)");
   app.add_option("--target-error", flags.target_error,
                  "Also say how much longer a record would bring the predicted p95 max angle "
-                 "error to RAD (docs/MATH.md §13)");
+                 "error to RAD (docs/MATH.md §14)");
   app.add_option("--min-coherence", flags.min_coherence,
                  "Lines below it are not used for the features")
       ->capture_default_str();

@@ -47,7 +47,7 @@ using match::ffw::CompensationMode;
 constexpr CompensationMode kNone = CompensationMode::none;
 constexpr CompensationMode kAngle = CompensationMode::angle;
 
-// docs/MATH.md §13. Multi-mass: the thesis's chains cannot be rebuilt (unstated tip inertia), the
+// docs/MATH.md §14. Multi-mass: the thesis's chains cannot be rebuilt (unstated tip inertia), the
 // closest chain is Appendix D's lumped link; FEM: frfkit's beam_fem presets stand in for the
 // thesis's ADAMS model.
 const std::vector<RowSpec> kRows = {

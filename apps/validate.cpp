@@ -209,7 +209,7 @@ Command add_validate(CLI::App& root) {
   CLI::Option* uncertainty = app->add_option(
       "--uncertainty", flags->uncertainty,
       "Also run N inverse models drawn from the model file's covariance (N >= 20) and report the "
-      "p5, p50 and p95 of their max angle error (docs/MATH.md §13)");
+      "p5, p50 and p95 of their max angle error (docs/MATH.md §14)");
   app->add_option("--seed", flags->seed, "Seed of the --uncertainty draws")
       ->needs(uncertainty)
       ->capture_default_str();

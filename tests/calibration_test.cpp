@@ -122,7 +122,7 @@ void check_std_calibration(const std::vector<Identified>& cases) {
   EXPECT_GE(within, 0.95 * total);
 }
 
-// Tracking (issue 15, docs/MATH.md §13): each identified inverse run in closed loop on its true
+// Tracking (issue 15, docs/MATH.md §14): each identified inverse run in closed loop on its true
 // plant (the thesis's lumped gains, the default move), beside the true plant's own inverse (the
 // oracle); and the p5–p95 band of validate --uncertainty's draws (100, seed 1) must hold that
 // true-plant error in at least 90 % of the cases.

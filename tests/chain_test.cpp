@@ -134,9 +134,9 @@ double first_mode_rad_s(const frf::Chain& chain) {
   return std::sqrt(es.eigenvalues()(1));
 }
 
-// Thesis multi-mass parameters (docs/MATH.md §13, Appendix D).
+// Thesis multi-mass parameters (docs/MATH.md §14, Appendix D).
 frf::LumpedLink thesis_multi_mass(int elements) {
-  // Thesis Appendix D (docs/MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
+  // Thesis Appendix D (docs/MATH.md §14): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
   frf::LumpedLink link{6e-3, 30e-3, 65.0, 30e-3, 60e-3, 20.0, 30e-3};
   link.elements = elements;
   return link;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Closed-form matching (docs/MATH.md §8) from the undamped frequencies of the thesis's parameter
-// sets (docs/MATH.md §13), the Appendix E.1 iteration's convergence and divergence, the strategies
+// sets (docs/MATH.md §14), the Appendix E.1 iteration's convergence and divergence, the strategies
 // of Table 4.3, the statuses when no positive solution exists, and the parameter FRFs against
 // the chain state spaces (docs/MATH.md §2–§3).
 #include "match/closed_form.hpp"

@@ -34,7 +34,7 @@ constexpr Eigen::Index kPosL = 3;
 using frfkit::test::chain_pairs;
 using frfkit::test::Truth;
 
-// Fig 2.7 and Fig 2.10 (docs/MATH.md §13; datasets/plants/thesis_fig_2_7.json, …_2_10.json).
+// Fig 2.7 and Fig 2.10 (docs/MATH.md §14; datasets/plants/thesis_fig_2_7.json, …_2_10.json).
 constexpr double kJm = 6e-3, kJg = 30e-3, kDg = 30e-3, kKg = 5.0;
 constexpr double kJl = 60e-3, kKl = 5.0, kDl = 30e-3;
 

@@ -114,7 +114,7 @@ void expect_sections(const std::vector<frf::Section>& got, const std::vector<Tru
   }
 }
 
-// Fig 2.7 (docs/MATH.md §13) and its closed forms (docs/MATH.md §2).
+// Fig 2.7 (docs/MATH.md §14) and its closed forms (docs/MATH.md §2).
 constexpr double kJm = 6e-3, kJg = 30e-3, kDg = 30e-3, kKg = 5.0;
 constexpr double kJl = 60e-3, kKl = 5.0, kDl = 30e-3;
 

@@ -20,7 +20,7 @@ namespace {
 
 constexpr Eigen::Index kPosL = 3;  // row of frf::kChainOutputs
 
-// docs/MATH.md §13, Fig 2.10 and Fig 2.7.
+// docs/MATH.md §14, Fig 2.10 and Fig 2.7.
 const match::ThreeMassParams kFig210{
     .J_m = 6e-3, .J_g = 30e-3, .J_l = 60e-3, .k_g = 5.0, .k_l = 5.0, .d_g = 30e-3, .d_l = 30e-3};
 const match::TwoMassParams kFig27{.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3};

@@ -30,7 +30,7 @@ constexpr Eigen::Index kAccM = 2;  // row of the chain state spaces
 frf::Chain fig_2_7() { return frf::two_mass_chain(frfkit::test::kFig2_7); }
 frf::Chain fig_2_10() { return frf::three_mass_chain(frfkit::test::kFig2_10); }
 
-// Thesis multi-mass parameters (docs/MATH.md §13, Appendix D).
+// Thesis multi-mass parameters (docs/MATH.md §14, Appendix D).
 frf::Chain thesis_lumped(int elements, double d_l = 30e-3) {
   frf::LumpedLink link;
   link.J_m = 6e-3;

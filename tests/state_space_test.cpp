@@ -218,7 +218,7 @@ TEST(StateSpace, DiscretisedPolesAreTheExponentialsOfTheContinuousOnes) {
 // so the exact Φ has the block [1 T; 0 1] there and Γ0 = [T²/2; T] / J_tot, however stiff
 // the elastic part. On the 15-element thesis chain ‖A T‖ ≈ 1.4e4.
 TEST(StateSpace, DiscretiseKeepsTheRigidBodyBlockOfAStiffChainExact) {
-  // Thesis Appendix D (docs/MATH.md §13): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
+  // Thesis Appendix D (docs/MATH.md §14): J_m, J_g, k_g, d_g, J_l, k_l, d_l.
   frf::LumpedLink link{6e-3, 30e-3, 65.0, 30e-3, 60e-3, 20.0, 30e-3};
   link.elements = 15;
   const frf::Chain chain = frf::lumped_link_chain(link);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// How long to measure (issue 15, docs/MATH.md §13): `--target-error` takes the parameters' std
+// How long to measure (issue 15, docs/MATH.md §14): `--target-error` takes the parameters' std
 // to go as 1/√T, T the record length; the issue's 1/√(T·SNR) (SNR the output's power ratio) is
 // checked here against
 // simulations of the thesis's Fig 2.10 three-mass plant (foh, linear chirp 0.1–20 Hz, LPM and the

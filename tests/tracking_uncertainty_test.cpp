@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Inverse models drawn from a fit's covariance and what they mean for tracking (docs/MATH.md §13):
+// Inverse models drawn from a fit's covariance and what they mean for tracking (docs/MATH.md §14):
 // the draws have the covariance asked for, the spread of a model known exactly is its own run,
 // and record_factor_for's factor brings the p95 to the target.
 #include <gtest/gtest.h>

@@ -25,7 +25,7 @@
 
 namespace {
 
-// docs/MATH.md §13.
+// docs/MATH.md §14.
 const match::TwoMassParams kFig27{.J_m = 6e-3, .J_g = 30e-3, .k_g = 5.0, .d_g = 30e-3};
 const match::TwoMassParams kAppB32{.J_m = 6e-3, .J_g = 30e-3, .k_g = 32.0, .d_g = 30e-3};
 const match::ThreeMassParams kFig210{
@@ -69,7 +69,7 @@ TEST(Validate, PidOnlyErrorsAreWithin3PercentOfMath11OnItsFourPlants) {
   }
 }
 
-// docs/MATH.md §13 / Table 4.1: 0.004 rad two-on-two and three-on-three with the thesis's inverse.
+// docs/MATH.md §14 / Table 4.1: 0.004 rad two-on-two and three-on-three with the thesis's inverse.
 TEST(Validate, ThesisFeedforwardVariantReproducesTheThesisAngleErrorsWithin1Point5) {
   const match::ffw::ValidationResult two =
       run(plant(kFig27), kFig27, match::ffw::FeedforwardKind::thesis);

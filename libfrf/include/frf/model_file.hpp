@@ -45,7 +45,7 @@ PlantModel read_plant_model(const std::string& path);
 PlantModel parse_plant_model(const std::string& text, const std::string& name);
 
 /// One inverse model's predicted max link angle error on the default move (docs/FORMATS.md §4
-/// `tracking` and `selection`; docs/MATH.md §13) [rad].
+/// `tracking` and `selection`; docs/MATH.md §14) [rad].
 struct PredictedTracking {
   std::string model, method;              ///< "two_mass" … and the `--method` that made it
   std::string status = "ok";              ///< or the match status that kept it out

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The model that tracks best (docs/MATH.md §13): `match` and `identify` predict the tracking of
+// The model that tracks best (docs/MATH.md §14): `match` and `identify` predict the tracking of
 // the inverse they write from the fit's covariance, and with `--model auto` choose between the
 // closed form and the full fit, two_mass and three_mass, by that prediction.
 #pragma once

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// What a model's uncertainty means for the controller (docs/MATH.md §13): inverse models drawn
+// What a model's uncertainty means for the controller (docs/MATH.md §14): inverse models drawn
 // from the fit's covariance, each run in closed loop on a plant, give the spread of the max
 // tracking error a repeated identification would give.
 #pragma once
@@ -17,7 +17,7 @@
 namespace match::ffw {
 
 /// How many models are drawn, from which seed, and the covariance's scale (1: as fitted; s < 1
-/// stands for a record 1/s times longer, since the std goes as 1/√T, docs/MATH.md §13).
+/// stands for a record 1/s times longer, since the std goes as 1/√T, docs/MATH.md §14).
 struct DrawOptions {
   std::size_t draws = 200;
   std::uint64_t seed = 1;
@@ -53,7 +53,7 @@ TrackingSpread tracking_spread(const frf::StateSpace& plant, const InverseModel&
                                const ValidationOptions& options, const DrawOptions& draw);
 
 /// What an identified model predicts for the tracking of `inverse` on the true plant, which it
-/// knows only as `reference` within `covariance` (docs/MATH.md §13): the max angle error of
+/// knows only as `reference` within `covariance` (docs/MATH.md §14): the max angle error of
 /// `inverse` run on the plants of draw_models(reference, covariance, draw) (their
 /// frf::decoupled_state_space). For inverse = reference its spread is tracking_spread's on the
 /// true plant, to first order. Thread safe; cost draws × one validation run.
@@ -62,7 +62,7 @@ TrackingSpread predicted_tracking(const InverseModel& reference,
                                   const InverseModel& inverse, const ValidationOptions& options,
                                   const DrawOptions& draw);
 
-/// How much more data brings the p95 of predicted_tracking to `target_rad` (docs/MATH.md §13):
+/// How much more data brings the p95 of predicted_tracking to `target_rad` (docs/MATH.md §14):
 /// the factor f = 1/s on the record length at which the p95 with the covariance scaled by s
 /// equals the target (the std goes as 1/√T; not as 1/√SNR, whose gain the fit's weight floor
 /// limits, tests/std_scaling_test.cpp), by bisection on log s in [1e-6, 1e2] with the

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "common/text.hpp"
 #include "frf/error.hpp"
 #include "frf/model_file.hpp"
 #include "match/parameter_covariance.hpp"

@@ -15,51 +15,49 @@ namespace {
 
 using nlohmann::json;
 
-[[noreturn]] void fail(const std::string& text, const std::string& name, const std::string& key,
+[[noreturn]] void fail(const frf::JsonSource& src, const std::string& key,
                        const std::string& reason) {
-  std::size_t line = frf::line_of_key(text, key, "covariance");
-  if (line == 0) line = frf::line_of_key(text, "covariance");
-  throw frf::InputError(name, line, "covariance." + key, reason);
+  std::size_t line = frf::line_of_key(src.text, key, "covariance");
+  if (line == 0) line = frf::line_of_key(src.text, "covariance");
+  throw frf::InputError(src.name, line, "covariance." + key, reason);
 }
 
-std::vector<std::string> read_names(const json& cov, const std::string& text,
-                                    const std::string& name) {
+std::vector<std::string> read_names(const json& cov, const frf::JsonSource& src) {
   const auto it = cov.find("parameters");
   if (it == cov.end() || !it->is_array() || it->empty()) {
-    fail(text, name, "parameters", "needs a non-empty array of parameter names");
+    fail(src, "parameters", "needs a non-empty array of parameter names");
   }
   std::vector<std::string> names;
   for (const json& n : *it) {
     if (!n.is_string() || n.get<std::string>().empty()) {
-      fail(text, name, "parameters", "every entry must be a parameter name, got " + n.dump());
+      fail(src, "parameters", "every entry must be a parameter name, got " + n.dump());
     }
     if (std::find(names.begin(), names.end(), n.get<std::string>()) != names.end()) {
-      fail(text, name, "parameters", "names " + n.dump() + " twice");
+      fail(src, "parameters", "names " + n.dump() + " twice");
     }
     names.push_back(n.get<std::string>());
   }
   return names;
 }
 
-Eigen::MatrixXd read_matrix(const json& cov, std::size_t p, const std::string& text,
-                            const std::string& name) {
+Eigen::MatrixXd read_matrix(const json& cov, std::size_t p, const frf::JsonSource& src) {
   const auto it = cov.find("matrix");
   if (it == cov.end() || !it->is_array() || it->size() != p) {
-    fail(text, name, "matrix", "needs " + std::to_string(p) + " rows, one per parameter");
+    fail(src, "matrix", "needs " + std::to_string(p) + " rows, one per parameter");
   }
   const auto n = static_cast<Eigen::Index>(p);
   Eigen::MatrixXd m(n, n);
   for (Eigen::Index a = 0; a < n; ++a) {
     const json& row = (*it)[static_cast<std::size_t>(a)];
     if (!row.is_array() || row.size() != p) {
-      fail(text, name, "matrix",
+      fail(src, "matrix",
            "row " + std::to_string(a + 1) + " needs " + std::to_string(p) + " numbers, got " +
                (row.is_array() ? std::to_string(row.size()) : row.dump()));
     }
     for (Eigen::Index b = 0; b < n; ++b) {
       const json& v = row[static_cast<std::size_t>(b)];
       if (!v.is_number() || !std::isfinite(v.get<double>())) {
-        fail(text, name, "matrix",
+        fail(src, "matrix",
              "entry (" + std::to_string(a + 1) + ", " + std::to_string(b + 1) +
                  ") must be a finite number, got " + v.dump());
       }
@@ -69,10 +67,10 @@ Eigen::MatrixXd read_matrix(const json& cov, std::size_t p, const std::string& t
   return m;
 }
 
-void check_matrix(const Eigen::MatrixXd& m, const std::string& text, const std::string& name) {
+void check_matrix(const Eigen::MatrixXd& m, const frf::JsonSource& src) {
   for (Eigen::Index a = 0; a < m.rows(); ++a) {
     if (m(a, a) < 0.0) {
-      fail(text, name, "matrix",
+      fail(src, "matrix",
            "variance " + std::to_string(a + 1) + " is negative, " + frf::format_double(m(a, a)));
     }
   }
@@ -80,7 +78,7 @@ void check_matrix(const Eigen::MatrixXd& m, const std::string& text, const std::
     for (Eigen::Index b = 0; b < a; ++b) {
       const double scale = std::sqrt(m(a, a) * m(b, b));
       if (std::abs(m(a, b) - m(b, a)) > 1e-9 * scale) {
-        fail(text, name, "matrix",
+        fail(src, "matrix",
              "not symmetric at (" + std::to_string(a + 1) + ", " + std::to_string(b + 1) + ")");
       }
     }
@@ -119,10 +117,11 @@ std::optional<ParameterCovariance> parse_parameter_covariance(const std::string&
     throw frf::InputError(name, frf::line_of_key(text, "covariance"), "covariance",
                           "must be an object {parameters, matrix}");
   }
+  const frf::JsonSource src{text, name};
   ParameterCovariance out;
-  out.names = read_names(*cov, text, name);
-  out.matrix = read_matrix(*cov, out.names.size(), text, name);
-  check_matrix(out.matrix, text, name);
+  out.names = read_names(*cov, src);
+  out.matrix = read_matrix(*cov, out.names.size(), src);
+  check_matrix(out.matrix, src);
   return out;
 }
 

@@ -57,8 +57,9 @@ Eigen::MatrixXd middle(const Eigen::MatrixXd& g, std::size_t bandwidth) {
 
 }  // namespace
 
-bool fit_covariance(const LineResiduals& residuals, std::vector<double> x,
-                    const std::vector<int>& free_index, std::size_t lines, Eigen::MatrixXd& out) {
+bool fit_covariance(const LineResiduals& residuals, const LineJacobian& jacobian,
+                    std::vector<double> x, const std::vector<int>& free_index, std::size_t lines,
+                    Eigen::MatrixXd& out) {
   const auto k = static_cast<Eigen::Index>(lines);
   const auto p = static_cast<Eigen::Index>(free_index.size());
   const double n = 2.0 * static_cast<double>(lines);
@@ -66,7 +67,14 @@ bool fit_covariance(const LineResiduals& residuals, std::vector<double> x,
   Eigen::VectorXd r(2 * k);
   if (!residuals(x.data(), r.data()) || !r.allFinite()) return false;
   Eigen::MatrixXd jac(2 * k, p);
-  if (!line_jacobian(residuals, x, r, free_index, jac)) return false;
+  if (jacobian) {
+    Eigen::MatrixXd all;
+    if (!jacobian(x.data(), all) || !all.allFinite()) return false;
+    for (Eigen::Index c = 0; c < p; ++c)
+      jac.col(c) = all.col(free_index[static_cast<std::size_t>(c)]);
+  } else if (!line_jacobian(residuals, x, r, free_index, jac)) {
+    return false;
+  }
   Eigen::VectorXd scale(p);
   for (Eigen::Index c = 0; c < p; ++c) {
     const double norm = jac.col(c).norm();

@@ -160,6 +160,34 @@ class ContinuousCost final : public ceres::CostFunction {
     return sweep(x, r, nullptr, rr);
   }
 
+  /// The Jacobian of line_residuals at x into jac (2K × kSize, the real rows then the
+  /// imaginary ones), analytically: J_k = Σ_a K_{·a} X_f(k) (jω_k)^j over the basis a = (f, j)
+  /// of the line factors (docs/MATH.md §8.1, §8.4), one sweep and one product. False when not
+  /// finite.
+  bool line_jacobian(const double* x, Eigen::MatrixXd& jac) const {
+    const Coefficients c = coefficients(x);
+    const auto k = static_cast<Eigen::Index>(lines_->size());
+    Eigen::Matrix<double, Eigen::Dynamic, kBasis> b_re(k, kBasis), b_im(k, kBasis);
+    for (Eigen::Index i = 0; i < k; ++i) {
+      const auto line = static_cast<std::size_t>(i);
+      const double w = lines_->omega[line];
+      const auto X = line_factors(c, model_at(c, line), w, lines_->sqrt_w[line]);
+      for (int f = 0; f < kFamilies; ++f) {
+        std::complex<double> v = X[static_cast<std::size_t>(f)];  // X_f (jω)^0
+        for (int j = 0; j <= m; ++j) {
+          b_re(i, f * (m + 1) + j) = v.real();
+          b_im(i, f * (m + 1) + j) = v.imag();
+          v *= std::complex<double>(0.0, w);
+        }
+      }
+    }
+    const Derivatives K = derivatives(x);
+    jac.resize(2 * k, L::kSize);
+    jac.topRows(k).noalias() = b_re * K.transpose();
+    jac.bottomRows(k).noalias() = b_im * K.transpose();
+    return jac.allFinite();
+  }
+
   bool Evaluate(double const* const* parameters, double* r, double** jacobians) const override {
     const double* x = parameters[0];
     std::size_t s = 0;
@@ -291,19 +319,26 @@ class ContinuousCost final : public ceres::CostFunction {
     }
   }
 
-  /// The model and its log error at line i.
-  LineValues at_line(const Coefficients& c, std::size_t i) const {
+  /// The model at line i: N, den and |den|² (the log errors left 0).
+  LineValues model_at(const Coefficients& c, std::size_t i) const {
     const double w = lines_->omega[i];
     const double u = -w * w;
     LineValues v;
     v.n = at_j_omega(c.n, w, u);
     v.den = at_j_omega(c.d, w, u);
-    std::complex<double> num = v.n;
     if constexpr (kExtras) {
-      num = {-w * v.n.imag(), w * v.n.real()};  // sN
       v.den = {-w * v.den.imag() + c.d_m * v.n.real(), w * v.den.real() + c.d_m * v.n.imag()};
     }
     v.den2 = std::norm(v.den);
+    return v;
+  }
+
+  /// The model and its log error at line i.
+  LineValues at_line(const Coefficients& c, std::size_t i) const {
+    const double w = lines_->omega[i];
+    LineValues v = model_at(c, i);
+    std::complex<double> num = v.n;
+    if constexpr (kExtras) num = {-w * v.n.imag(), w * v.n.real()};  // sN
     v.log_error = log_magnitude_error(std::norm(num), v.den2, lines_->mag2[i], lines_->log_mag[i]);
     const std::complex<double> unwind(lines_->unwind_re[i], lines_->unwind_im[i]);
     const std::complex<double> q = num * std::conj(v.den) * unwind;  // |G_θ/Ĝ| e^{j phase error}
@@ -376,8 +411,11 @@ class ContinuousCost final : public ceres::CostFunction {
 
   /// slot.r and slot.jac (the square-root information form) at the slot's x from its factors
   /// and rr; false when JᵀJ is not finite.
-  bool reduce(const double* x, Slot& slot) const {
-    // K: the coefficients' derivatives in log θ, θ_i on the i-th dual part.
+  using Derivatives = Eigen::Matrix<double, L::kSize, kBasis>;
+
+  /// K: the derivatives in x of the basis coefficients (family f, power j at column f(m + 1) + j):
+  /// the coefficients of N and D in log θ (θ_i on the i-th dual part), and the extras'.
+  static Derivatives derivatives(const double* x) {
     using Jet = ceres::Jet<double, np>;
     std::array<Jet, np> p;
     for (int i = 0; i < np; ++i) {
@@ -388,7 +426,7 @@ class ContinuousCost final : public ceres::CostFunction {
     std::array<Jet, m + 1> nj;
     std::array<Jet, m + 1> dj;
     Model<M>::polynomials(p.data(), nj.data(), dj.data());
-    Eigen::Matrix<double, L::kSize, kBasis> K = Eigen::Matrix<double, L::kSize, kBasis>::Zero();
+    Derivatives K = Derivatives::Zero();
     for (int j = 0; j <= m; ++j) {
       K.template block<np, 1>(0, j) = nj[static_cast<std::size_t>(j)].v;
       K.template block<np, 1>(0, j + m + 1) = dj[static_cast<std::size_t>(j)].v;
@@ -397,6 +435,11 @@ class ContinuousCost final : public ceres::CostFunction {
       K(L::kDelay, 2 * (m + 1) + 1) = 1.0;  // −s: family −1 at power 1
       K(L::kFriction, 3 * (m + 1)) = 1.0;   // −N/Q at power 0
     }
+    return K;
+  }
+
+  bool reduce(const double* x, Slot& slot) const {
+    const Derivatives K = derivatives(x);
     // The line sums Σ_k ω_k^p (column of factors_) in one product: p ≤ 2m for the pairs, p ≤ m
     // used for X_f r̄.
     const Eigen::Matrix<double, kPowers, kColumns> sums = powers_.transpose() * slot.factors;

@@ -68,6 +68,7 @@ double cost_at(const ceres::CostFunction& cost, const double* x, std::vector<dou
 struct Cost {
   ceres::CostFunction* function;  // owned by the ceres::Problem it is added to
   std::function<bool(const double*, double*)> line_residuals;
+  LineJacobian line_jacobian;  // analytic for the continuous model; empty: forward differences
 };
 
 template <ModelType M, bool kExtras>
@@ -78,10 +79,12 @@ Cost make_cost(const FitLines& lines) {
     using F = SampledResiduals<M, kExtras>;
     return {new ceres::NumericDiffCostFunction<F, ceres::CENTRAL, ceres::DYNAMIC, L::kSize>(
                 new F{&lines}, ceres::TAKE_OWNERSHIP, residuals),
-            F{&lines}};
+            F{&lines},
+            {}};
   }
   auto* cost = new ContinuousCost<M, kExtras>(&lines);
-  return {cost, [cost](const double* x, double* r) { return cost->line_residuals(x, r); }};
+  return {cost, [cost](const double* x, double* r) { return cost->line_residuals(x, r); },
+          [cost](const double* x, Eigen::MatrixXd& jac) { return cost->line_jacobian(x, jac); }};
 }
 
 /// Which variables a solve fits: every θ with fit_all, else only the dampings; and the extras
@@ -205,7 +208,7 @@ void covariance(const Cost& cost, const std::vector<double>& x,
                 const std::vector<int>& free_index, std::size_t lines, FitResult& result) {
   using L = Layout<M, kExtras>;
   Eigen::MatrixXd c;
-  if (!fit_covariance(cost.line_residuals, x, free_index, lines, c)) {
+  if (!fit_covariance(cost.line_residuals, cost.line_jacobian, x, free_index, lines, c)) {
     result.message += "; no standard deviations: the Jacobian is rank deficient at the solution";
     return;
   }

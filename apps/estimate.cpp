@@ -349,13 +349,15 @@ void to_acceleration(frf::Frf& result, int order, const std::string& hold, doubl
   } else {
     frf::differentiate(result, order);
   }
+  if (order > 0) result.set_meta("measured_quantity", order == 1 ? "velocity" : "position");
   if (order > 0 && hold == "zoh") {
     const double half = 0.5 / fs;
     frf::advance(result, half);
     result.set_meta("half_sample_removed_s", frf::format_double(half));
     notes.summary += "  " + notes.output_name +
                      " is sampled after the zoh torque step: its half-sample delay (" +
-                     frf::num(half * 1e3) + " ms) is removed and the FRF fitted as continuous\n";
+                     frf::num(half * 1e3) + " ms) is removed and the FRF fitted with the " +
+                     "sampled-data model of that sensor\n";
   }
 }
 

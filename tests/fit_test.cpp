@@ -66,6 +66,25 @@ frf::Frf sampled_frf(const Params& p, double fs, frf::Hold hold) {
   return out;
 }
 
+/// The FRF a speed (r = 1) or position (r = 2) sensor gives under `hold`, converted to
+/// acceleration as `estimate` converts it (docs/MATH.md §6.5): (jω)^r times the sampled-data FRF
+/// of the vel_m or pos_m row, and for zoh times e^{jωT/2}, by the discretised state space.
+template <class Params>
+frf::Frf sensor_frf(const Params& p, double fs, frf::Hold hold, int r) {
+  frf::Frf out;
+  out.freq_hz = test_freqs();
+  const std::vector<double> w = omegas(out.freq_hz);
+  const auto d = frf::discretise(frf::physical_state_space(p.chain()), 1.0 / fs, hold);
+  const Eigen::MatrixXcd h = frf::frequency_response(d, w);
+  for (Eigen::Index i = 0; i < h.cols(); ++i) {
+    const double wi = w[static_cast<std::size_t>(i)];
+    std::complex<double> g = h(2 - r, i) * std::pow(std::complex<double>(0.0, wi), r);
+    if (hold == frf::Hold::zoh) g *= std::polar(1.0, 0.5 * wi / fs);
+    out.G.push_back(g);
+  }
+  return out;
+}
+
 ThreeMassParams three_mass_of(const frf::Chain& c) {
   return {c.inertias[0],    c.inertias[1], c.inertias[2], c.stiffnesses[0],
           c.stiffnesses[1], c.dampings[0], c.dampings[1]};
@@ -217,6 +236,49 @@ TEST(FitFoh, PartialFractionModelEqualsTheDiscretisedStateSpace) {
   EXPECT_LT(worst_model_difference(kFig27, frf::Hold::foh), 1e-9);
   EXPECT_LT(worst_model_difference(kFig210, frf::Hold::foh), 1e-9);
   EXPECT_LT(worst_model_difference(appendix_c(65), frf::Hold::foh), 1e-9);
+}
+
+// A speed or position sensor's converted FRF (docs/MATH.md §6.5), (jω)^r (e^{jωT/2}) times the
+// hold's FRF of G/s^r, by partial fractions of G/s^{r+1} (zoh) or G/s^{r+2} (foh), against the
+// matrix exponential's vel_m and pos_m rows.
+TEST(FitSensor, PartialFractionModelEqualsTheDiscretisedStateSpace) {
+  for (const frf::Hold hold : {frf::Hold::zoh, frf::Hold::foh}) {
+    for (const int r : {1, 2}) {
+      SCOPED_TRACE(std::string(frf::to_string(hold)) + " order " + std::to_string(r));
+      const std::vector<double> w = omegas(test_freqs());
+      for (const ThreeMassParams& p : {kFig210, appendix_c(65)}) {
+        const auto model = match::sampled_motor_frf(p, w, 1e-3, hold, r);
+        const frf::Frf ref = sensor_frf(p, 1000.0, hold, r);
+        double worst = 0.0;
+        for (std::size_t i = 0; i < w.size(); ++i) {
+          worst = std::max(worst, std::abs(model[i] - ref.G[i]) / std::abs(ref.G[i]));
+        }
+        EXPECT_LT(worst, 1e-9);
+      }
+    }
+  }
+}
+
+// The zoh position path as a source of bias (issue 15): its converted FRF is G (1 − (ωT)²/24 +
+// …), and the continuous fit reads that as scale: on the exact FRF of Appendix C k_g = 65 over
+// test_freqs, J_m +0.0068 % and k_g +0.0070 % (measured; 0.04–0.05 % on the logs of the issue
+// under a 0.1–28 Hz sweep). The sensor's model recovers every parameter to 1e-6.
+TEST(FitSensor, ThePositionSensorsModelRecoversTheParametersAndTheContinuousOneDoesNot) {
+  const ThreeMassParams truth = appendix_c(65);
+  FitOptions o;
+  o.hold = frf::Hold::zoh;
+  o.sample_rate_hz = 1000.0;
+  o.sensor_order = 2;
+  const frf::Frf data = sensor_frf(truth, 1000.0, frf::Hold::zoh, 2);
+  const FitResult r = fit(data, damped_start(truth), o);
+  ASSERT_EQ(r.status, MatchStatus::ok) << r.message;
+  expect_relative(values(r), values(truth), 1e-6);
+  o.continuous = true;
+  const FitResult c = fit(data, damped_start(truth), o);
+  ASSERT_EQ(c.status, MatchStatus::ok) << c.message;
+  const auto& got = std::get<ThreeMassParams>(c.model);
+  EXPECT_NEAR(got.J_m / truth.J_m - 1.0, 6.8e-5, 1e-5);
+  EXPECT_NEAR(got.k_g / truth.k_g - 1.0, 7.0e-5, 1e-5);
 }
 
 template <class Params>

@@ -40,9 +40,14 @@ struct FitOptions {
   /// options_for().
   frf::Hold hold = frf::Hold::foh;
   double sample_rate_hz = 0.0;
-  /// G(jω) whatever the hold: a converted position or speed of a zoh log with its half-sample
-  /// delay removed (docs/MATH.md §6.5), which is neither hold's sampled-data FRF.
+  /// G(jω) whatever the hold (an FRF that states no sensor but its half-sample delay removed).
   bool continuous = false;
+  /// The sensor the FRF was converted from (docs/MATH.md §6.5): 0 the acceleration a runner logs
+  /// (with its direct term), 1 a speed, 2 a position sampled under the hold and converted by jω
+  /// or (jω)², a zoh one also advanced by half a sample; the sampled-data model is then that of
+  /// the sensor, (jω)^r (e^{jωT/2}) times the hold's FRF of G/s^r. From the FRF's
+  /// `measured_quantity` (options_for).
+  int sensor_order = 0;
   /// false: only the dampings (d_g, d_l) are fitted, the frequencies and inertias held at
   /// the start (the thesis's damping step, done from data).
   bool fit_all = true;
@@ -59,7 +64,7 @@ struct FitOptions {
   int max_iterations = 200;
 
   /// Throws frf::InputError("", 0, FLAG, REASON) for an empty or inverted band, a zoh hold
-  /// without a positive sample rate, or max_iterations < 1.
+  /// without a positive sample rate, a sensor order outside 0…2, or max_iterations < 1.
   void validate() const;
 
   /// The sample period [s] of the sampled-data model, or 0 for the continuous one.
@@ -104,13 +109,17 @@ struct FitResult {
 /// (zoh: of G(s)/s, foh: of G(s)/s², docs/MATH.md §6); the same as the acc_m row of
 /// frf::frequency_response(frf::discretise(physical_state_space(p.chain()), T, hold), ω). NaN
 /// where the poles repeat (a critically damped mode).
+/// With `sensor_order` 1 or 2 the FRF of a speed or position sensor converted to acceleration
+/// (FitOptions::sensor_order).
 std::vector<std::complex<double>> sampled_motor_frf(const TwoMassParams& p,
                                                     std::span<const double> omega_rad_s,
-                                                    double period_s, frf::Hold hold);
+                                                    double period_s, frf::Hold hold,
+                                                    int sensor_order = 0);
 /// The same for a three-mass model.
 std::vector<std::complex<double>> sampled_motor_frf(const ThreeMassParams& p,
                                                     std::span<const double> omega_rad_s,
-                                                    double period_s, frf::Hold hold);
+                                                    double period_s, frf::Hold hold,
+                                                    int sensor_order = 0);
 
 /// Fits a two-mass model to `frf` (motor acceleration over torque) from `start`.
 ///

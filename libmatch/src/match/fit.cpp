@@ -52,9 +52,10 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
   const double lo = result.band_lo_hz * (1.0 - kBandTolerance);
   const double hi = result.band_hi_hz * (1.0 + kBandTolerance);
   FitLines lines;
-  lines.period_s = options.sampled_period_s();
-  lines.hold = options.hold;
-  const bool sampled = lines.period_s > 0.0;
+  lines.form = {.period_s = options.sampled_period_s(),
+                .hold = options.hold,
+                .sensor_order = options.sensor_order};
+  const bool sampled = lines.form.period_s > 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double f = frf.freq_hz[i];
     if (f < lo || f > hi) continue;
@@ -70,7 +71,6 @@ FitLines select_lines(const frf::Frf& frf, const FitOptions& options, int parame
     lines.unwind_im.push_back(-frf.G[i].imag() * inv_abs);
     if (sampled) lines.phase.push_back(std::arg(frf.G[i]));  // only SampledResiduals uses it
     lines.sqrt_w.push_back(std::sqrt(w));
-    if (sampled) lines.z_inv.push_back(std::polar(1.0, -omega * lines.period_s));
   }
   if (lines.size() < static_cast<std::size_t>(parameters)) {
     fail("frf", "the band " + band_text(result.band_lo_hz, result.band_hi_hz) + " holds " +
@@ -113,8 +113,8 @@ FitResult fit(const frf::Frf& frf, const typename Api<M>::Params& start,
 }
 
 template <class Params>
-std::vector<Complex> sampled_frf_of(const Params& p, std::span<const double> omega, double period_s,
-                                    frf::Hold hold) {
+std::vector<Complex> sampled_frf_of(const Params& p, std::span<const double> omega,
+                                    const detail::SampledForm& form) {
   constexpr ModelType m =
       std::is_same_v<Params, TwoMassParams> ? ModelType::two_mass : ModelType::three_mass;
   using Model = detail::Model<m>;
@@ -122,10 +122,8 @@ std::vector<Complex> sampled_frf_of(const Params& p, std::span<const double> ome
   std::array<double, Model::kDegree + 1> n{};
   std::array<double, Model::kDegree + 1> d{};
   Model::polynomials(theta.data(), n.data(), d.data());
-  std::vector<Complex> z_inv(omega.size());
-  for (std::size_t i = 0; i < omega.size(); ++i) z_inv[i] = std::polar(1.0, -omega[i] * period_s);
   std::vector<Complex> out(omega.size());
-  if (!detail::sampled_frf(n, d, 0.0, period_s, hold, z_inv, out)) {
+  if (!detail::sampled_frf(n, d, 0.0, form, omega, out)) {
     for (Complex& v : out) {
       if (!(std::isfinite(v.real()) && std::isfinite(v.imag()))) {
         v = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
@@ -161,6 +159,9 @@ void FitOptions::validate() const {
   if (hold == frf::Hold::zoh && !(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
     fail("--fs", "a zoh hold needs a positive sample rate, got " + num(sample_rate_hz));
   }
+  if (sensor_order < 0 || sensor_order > 2) {
+    fail("sensor_order", "must be 0, 1 or 2, got " + std::to_string(sensor_order));
+  }
   if (max_iterations < 1) {
     fail("--max-iterations", "must be at least 1, got " + std::to_string(max_iterations));
   }
@@ -180,9 +181,18 @@ FitOptions options_for(const frf::Frf& frf, FitOptions base) {
     }
     base.hold = *h;
   }
-  // A sensor output of a zoh log with its half-sample delay removed is the continuous response
-  // to O((ωT)²), neither hold's sampled-data FRF (docs/MATH.md §6.5).
-  if (frf::find_meta(meta, "half_sample_removed_s")) base.continuous = true;
+  // A converted speed or position (docs/MATH.md §6.5): its sampled-data model. An FRF that says
+  // its half-sample delay was removed but not from which quantity (before measured_quantity was
+  // written) is fitted as continuous, to O((ωT)²).
+  if (const auto q = frf::find_meta(meta, "measured_quantity")) {
+    if (*q != "velocity" && *q != "position") {
+      throw frf::InputError(meta.file, meta.line("measured_quantity"), "measured_quantity",
+                            "unknown quantity '" + *q + "' (velocity or position)");
+    }
+    base.sensor_order = *q == "velocity" ? 1 : 2;
+  } else if (frf::find_meta(meta, "half_sample_removed_s")) {
+    base.continuous = true;
+  }
   if (const auto rate = frf::meta_number(meta, "sample_rate_hz")) {
     if (!(*rate > 0.0)) {
       throw frf::InputError(meta.file, meta.line("sample_rate_hz"), "sample_rate_hz",
@@ -194,14 +204,14 @@ FitOptions options_for(const frf::Frf& frf, FitOptions base) {
 }
 
 std::vector<Complex> sampled_motor_frf(const TwoMassParams& p, std::span<const double> omega_rad_s,
-                                       double period_s, frf::Hold hold) {
-  return sampled_frf_of(p, omega_rad_s, period_s, hold);
+                                       double period_s, frf::Hold hold, int sensor_order) {
+  return sampled_frf_of(p, omega_rad_s, {period_s, hold, sensor_order});
 }
 
 std::vector<Complex> sampled_motor_frf(const ThreeMassParams& p,
                                        std::span<const double> omega_rad_s, double period_s,
-                                       frf::Hold hold) {
-  return sampled_frf_of(p, omega_rad_s, period_s, hold);
+                                       frf::Hold hold, int sensor_order) {
+  return sampled_frf_of(p, omega_rad_s, {period_s, hold, sensor_order});
 }
 
 FitResult fit_two_mass(const frf::Frf& frf, const TwoMassParams& start, const FitOptions& options) {

@@ -25,14 +25,21 @@
 
 namespace match::detail {
 
+/// How a sampled FRF was measured: the hold of the torque, the sample period, and the sensor
+/// (0: the acceleration the runner logs, with its direct term; 1: a speed, 2: a position,
+/// converted by (jω)^r, and for a zoh log advanced by T/2, docs/MATH.md §6.5).
+struct SampledForm {
+  double period_s = 0.0;
+  frf::Hold hold = frf::Hold::zoh;
+  int sensor_order = 0;
+};
+
 /// The lines of the band with a non-zero weight: ω [rad/s], ln|Ĝ|, |Ĝ|², arg Ĝ, e^{−j arg Ĝ}
-/// (as cos, sin), √w_k and, for the sampled-data model (period_s > 0), z⁻¹ = e^{−jωT} and the hold.
+/// (as cos, sin), √w_k, and how the sampled-data model is formed (form.period_s > 0).
 struct FitLines {
   std::vector<double> omega, log_mag, mag2, phase, sqrt_w;
   std::vector<double> unwind_re, unwind_im;
-  std::vector<std::complex<double>> z_inv;
-  double period_s = 0.0;
-  frf::Hold hold = frf::Hold::zoh;
+  SampledForm form;  ///< period_s 0: the continuous model
   std::size_t size() const { return omega.size(); }
 };
 
@@ -496,17 +503,16 @@ class ContinuousCost final : public ceres::CostFunction {
 /// the companion matrix in s/ρ, ρ = |c_0/c_m|^{1/m}, then two Newton steps on the polynomial.
 std::vector<std::complex<double>> polynomial_roots(std::span<const double> c);
 
-/// The sampled-data FRF at z_k = e^{jω_k T} of G = sN/(sD + d_m N) (d_m = 0: G = N/D) with the
-/// input held by `hold` (docs/MATH.md §6), by partial fractions with Q = sD + d_m N: zoh,
-/// G_zoh(z) = (1 − z⁻¹) Z{G(s)/s} over G/s = N/Q = Σ_i r_i/(s − p_i) (a pole at 0 when d_m = 0);
-/// foh (the triangle hold), G_foh(z) = (1 − z⁻¹)²/(T z⁻¹) Z{G(s)/s²} over
-/// G/s² = N/(sQ) = Σ_i r_i/(s − p_i) + c₁/s + c₂/s², with Z{1/(s − p)} = 1/(1 − e^{pT} z⁻¹),
-/// Z{1/s} = 1/(1 − z⁻¹), Z{1/s²} = T z⁻¹/(1 − z⁻¹)². Writes `out` (one value per line); returns
-/// false when a value is not finite (repeated poles).
-// NOLINTBEGIN(bugprone-easily-swappable-parameters): N then D of docs/MATH.md §2–§3, d_m then the
-// period T, as in §6's formula
-bool sampled_frf(std::span<const double> n, std::span<const double> d, double d_m, double period_s,
-                 frf::Hold hold, std::span<const std::complex<double>> z_inv,
+/// The sampled-data FRF at z_k = e^{jω_k T} of G = sN/(sD + d_m N) (d_m = 0: G = N/D) as `form`
+/// measured it (docs/MATH.md §6, §6.5), by partial fractions of G/s^q, q = r + 1 (zoh) or r + 2
+/// (foh), r the sensor order: (1 − z⁻¹) Z{G/s^q} for zoh, (1 − z⁻¹)²/(T z⁻¹) Z{G/s^q} for foh
+/// (the triangle hold), times (jω)^r and, for zoh with r > 0, e^{jωT/2}; with
+/// Z{1/(s − p)} = 1/(1 − e^{pT} z⁻¹) and Z{1/s^j} of pole_at_zero. r = 0 is the acceleration's
+/// G_zoh = (1 − z⁻¹) Z{G/s} and G_foh = (1 − z⁻¹)²/(T z⁻¹) Z{G/s²}. Writes `out` (one value per
+/// line); returns false when a value is not finite (repeated poles).
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): N then D of docs/MATH.md §2–§3, then d_m
+bool sampled_frf(std::span<const double> n, std::span<const double> d, double d_m,
+                 const SampledForm& form, std::span<const double> omega,
                  std::span<std::complex<double>> out);
 // NOLINTEND(bugprone-easily-swappable-parameters)
 
@@ -528,7 +534,7 @@ struct SampledResiduals {
     const double delay = kExtras ? x[L::kDelay] : 0.0;
     const std::size_t k = lines->size();
     std::vector<std::complex<double>> g(k);
-    if (!sampled_frf(n, d, d_m, lines->period_s, lines->hold, lines->z_inv, g)) return false;
+    if (!sampled_frf(n, d, d_m, lines->form, lines->omega, g)) return false;
     for (std::size_t i = 0; i < k; ++i) {
       const std::complex<double> e = std::log(g[i]);
       const double im = e.imag() - lines->omega[i] * delay - lines->phase[i];

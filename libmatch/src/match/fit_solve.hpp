@@ -75,7 +75,7 @@ template <ModelType M, bool kExtras>
 Cost make_cost(const FitLines& lines) {
   using L = Layout<M, kExtras>;
   const int residuals = 2 * static_cast<int>(lines.size());
-  if (lines.period_s > 0.0) {
+  if (lines.form.period_s > 0.0) {
     using F = SampledResiduals<M, kExtras>;
     return {new ceres::NumericDiffCostFunction<F, ceres::CENTRAL, ceres::DYNAMIC, L::kSize>(
                 new F{&lines}, ceres::TAKE_OWNERSHIP, residuals),

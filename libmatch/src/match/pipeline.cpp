@@ -87,7 +87,9 @@ frf::RmsFigures model_errors(const frf::Frf& frf, const InverseModel& model, dou
   const FitOptions o = options_for(frf);
   std::vector<std::complex<double>> G;
   if (const double T = o.sampled_period_s(); T > 0.0) {
-    G = std::visit([&](const auto& p) { return sampled_motor_frf(p, omega, T, o.hold); }, model);
+    G = std::visit(
+        [&](const auto& p) { return sampled_motor_frf(p, omega, T, o.hold, o.sensor_order); },
+        model);
   } else {
     for (const double w : omega) G.push_back(motor_frf(model, {0.0, w}));
   }

@@ -59,70 +59,87 @@ std::vector<Complex> polynomial_roots(std::span<const double> c) {
 
 namespace {
 
-/// The partial fractions of G(s)/s = N/Q (zoh) or G(s)/s² = N/(sQ) (foh), Q = sD + d_m N:
-/// simple poles p_i ≠ 0 with residues r_i, and the terms c₁/s + c₂/s² at s = 0.
+/// The partial fractions of G(s)/s^q = N/(s^e P), P = D and e = q when d_m = 0, else
+/// P = Q = sD + d_m N and e = q − 1 (Q(0) = d_m N(0) ≠ 0): the simple poles p_i ≠ 0 of P with
+/// residues r_i = N(p_i)/(P'(p_i) p_i^e), and the terms c_j/s^j (j = 1 … e) at s = 0, c_j the
+/// coefficient t_{e−j} of the Taylor series of N/P at 0.
 struct Fractions {
   std::vector<Complex> poles, residues;
-  double c1 = 0.0, c2 = 0.0;
+  std::vector<double> c;  ///< c[j − 1] = c_j
 };
 
 // NOLINTBEGIN(bugprone-easily-swappable-parameters): N then D of docs/MATH.md §2–§3, then d_m
-Fractions fractions(std::span<const double> n, std::span<const double> d, double d_m,
-                    frf::Hold hold) {
+Fractions fractions(std::span<const double> n, std::span<const double> d, double d_m, int q) {
   // NOLINTEND(bugprone-easily-swappable-parameters)
-  std::vector<double> q(d.size() + 1, 0.0);  // Q = s D + d_m N, of degree m + 1
-  for (std::size_t j = 0; j < d.size(); ++j) {
-    q[j + 1] += d[j];
-    q[j] += d_m * n[j];
+  std::vector<double> p(d.begin(), d.end());
+  int e = q;
+  if (d_m > 0.0) {
+    p.assign(d.size() + 1, 0.0);  // Q = s D + d_m N, of degree m + 1
+    for (std::size_t j = 0; j < d.size(); ++j) {
+      p[j + 1] += d[j];
+      p[j] += d_m * n[j];
+    }
+    e = q - 1;
   }
   Fractions f;
-  const bool foh = hold == frf::Hold::foh;
-  if (d_m > 0.0) {
-    f.poles = polynomial_roots(q);  // Q(0) = d_m N(0) ≠ 0
-    for (const Complex p : f.poles) {
-      f.residues.push_back(horner(n, p) / (horner_derivative(q, p) * (foh ? p : 1.0)));
-    }
-    if (foh) f.c1 = n[0] / q[0];  // N/(sQ) at its simple pole 0
-    return f;
+  f.poles = polynomial_roots(p);
+  for (const Complex pole : f.poles) {
+    f.residues.push_back(horner(n, pole) / (horner_derivative(p, pole) * std::pow(pole, e)));
   }
-  // Q = sD: N/(sD) has a simple pole at 0 (zoh), N/(s²D) a double one (foh).
-  f.poles = polynomial_roots(d);
-  for (const Complex p : f.poles) {
-    f.residues.push_back(horner(n, p) / (horner_derivative(d, p) * (foh ? p * p : p)));
+  std::vector<double> t(static_cast<std::size_t>(e), 0.0);  // Taylor of N/P at 0
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    double v = k < n.size() ? n[k] : 0.0;
+    for (std::size_t i = 1; i <= k && i < p.size(); ++i) v -= p[i] * t[k - i];
+    t[k] = v / p[0];
   }
-  if (foh) {
-    f.c2 = n[0] / d[0];                                  // G(0)
-    f.c1 = (n[1] * d[0] - n[0] * d[1]) / (d[0] * d[0]);  // G'(0)
-  } else {
-    f.c1 = n[0] / d[0];
-  }
+  for (int j = 1; j <= e; ++j) f.c.push_back(t[static_cast<std::size_t>(e - j)]);
   return f;
+}
+
+/// Z{1/s^j} at z⁻¹ = x for the sample period T (j = 1 … 4): x^{j−1}-weighted Eulerian numbers,
+/// T^{j−1} x A_j(x)/((j − 1)! (1 − x)^j), and 1/(1 − x) for j = 1.
+Complex pole_at_zero(int j, Complex x, double period_s) {
+  const Complex one_minus = 1.0 - x;
+  switch (j) {
+    case 1:
+      return 1.0 / one_minus;
+    case 2:
+      return period_s * x / (one_minus * one_minus);
+    case 3:
+      return period_s * period_s * x * (1.0 + x) / (2.0 * std::pow(one_minus, 3));
+    default:
+      return std::pow(period_s, 3) * x * (1.0 + 4.0 * x + x * x) / (6.0 * std::pow(one_minus, 4));
+  }
 }
 
 }  // namespace
 
-// NOLINTBEGIN(bugprone-easily-swappable-parameters): N then D of docs/MATH.md §2–§3, d_m then the
-// period T, as in §6's formula
-bool sampled_frf(std::span<const double> n, std::span<const double> d, double d_m, double period_s,
-                 frf::Hold hold, std::span<const Complex> z_inv, std::span<Complex> out) {
-  // NOLINTEND(bugprone-easily-swappable-parameters)
-  const Fractions f = fractions(n, d, d_m, hold);
+bool sampled_frf(std::span<const double> n, std::span<const double> d, double d_m,
+                 const SampledForm& form, std::span<const double> omega, std::span<Complex> out) {
+  const bool zoh = form.hold == frf::Hold::zoh;
+  const double T = form.period_s;
+  const int order = form.sensor_order;
+  const Fractions f = fractions(n, d, d_m, order + (zoh ? 1 : 2));
   std::vector<Complex> decay(f.poles.size());
-  for (std::size_t i = 0; i < f.poles.size(); ++i) decay[i] = std::exp(f.poles[i] * period_s);
+  for (std::size_t i = 0; i < f.poles.size(); ++i) decay[i] = std::exp(f.poles[i] * T);
   bool finite = true;
-  for (std::size_t k = 0; k < z_inv.size(); ++k) {
-    const Complex x = z_inv[k];
+  for (std::size_t k = 0; k < omega.size(); ++k) {
+    const Complex x = std::polar(1.0, -omega[k] * T);  // z⁻¹
     Complex sum = 0.0;
     for (std::size_t i = 0; i < f.poles.size(); ++i) sum += f.residues[i] / (1.0 - decay[i] * x);
-    // Z{1/(s − p)} = 1/(1 − e^{pT} z⁻¹), Z{1/s} = 1/(1 − z⁻¹), Z{1/s²} = T z⁻¹/(1 − z⁻¹)²; times
-    // (1 − z⁻¹) for zoh, (1 − z⁻¹)²/(T z⁻¹) for foh.
-    if (hold == frf::Hold::foh) {
-      const Complex one_minus = 1.0 - x;
-      out[k] = f.c2 + one_minus / (period_s * x) * (f.c1 + one_minus * sum);
-    } else {
-      out[k] = f.c1 + (1.0 - x) * sum;
+    for (std::size_t j = 0; j < f.c.size(); ++j) {
+      sum += f.c[j] * pole_at_zero(static_cast<int>(j) + 1, x, T);
     }
-    finite = finite && std::isfinite(out[k].real()) && std::isfinite(out[k].imag());
+    // The hold: (1 − z⁻¹) for zoh, (1 − z⁻¹)²/(T z⁻¹) for foh; the sensor's conversion (jω)^r,
+    // and for a zoh sensor the half-sample advance e^{jωT/2} (docs/MATH.md §6.5).
+    const Complex one_minus = 1.0 - x;
+    Complex v = zoh ? one_minus * sum : one_minus * one_minus / (T * x) * sum;
+    if (order > 0) {
+      v *= std::pow(Complex(0.0, omega[k]), order);
+      if (zoh) v *= std::polar(1.0, 0.5 * omega[k] * T);
+    }
+    out[k] = v;
+    finite = finite && std::isfinite(v.real()) && std::isfinite(v.imag());
   }
   return finite;
 }

@@ -2,10 +2,12 @@
 #include "cli.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
+#include "common/text.hpp"
 #include "frf/error.hpp"
 
 namespace frfkit::cli {
@@ -58,6 +60,8 @@ void check_output(const std::string& out_file, bool json) {
   if (out_file.empty()) throw frf::InputError("", 0, "-o", "an output file is required");
   if (json && out_file == "-") throw frf::InputError("", 0, "--json", "cannot be used with -o -");
 }
+
+std::string error_text(double rad) { return std::isfinite(rad) ? frf::num(rad) : "unstable"; }
 
 std::string datasets_dir() {
   if (const char* env = std::getenv("FRFKIT_DATASETS"); env != nullptr && *env != '\0') {

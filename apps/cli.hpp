@@ -57,6 +57,10 @@ int execute(const Command& command);
 /// Where the bundled data sets are: $FRFKIT_DATASETS, the source tree, or the installed copy.
 std::string datasets_dir();
 
+/// A predicted tracking error in a summary line: frf::num's digits, or "unstable" where it is
+/// +∞ (draws that ran unstable, docs/MATH.md §14).
+std::string error_text(double rad);
+
 // The subcommands, one file each.
 Command add_simulate(CLI::App& root);
 Command add_excite(CLI::App& root);

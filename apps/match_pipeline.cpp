@@ -6,6 +6,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "common/finite_or_null.hpp"
 #include "common/text.hpp"
 #include "frf/error.hpp"
 #include "frf/features.hpp"
@@ -80,9 +81,6 @@ match::MatchOptions choose(const MatchFlags& f) {
   return c;
 }
 
-/// The quantile text of a prediction ("unstable" where draws ran unstable).
-std::string rad(double v) { return std::isfinite(v) ? frf::num(v) : "unstable"; }
-
 /// The human lines of the prediction, the selection and the target.
 std::string tracking_text(const match::ModelChoice& mc, const frf::ModelFile& file) {
   std::ostringstream h;
@@ -90,13 +88,14 @@ std::string tracking_text(const match::ModelChoice& mc, const frf::ModelFile& fi
   if (t.model.empty()) return "  " + mc.message + "\n";
   h << "  predicted tracking on the default move (k_p " << frf::num(file.k_p) << ", k_v "
     << frf::num(file.k_v) << ", T_i " << frf::num(file.T_i) << "; " << mc.message
-    << "): max angle error p50 " << rad(t.p50) << ", p95 " << rad(t.p95) << " rad ("
-    << rad(t.nominal) << " on the reference itself)\n";
+    << "): max angle error p50 " << error_text(t.p50) << ", p95 " << error_text(t.p95) << " rad ("
+    << error_text(t.nominal) << " on the reference itself)\n";
   if (!file.selection.empty()) {
     h << "  chosen by the smallest predicted p95:";
     for (const frf::PredictedTracking& c : file.selection) {
-      h << " " << c.model << " " << c.method << " " << (c.status == "ok" ? rad(c.p95) : c.status)
-        << (c.chosen ? " (chosen)" : "") << ";";
+      h << " " << c.model << " " << c.method << " "
+        << (c.status == "ok" ? error_text(c.p95) : c.status) << (c.chosen ? " (chosen)" : "")
+        << ";";
     }
     h << "\n";
   }

@@ -30,7 +30,8 @@ struct ValidateFlags {
   std::string compensation = "none";
   double k_p = kUnset, k_v = kUnset, T_i = kUnset;
   double fs = 1000.0;
-  std::size_t uncertainty = 0;  ///< models drawn from the covariance; 0: none
+  std::size_t uncertainty = 0;  ///< models drawn from the covariance
+  bool uncertainty_given = false;
   std::uint64_t seed = 1;
   std::string series, out_file;
 };
@@ -85,17 +86,14 @@ match::ffw::ValidationOptions validation_options(const ValidateFlags& f,
   return options;
 }
 
-std::string quantile_text(double v) { return std::isfinite(v) ? frf::num(v) : "unstable"; }
-
 std::string spread_line(const match::ffw::ValidationReport& report) {
   const match::ffw::TrackingSpread& s = report.spread;
   const double nominal = report.result.max_error.angle_rad;
-  return "  uncertainty: max angle error p5 " + quantile_text(s.p5) + ", p50 " +
-         quantile_text(s.p50) + ", p95 " + quantile_text(s.p95) + " rad over " +
-         std::to_string(s.draws) + " inverses drawn from the covariance (seed " +
-         std::to_string(report.draw->seed) + ", " + std::to_string(s.unstable) +
-         " unstable); the nominal run is " +
-         (nominal >= s.p5 && nominal <= s.p95 ? "inside" : "outside") + " p5-p95\n";
+  return "  uncertainty: max angle error p5 " + error_text(s.p5) + ", p50 " + error_text(s.p50) +
+         ", p95 " + error_text(s.p95) + " rad over " + std::to_string(s.draws) +
+         " inverses drawn from the covariance (seed " + std::to_string(report.draw->seed) + ", " +
+         std::to_string(s.unstable) + " unstable); the nominal run is " +
+         (s.holds(nominal) ? "inside" : "outside") + " p5-p95\n";
 }
 
 /// The draws of --uncertainty: the inverse model file's covariance, or an InputError naming the
@@ -159,7 +157,7 @@ Outcome validate(const ValidateFlags& f, bool json) {
       validation_options(f, plant.model, inverse.has_value());
   match::ffw::ValidationReport report{
       plant.model, match::ffw::inverse_name(inverse), options, {}, {}, {}};
-  if (f.uncertainty > 0) {
+  if (f.uncertainty_given) {
     const match::ParameterCovariance cov = uncertainty_covariance(f, inverse.has_value());
     report.draw = match::ffw::DrawOptions{.draws = f.uncertainty, .seed = f.seed};
     try {
@@ -217,8 +215,9 @@ Command add_validate(CLI::App& root) {
   add_output_option(*app, flags->out_file, "Output result (docs/FORMATS.md §6), - for stdout");
   auto json = add_json_flag(*app);
   return {app,
-          [flags, json, feedforward] {
+          [flags, json, feedforward, uncertainty] {
             flags->feedforward_given = feedforward->count() > 0;
+            flags->uncertainty_given = uncertainty->count() > 0;
             return validate(*flags, *json);
           },
           json};

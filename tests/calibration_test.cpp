@@ -150,13 +150,13 @@ void check_tracking(const std::vector<Identified>& cases) {
     const match::ffw::TrackingSpread band = match::ffw::tracking_spread(
         plant, r.fit.model, match::parameter_covariance(r.fit.std, r.fit.covariance), options,
         {.draws = 100, .seed = 1});
-    const bool inside = e >= band.p5 && e <= band.p95;
+    const bool inside = band.holds(e);
     held += inside ? 1 : 0;
     // What identify predicts, knowing only its model: the band of plants drawn around it.
     const match::ffw::TrackingSpread predicted = match::ffw::predicted_tracking(
         r.fit.model, match::parameter_covariance(r.fit.std, r.fit.covariance), r.fit.model, options,
         {.draws = 100, .seed = 1});
-    predicted_held += e >= predicted.p5 && e <= predicted.p95 ? 1 : 0;
+    predicted_held += predicted.holds(e) ? 1 : 0;
     const double bar = std::max(3.0 * oracle, 1e-4);
     const bool is_near = e <= bar;
     if (c.chirp.snr_db >= 40.0) {
@@ -179,6 +179,7 @@ void check_tracking(const std::vector<Identified>& cases) {
             << " >= 40 dB cases; the predicted band holds it in " << predicted_held << "\n";
   EXPECT_GE(held, 0.9 * ok);
   EXPECT_GE(predicted_held, 0.9 * ok);
+  EXPECT_GE(near, 7);  // measured 7 of 13: not the every case (header comment)
 }
 
 // One test, so that the cases are identified once (ctest runs each test in its own process).

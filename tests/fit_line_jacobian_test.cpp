@@ -57,9 +57,9 @@ void expect_analytic_equals_central(const match::detail::FitLines& lines, std::v
     ASSERT_TRUE(cost.line_residuals(x.data(), minus.data()));
     x[c] = centre;
     const Eigen::VectorXd central = (plus - minus) / (2.0 * h);
-    // Central differences err by O(h²) and rounding ~1e-16/h: 1e-9 of the column's size.
-    EXPECT_LT((jac.col(static_cast<Eigen::Index>(c)) - central).norm(), 1e-8 * central.norm())
-        << "variable " << c;
+    // Central differences err by O(h²) and by rounding, ~1e-16/h.
+    const double rel = (jac.col(static_cast<Eigen::Index>(c)) - central).norm() / central.norm();
+    EXPECT_LT(rel, 2e-9) << "variable " << c;  // measured at most 8.4e-10
   }
 }
 

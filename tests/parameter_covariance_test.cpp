@@ -57,6 +57,10 @@ TEST(ParameterCovariance, EachMalformedCovarianceNamesItsLineAndField) {
             "m.json:6: covariance.matrix: variance 1 is negative, -1");
   EXPECT_EQ(error_of("  \"covariance\": {\"parameters\": [\"J_m\"],\n    \"matrix\": [[\"x\"]]}"),
             "m.json:6: covariance.matrix: entry (1, 1) must be a finite number, got \"x\"");
+  EXPECT_EQ(error_of("  \"covariance\": {\"parameters\": [\"J_m\", \"k_g\"],\n"
+                     "    \"matrix\": [[1, 2], [2, 1]]}"),
+            "m.json:6: covariance.matrix: not positive semi-definite (the correlations' "
+            "eigenvalue -1)");
   EXPECT_EQ(error_of("  \"covariance\": {\"matrix\": [[1]]}"),
             "m.json:5: covariance.parameters: needs a non-empty array of parameter names");
 }

@@ -102,6 +102,7 @@ TEST_F(UncertaintyCli, IdentifyByDefaultWritesTheCandidateOfTheSmallestPredicted
   ASSERT_EQ(cands.size(), 4U);
   double best = 1e300;
   std::string best_model;
+  int chosen = 0;
   for (const auto& c : cands) {
     ASSERT_EQ(c["status"], "ok") << c.dump();
     const double p95 = c["max_error_angle_rad"]["p95"].get<double>();
@@ -110,6 +111,7 @@ TEST_F(UncertaintyCli, IdentifyByDefaultWritesTheCandidateOfTheSmallestPredicted
       best_model = c["model"].get<std::string>() + " " + c["method"].get<std::string>();
     }
     if (c["chosen"]) {
+      ++chosen;
       EXPECT_EQ(c["max_error_angle_rad"], m["tracking"]["max_error_angle_rad"]);
     }
   }

@@ -49,6 +49,7 @@ PlantModel parse_plant_model(const std::string& text, const std::string& name);
 struct PredictedTracking {
   std::string model, method;              ///< "two_mass" … and the `--method` that made it
   std::string status = "ok";              ///< or the match status that kept it out
+  bool predicted = false;                 ///< the figures below were computed (a reference)
   double nominal = 0.0;                   ///< on the reference plant itself
   double p5 = 0.0, p50 = 0.0, p95 = 0.0;  ///< over the plants drawn (+∞: unstable runs)
   bool chosen = false;

@@ -9,9 +9,10 @@
 
 namespace frf {
 
-/// `v`, or null when it is not finite.
-inline nlohmann::ordered_json finite_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+/// `v`, or null when it is not finite (as `Json`, nlohmann's ordered_json or json).
+template <class Json = nlohmann::ordered_json>
+Json finite_or_null(double v) {
+  return std::isfinite(v) ? Json(v) : Json();
 }
 
 }  // namespace frf

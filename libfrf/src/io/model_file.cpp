@@ -1,11 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "frf/model_file.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -294,13 +290,18 @@ ordered_json tracking_of(const ModelFile& m) {
 /// `selection` (docs/FORMATS.md §4).
 ordered_json selection_of(const ModelFile& m) {
   ordered_json candidates = ordered_json::array();
+  bool predicted = false;
   for (const PredictedTracking& c : m.selection) {
     ordered_json j = {{"model", c.model}, {"method", c.method}, {"status", c.status}};
-    if (c.status == "ok") j["max_error_angle_rad"] = predicted_of(c);
+    if (c.predicted) j["max_error_angle_rad"] = predicted_of(c);
     j["chosen"] = c.chosen;
     candidates.push_back(std::move(j));
+    predicted = predicted || c.predicted;
   }
-  return {{"by", "smallest predicted p95"}, {"candidates", candidates}};
+  return {{"by", predicted ? "smallest predicted p95"
+                           : "first ok of three_mass fit, two_mass fit, three_mass closed form, "
+                             "two_mass closed form (no fit with a covariance to predict from)"},
+          {"candidates", candidates}};
 }
 
 }  // namespace

@@ -46,7 +46,8 @@ struct FitOptions {
   /// (with its direct term), 1 a speed, 2 a position sampled under the hold and converted by jω
   /// or (jω)², a zoh one also advanced by half a sample; the sampled-data model is then that of
   /// the sensor, (jω)^r (e^{jωT/2}) times the hold's FRF of G/s^r. From the FRF's
-  /// `measured_quantity` (options_for).
+  /// `measured_quantity` (options_for). With `friction` such an FRF is fitted with the continuous
+  /// model: the pole −d_m/J_tot near those at 0 costs the partial fractions their digits.
   int sensor_order = 0;
   /// false: only the dampings (d_g, d_l) are fitted, the frequencies and inertias held at
   /// the start (the thesis's damping step, done from data).
@@ -67,7 +68,8 @@ struct FitOptions {
   /// without a positive sample rate, a sensor order outside 0…2, or max_iterations < 1.
   void validate() const;
 
-  /// The sample period [s] of the sampled-data model, or 0 for the continuous one.
+  /// The sample period [s] of the sampled-data model, or 0 for the continuous one (continuous,
+  /// no rate, or a sensor's FRF with friction).
   double sampled_period_s() const;
 };
 
@@ -110,7 +112,7 @@ struct FitResult {
 /// frf::frequency_response(frf::discretise(physical_state_space(p.chain()), T, hold), ω). NaN
 /// where the poles repeat (a critically damped mode).
 /// With `sensor_order` 1 or 2 the FRF of a speed or position sensor converted to acceleration
-/// (FitOptions::sensor_order).
+/// (FitOptions::sensor_order); std::invalid_argument outside 0…2.
 std::vector<std::complex<double>> sampled_motor_frf(const TwoMassParams& p,
                                                     std::span<const double> omega_rad_s,
                                                     double period_s, frf::Hold hold,

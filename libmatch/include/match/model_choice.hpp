@@ -55,9 +55,9 @@ struct ModelChoice {
   std::string message;  ///< one line: what the prediction was drawn around, or why there is none
 };
 
-/// Matches `frf` as `options` asks (features found once), adds the three_mass fit as the
-/// reference when the asked model is simpler and the features hold two pairs (or the same
-/// model's fit when a closed form is asked for), predicts each ok candidate's tracking on plants
+/// Matches `frf` as `options` asks (features found once), adds as references the three_mass fit
+/// when the asked model is simpler and the features hold two pairs, and the same model's fit when
+/// a closed form is asked for, predicts each ok candidate's tracking on plants
 /// drawn around the reference, and chooses. Thread safe; throws as match_frf.
 ModelChoice choose_model(const frf::Frf& frf, const MatchOptions& options,
                          const ChoiceOptions& choice);

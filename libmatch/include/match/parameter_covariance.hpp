@@ -27,7 +27,8 @@ ParameterCovariance parameter_covariance(const std::vector<std::pair<std::string
 /// The `covariance` of a `frfkit.model/1` text, or std::nullopt when it has none (a closed-form
 /// model). Throws frf::InputError naming `name`, the line and the field for a malformed one:
 /// "m.json:40: covariance.matrix: row 2 needs 7 numbers, got 6", a non-finite or asymmetric
-/// entry (beyond 1e-9 of the diagonal's scale), a negative variance, a repeated or empty name.
+/// entry (beyond 1e-9 of the diagonal's scale), a negative variance, a matrix that is not positive
+/// semi-definite (its correlations' lowest eigenvalue below −1e-9), a repeated or empty name.
 std::optional<ParameterCovariance> parse_parameter_covariance(const std::string& text,
                                                               const std::string& name);
 

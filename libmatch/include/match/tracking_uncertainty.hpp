@@ -43,6 +43,9 @@ struct TrackingSpread {
   std::size_t unstable = 0;               ///< draws whose run was unstable (counted as +∞ error)
   double p5 = 0.0, p50 = 0.0, p95 = 0.0;  ///< quantiles (linear between order statistics); +∞
                                           ///< when one falls on unstable runs
+
+  /// `error_rad` within p5 … p95.
+  bool holds(double error_rad) const { return error_rad >= p5 && error_rad <= p95; }
 };
 
 /// Runs each model of draw_models(nominal, covariance, draw) as the inverse of
@@ -66,7 +69,8 @@ TrackingSpread predicted_tracking(const InverseModel& reference,
 /// the factor f = 1/s on the record length at which the p95 with the covariance scaled by s
 /// equals the target (the std goes as 1/√T; not as 1/√SNR, whose gain the fit's weight floor
 /// limits, tests/std_scaling_test.cpp), by bisection on log s in [1e-6, 1e2] with the
-/// draws' z held. f < 1: a shorter record would do. std::nullopt when even s = 1e-6 misses the
+/// draws' z held. f < 1: a shorter record would do; f = 0.01, the search's end, means 0.01 or
+/// less. std::nullopt when even s = 1e-6 misses the
 /// target: the inverse's error on the reference itself is above it, and more data will not
 /// help. Throws frf::InputError("", 0, "target_error", …) unless target_rad is positive.
 std::optional<double> record_factor_for(double target_rad, const InverseModel& reference,

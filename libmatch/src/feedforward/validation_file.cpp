@@ -2,12 +2,8 @@
 #include "match/validation_file.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <ostream>
-#include <sstream>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -132,7 +128,7 @@ ordered_json uncertainty_json(const ValidationReport& report) {
            {{"p5", frf::finite_or_null(s.p5)},
             {"p50", frf::finite_or_null(s.p50)},
             {"p95", frf::finite_or_null(s.p95)}}},
-          {"nominal_within_p5_p95", ok && nominal >= s.p5 && nominal <= s.p95}};
+          {"nominal_within_p5_p95", ok && s.holds(nominal)}};
 }
 
 }  // namespace

@@ -168,7 +168,10 @@ void FitOptions::validate() const {
 }
 
 double FitOptions::sampled_period_s() const {
-  return !continuous && sample_rate_hz > 0.0 ? 1.0 / sample_rate_hz : 0.0;
+  // A sensor's model with friction loses its digits where the pole −d_m/J_tot meets those at 0
+  // (small d_m, the fit's start): such an FRF is fitted as continuous, as before the sensor model.
+  const bool sampled = !continuous && !(friction && sensor_order > 0);
+  return sampled && sample_rate_hz > 0.0 ? 1.0 / sample_rate_hz : 0.0;
 }
 
 FitOptions options_for(const frf::Frf& frf, FitOptions base) {

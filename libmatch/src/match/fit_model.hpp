@@ -416,8 +416,6 @@ class ContinuousCost final : public ceres::CostFunction {
     return std::isfinite(rr);
   }
 
-  /// slot.r and slot.jac (the square-root information form) at the slot's x from its factors
-  /// and rr; false when JᵀJ is not finite.
   using Derivatives = Eigen::Matrix<double, L::kSize, kBasis>;
 
   /// K: the derivatives in x of the basis coefficients (family f, power j at column f(m + 1) + j):
@@ -445,6 +443,8 @@ class ContinuousCost final : public ceres::CostFunction {
     return K;
   }
 
+  /// slot.r and slot.jac (the square-root information form) at the slot's x from its factors
+  /// and rr; false when JᵀJ is not finite.
   bool reduce(const double* x, Slot& slot) const {
     const Derivatives K = derivatives(x);
     // The line sums Σ_k ω_k^p (column of factors_) in one product: p ≤ 2m for the pairs, p ≤ m

@@ -39,9 +39,8 @@ std::vector<Candidate> candidates(const frf::Frf& frf, const MatchOptions& o, bo
   out.push_back(candidate(frf, features, o, o.model, o.method, true));
   if (o.model == ModelType::two_mass && features.resonances.size() >= 2) {
     out.push_back(candidate(frf, features, o, ModelType::three_mass, fit, false));
-  } else if (!o.is_fit()) {
-    out.push_back(candidate(frf, features, o, o.model, fit, false));
   }
+  if (!o.is_fit()) out.push_back(candidate(frf, features, o, o.model, fit, false));
   return out;
 }
 
@@ -86,7 +85,8 @@ std::size_t pick_automatic(const std::vector<Candidate>& cs) {
   for (const std::size_t i : {3U, 1U, 2U, 0U}) {
     if (cs[i].eligible && usable(cs[i])) return i;
   }
-  return cs[3].outcome.features.resonances.size() >= 2 ? 3 : 1;
+  const std::size_t three = cs[3].eligible ? 3 : 2, two = cs[1].eligible ? 1 : 0;
+  return cs[3].outcome.features.resonances.size() >= 2 ? three : two;
 }
 
 }  // namespace
@@ -133,6 +133,7 @@ frf::ModelFile model_file(const ModelChoice& c, const ChoiceOptions& choice) {
                              std::string(to_string(k.options.method)),
                              std::string(to_string(k.outcome.status))};
     if (k.predicted) {
+      t.predicted = true;
       t.nominal = k.nominal;
       t.p5 = k.predicted->p5;
       t.p50 = k.predicted->p50;

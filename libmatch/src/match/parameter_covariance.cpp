@@ -5,9 +5,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "common/json_lines.hpp"
+#include "common/text.hpp"
 #include "frf/error.hpp"
 
 namespace match {
@@ -67,7 +69,7 @@ Eigen::MatrixXd read_matrix(const json& cov, std::size_t p, const frf::JsonSourc
   return m;
 }
 
-void check_matrix(const Eigen::MatrixXd& m, const frf::JsonSource& src) {
+void check_entries(const Eigen::MatrixXd& m, const frf::JsonSource& src) {
   for (Eigen::Index a = 0; a < m.rows(); ++a) {
     if (m(a, a) < 0.0) {
       fail(src, "matrix",
@@ -82,6 +84,20 @@ void check_matrix(const Eigen::MatrixXd& m, const frf::JsonSource& src) {
              "not symmetric at (" + std::to_string(a + 1) + ", " + std::to_string(b + 1) + ")");
       }
     }
+  }
+}
+
+void check_matrix(const Eigen::MatrixXd& m, const frf::JsonSource& src) {
+  check_entries(m, src);
+  // On the correlations, so that parameters of different units weigh alike.
+  Eigen::VectorXd inv_sd = m.diagonal().cwiseSqrt();
+  for (Eigen::Index a = 0; a < inv_sd.size(); ++a)
+    inv_sd(a) = inv_sd(a) > 0.0 ? 1.0 / inv_sd(a) : 0.0;
+  const Eigen::MatrixXd r = inv_sd.asDiagonal() * m * inv_sd.asDiagonal();
+  const double lowest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(r).eigenvalues()(0);
+  if (lowest < -1e-9) {
+    fail(src, "matrix",
+         "not positive semi-definite (the correlations' eigenvalue " + frf::num(lowest) + ")");
   }
 }
 

@@ -5,6 +5,8 @@
 #include <complex>
 #include <cstddef>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -107,8 +109,10 @@ Complex pole_at_zero(int j, Complex x, double period_s) {
       return period_s * x / (one_minus * one_minus);
     case 3:
       return period_s * period_s * x * (1.0 + x) / (2.0 * std::pow(one_minus, 3));
-    default:
+    case 4:
       return std::pow(period_s, 3) * x * (1.0 + 4.0 * x + x * x) / (6.0 * std::pow(one_minus, 4));
+    default:
+      throw std::invalid_argument("pole_at_zero: order " + std::to_string(j) + " outside 1…4");
   }
 }
 
@@ -119,6 +123,10 @@ bool sampled_frf(std::span<const double> n, std::span<const double> d, double d_
   const bool zoh = form.hold == frf::Hold::zoh;
   const double T = form.period_s;
   const int order = form.sensor_order;
+  if (order < 0 || order > 2) {
+    throw std::invalid_argument("sampled_frf: sensor order " + std::to_string(order) +
+                                " outside 0…2");
+  }
   const Fractions f = fractions(n, d, d_m, order + (zoh ? 1 : 2));
   std::vector<Complex> decay(f.poles.size());
   for (std::size_t i = 0; i < f.poles.size(); ++i) decay[i] = std::exp(f.poles[i] * T);

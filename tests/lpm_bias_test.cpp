@@ -20,8 +20,12 @@ TEST(LpmBias, ALightlyDampedResonanceKeepsItsDampingToAThousandth) {
     const match::TwoMassParams truth{.J_m = 6e-3, .J_g = 0.03, .k_g = 5.0, .d_g = d_g};
     for (const double duration_s : {30.0, 60.0}) {
       SCOPED_TRACE(testing::Message() << "d_g " << d_g << ", " << duration_s << " s");
-      const frfkit::test::Chirp c{.f0_hz = 0.5, .f1_hz = 20.0, .duration_s = duration_s,
-                                  .snr_db = 200.0, .hold = frf::Hold::foh, .noise_seed = 1};
+      const frfkit::test::Chirp c{.f0_hz = 0.5,
+                                  .f1_hz = 20.0,
+                                  .duration_s = duration_s,
+                                  .snr_db = 200.0,
+                                  .hold = frf::Hold::foh,
+                                  .noise_seed = 1};
       match::MatchOptions o;
       o.model = match::ModelType::two_mass;
       const match::MatchOutcome r = match::match_frf(frfkit::test::chirp_lpm(truth, c), o);

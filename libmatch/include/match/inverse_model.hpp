@@ -29,6 +29,10 @@ std::vector<std::pair<std::string, double>> named_parameters(const InverseModel&
 /// std::invalid_argument otherwise).
 InverseModel inverse_model(ModelType type, std::span<const double> values);
 
+/// The model's chain (TwoMassParams::chain, ThreeMassParams::chain): as a plant,
+/// frf::decoupled_state_space(chain(m)).
+frf::Chain chain(const InverseModel& m);
+
 /// As TwoMassParams::validate and ThreeMassParams::validate.
 void validate(const InverseModel& m);
 

@@ -7,7 +7,6 @@
 #include <random>
 #include <string>
 #include <utility>
-#include <variant>
 
 #include <Eigen/Eigenvalues>
 
@@ -148,9 +147,7 @@ TrackingSpread predicted_tracking(const InverseModel& reference,
                                   const DrawOptions& draw) {
   Quantiles q;
   for (const InverseModel& plant : draw_models(reference, covariance, draw)) {
-    const frf::StateSpace system =
-        std::visit([](const auto& p) { return frf::decoupled_state_space(p.chain()); }, plant);
-    q.add(validate_tracking(system, inverse, options));
+    q.add(validate_tracking(frf::decoupled_state_space(chain(plant)), inverse, options));
   }
   return q.spread();
 }

@@ -33,6 +33,10 @@ InverseModel inverse_model(ModelType type, std::span<const double> v) {
                               std::string(to_string(type)));
 }
 
+frf::Chain chain(const InverseModel& m) {
+  return std::visit([](const auto& p) { return p.chain(); }, m);
+}
+
 void validate(const InverseModel& m) {
   std::visit([](const auto& p) { p.validate(); }, m);
 }

@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <limits>
-#include <variant>
 
 #include "common/text.hpp"
 #include "match/parameter_covariance.hpp"
@@ -59,15 +58,24 @@ std::optional<std::size_t> pick_reference(const std::vector<Candidate>& cs) {
   return std::nullopt;
 }
 
-void predict(Candidate& c, const Candidate& reference, const ChoiceOptions& choice) {
-  const FitResult& ref = reference.outcome.fit;
-  const ParameterCovariance cov = parameter_covariance(ref.std, ref.covariance);
-  c.predicted =
-      ffw::predicted_tracking(ref.model, cov, c.outcome.fit.model, choice.tracking, choice.draw);
-  const frf::StateSpace plant =
-      std::visit([](const auto& p) { return frf::decoupled_state_space(p.chain()); }, ref.model);
+/// The reference fit as the prediction uses it: its model, covariance and plant.
+struct Reference {
+  const InverseModel& model;
+  ParameterCovariance covariance;
+  frf::StateSpace plant;
+};
+
+Reference reference_of(const Candidate& c) {
+  const FitResult& fit = c.outcome.fit;
+  return {fit.model, parameter_covariance(fit.std, fit.covariance),
+          frf::decoupled_state_space(chain(fit.model))};
+}
+
+void predict(Candidate& c, const Reference& ref, const ChoiceOptions& choice) {
+  c.predicted = ffw::predicted_tracking(ref.model, ref.covariance, c.outcome.fit.model,
+                                        choice.tracking, choice.draw);
   const ffw::ValidationResult r =
-      ffw::validate_tracking(plant, c.outcome.fit.model, choice.tracking);
+      ffw::validate_tracking(ref.plant, c.outcome.fit.model, choice.tracking);
   c.nominal = r.status == ffw::ValidationStatus::ok ? r.max_error.angle_rad
                                                     : std::numeric_limits<double>::infinity();
 }
@@ -103,24 +111,26 @@ ModelChoice choose_model(const frf::Frf& frf, const MatchOptions& options,
   ModelChoice out;
   out.candidates = candidates(frf, options, choice.automatic);
   out.reference = pick_reference(out.candidates);
+  out.chosen = 0;
   if (!out.reference) {
     out.message = "no prediction of the tracking: no fit with a covariance";
-  } else {
-    const Candidate& ref = out.candidates[*out.reference];
-    for (Candidate& c : out.candidates) {
-      if (usable(c)) predict(c, ref, choice);
-    }
-    out.message = std::to_string(choice.draw.draws) + " plants drawn around the " +
-                  std::string(to_string(ref.options.model)) + " " +
-                  std::string(to_string(ref.options.method)) + " fit";
+    if (choice.automatic) out.chosen = pick_automatic(out.candidates);
+    return out;
   }
-  out.chosen = choice.automatic ? pick_automatic(out.candidates) : 0;
+  const Candidate& by = out.candidates[*out.reference];
+  const Reference ref = reference_of(by);
+  for (Candidate& c : out.candidates) {
+    if (usable(c)) predict(c, ref, choice);
+  }
+  out.message = std::to_string(choice.draw.draws) + " plants drawn around the " +
+                std::string(to_string(by.options.model)) + " " +
+                std::string(to_string(by.options.method)) + " fit";
+  if (choice.automatic) out.chosen = pick_automatic(out.candidates);
   const Candidate& chosen = out.candidates[out.chosen];
-  if (choice.target_error_rad > 0.0 && out.reference && usable(chosen)) {
-    const FitResult& ref = out.candidates[*out.reference].outcome.fit;
-    out.record_factor = ffw::record_factor_for(
-        choice.target_error_rad, ref.model, parameter_covariance(ref.std, ref.covariance),
-        chosen.outcome.fit.model, choice.tracking, choice.draw);
+  if (choice.target_error_rad > 0.0 && usable(chosen)) {
+    out.record_factor =
+        ffw::record_factor_for(choice.target_error_rad, ref.model, ref.covariance,
+                               chosen.outcome.fit.model, choice.tracking, choice.draw);
   }
   return out;
 }

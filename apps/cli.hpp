@@ -72,5 +72,7 @@ Command add_match(CLI::App& root);
 Command add_identify(CLI::App& root);
 Command add_validate(CLI::App& root);
 Command add_reproduce_thesis(CLI::App& root);
+Command add_batch(CLI::App& root);
+Command add_batch_merge(CLI::App& root);
 
 }  // namespace frfkit::cli

@@ -15,9 +15,9 @@ int run(int argc, char** argv) {
   root.set_version_flag("--version", "frfkit " FRFKIT_VERSION);
   root.require_subcommand(0, 1);
   const std::vector<Command> commands = {
-      add_demo(root),     add_simulate(root),        add_excite(root), add_response(root),
-      add_estimate(root), add_features(root),        add_match(root),  add_identify(root),
-      add_validate(root), add_reproduce_thesis(root)};
+      add_demo(root),     add_simulate(root),         add_excite(root), add_response(root),
+      add_estimate(root), add_features(root),         add_match(root),  add_identify(root),
+      add_validate(root), add_reproduce_thesis(root), add_batch(root),  add_batch_merge(root)};
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

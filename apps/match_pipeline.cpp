@@ -226,30 +226,35 @@ void add_match_options(CLI::App& app, MatchFlags& flags) {
 
 void validate(const MatchFlags& flags) { static_cast<void>(choose(flags)); }
 
-Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const MatchSource& source,
-                        const std::string& out_file) {
+MatchedModel match_model(const frf::Frf& frf, const MatchFlags& flags, const MatchSource& source) {
   match::MatchOptions options = choose(flags);
   std::tie(options.band_lo_hz, options.band_hi_hz) = frf::parse_band_option(flags.band, frf);
   match::ChoiceOptions choice;
   choice.automatic = flags.model == "auto";
   choice.target_error_rad = flags.target_error;
-  const match::ModelChoice mc = match::choose_model(frf, options, choice);
-  const match::Candidate& chosen = mc.candidates[mc.chosen];
-  const match::MatchOptions& c = chosen.options;
-  const match::MatchOutcome& r = chosen.outcome;
+  MatchedModel m{match::choose_model(frf, options, choice), std::nullopt};
+  const match::MatchOutcome& r = m.choice.candidates[m.choice.chosen].outcome;
   const bool keep = r.status == match::MatchStatus::poor_fit && flags.keep_poor;
-  if (r.status != match::MatchStatus::ok && !keep) {
-    return failure(source, c, r.status, r.message);
-  }
-  frf::ModelFile file = match::model_file(mc, choice);
+  if (r.status != match::MatchStatus::ok && !keep) return m;
+  frf::ModelFile file = match::model_file(m.choice, choice);
   file.source_file = source.file;
   file.source_sha256 = match::sha256_file(source.file);
   file.frf_unit = frf::find_meta(frf.metadata, "frf_unit").value_or("");
   file.generator = "frfkit " FRFKIT_VERSION;
   if (keep) file.status = "poor_fit";
-  frf::write_model_file(out_file, file);
-  if (!keep) return success(source, mc, file, out_file);
-  Outcome out = failure(source, c, r.status, r.message);
+  m.file = std::move(file);
+  return m;
+}
+
+Outcome match_and_write(const frf::Frf& frf, const MatchFlags& flags, const MatchSource& source,
+                        const std::string& out_file) {
+  const MatchedModel m = match_model(frf, flags, source);
+  const match::Candidate& chosen = m.choice.candidates[m.choice.chosen];
+  const match::MatchOutcome& r = chosen.outcome;
+  if (!m.file) return failure(source, chosen.options, r.status, r.message);
+  frf::write_model_file(out_file, *m.file);
+  if (r.status == match::MatchStatus::ok) return success(source, m.choice, *m.file, out_file);
+  Outcome out = failure(source, chosen.options, r.status, r.message);
   out.summary["output"] = out_file;
   out.human = "frfkit " + source.command + ": poor_fit: " + r.message +
               "; written for inspection only (fit.status poor_fit) to " + out_file + "\n";

@@ -4,12 +4,15 @@
 // (docs/FORMATS.md §4, §5; docs/MATH.md §8).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
 #include "frf/frf.hpp"
+#include "frf/model_file.hpp"
+#include "match/model_choice.hpp"
 
 namespace frfkit::cli {
 
@@ -37,6 +40,16 @@ struct MatchSource {
   std::string command;  ///< "match" or "identify"
   std::string file;     ///< the FRF or log file (hashed for source.sha256)
 };
+
+/// A match by `flags` in memory: what match::choose_model found, and the model file (source,
+/// hash and generator filled in) when the chosen outcome is ok, or a poor_fit with --keep-poor.
+struct MatchedModel {
+  match::ModelChoice choice;
+  std::optional<frf::ModelFile> file;
+};
+
+/// Matches `frf` as match_and_write does, writing nothing. Throws InputError for bad input.
+MatchedModel match_model(const frf::Frf& frf, const MatchFlags& flags, const MatchSource& source);
 
 /// Matches `frf` (motor acceleration over torque) by `flags` and writes the model file to
 /// `out_file` when the outcome is ok. Anything else (no pair in band, not interlacing, no

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format clang-tidy ccache
   python3 python3-numpy python3-scipy python3-pandas
+  parallel
 )
 
 # ccache hashes the working directory into the key of a build with debug info (the sanitizer

@@ -6,7 +6,9 @@ add_executable(test_plant_program test_plant_program.cpp)
 target_link_libraries(test_plant_program PRIVATE frfkit::frf frfkit_warnings)
 
 file(GLOB FRF_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
-add_executable(frfkit_tests ${FRF_TESTS})
+# The batch tests read results back with the command line's own reader (apps/batch_results.hpp).
+add_executable(frfkit_tests ${FRF_TESTS} ${PROJECT_SOURCE_DIR}/apps/batch_manifest.cpp
+  ${PROJECT_SOURCE_DIR}/apps/batch_results.cpp)
 target_link_libraries(frfkit_tests PRIVATE frfkit::frf frfkit::match GTest::gtest_main frfkit_warnings)
 target_compile_definitions(frfkit_tests PRIVATE
   FRFKIT_CLI="$<TARGET_FILE:frfkit>"
@@ -14,7 +16,7 @@ target_compile_definitions(frfkit_tests PRIVATE
   FRFKIT_DATASETS="${FRFKIT_SOURCE_DATASETS}")
 # The tests also see the libraries' internal headers (libfrf/src/io/csv_table.hpp, …).
 target_include_directories(frfkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/libfrf/src
-  ${PROJECT_SOURCE_DIR}/libmatch/src)
+  ${PROJECT_SOURCE_DIR}/libmatch/src ${PROJECT_SOURCE_DIR}/apps)
 add_dependencies(frfkit_tests frfkit test_plant_program)
 gtest_discover_tests(frfkit_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,0 +1,247 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `frfkit batch` and `frfkit batch-merge` (docs/FORMATS.md §8): many logs identified in one
+// process, in parallel, with a results table, its summary, resume and shards.
+#include <unistd.h>  // isatty
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <thread>
+
+#include "batch_item.hpp"
+#include "batch_summary.hpp"
+#include "cli.hpp"
+#include "common/atomic_file.hpp"
+#include "frf/error.hpp"
+
+namespace frfkit::cli {
+namespace {
+
+volatile std::sig_atomic_t g_batch_signal = 0;
+
+extern "C" void on_batch_signal(int sig) { g_batch_signal = sig; }
+
+struct BatchFlags {
+  std::string manifest;
+  std::string out_file;
+  unsigned jobs = 0;
+  std::string shard = "1/1";
+  bool resume = false;
+  std::string compare = "method";
+};
+
+ResultsHeader parse_shard(const std::string& text, const Manifest& m) {
+  ResultsHeader h;
+  h.manifest_sha256 = m.sha256;
+  h.manifest_rows = m.items.size();
+  unsigned k = 0, n = 0;
+  char end = 0;
+  if (std::sscanf(text.c_str(), "%u/%u%c", &k, &n, &end) != 2 || k < 1 || k > n) {
+    throw frf::InputError("", 0, "--shard", "expected K/N with 1 <= K <= N, got '" + text + "'");
+  }
+  h.shard = k;
+  h.shards = n;
+  return h;
+}
+
+/// RESULTS.csv → RESULTS.summary.json.
+std::string summary_path(const std::string& results) {
+  std::filesystem::path p(results);
+  return (p.parent_path() / (p.stem().string() + ".summary.json")).string();
+}
+
+/// Progress on stderr: one rewritten line on a terminal, else a plain line every 1 %.
+class Progress {
+ public:
+  explicit Progress(std::size_t total)
+      : total_(total), tty_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+
+  void show(std::size_t done, std::size_t failed, bool last) {
+    const std::size_t step = std::max<std::size_t>(1, total_ / 100);
+    if (!tty_ && !last && done < shown_ + step) return;
+    shown_ = done;
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = s > 0.0 ? static_cast<double>(done) / s : 0.0;
+    const double eta = rate > 0.0 ? static_cast<double>(total_ - done) / rate : 0.0;
+    std::fprintf(stderr, "%sbatch: %zu/%zu items, %zu failed, %.2f items/s, ETA %.0f s%s",
+                 tty_ ? "\r\033[K" : "", done, total_, failed, rate, eta,
+                 tty_ && !last ? "" : "\n");
+  }
+
+ private:
+  std::size_t total_, shown_ = 0;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+/// Runs the items not yet in `results` (by manifest row) on `jobs` threads until done or a
+/// signal; each item's rows go to its slot.
+void run_items(const Manifest& m, const std::vector<std::size_t>& todo, unsigned jobs,
+               std::vector<std::vector<ResultRow>>& slots, std::size_t already) {
+  std::atomic<std::size_t> next{0}, done{0}, failed{0};
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < todo.size() && g_batch_signal == 0; i = next++) {
+      std::vector<ResultRow> rows = run_batch_item(m, m.items[todo[i]]);
+      const bool bad = std::any_of(rows.begin(), rows.end(),
+                                   [](const ResultRow& r) { return r.status != "ok"; });
+      slots[todo[i]] = std::move(rows);
+      failed += bad ? 1 : 0;
+      ++done;
+    }
+  };
+  Progress progress(todo.size() + already);
+  {
+    std::vector<std::jthread> pool;
+    for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
+    while (done < todo.size() && g_batch_signal == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (done < todo.size()) progress.show(already + done, failed, false);
+    }
+  }
+  progress.show(already + done, failed, true);
+}
+
+/// The rows of an earlier run of the same manifest and shard kept by --resume, by item.
+void resumed_rows(const std::string& path, const ResultsHeader& h,
+                  std::vector<std::vector<ResultRow>>& slots) {
+  if (!std::filesystem::exists(path)) return;
+  ResultsFile old = read_results(path);
+  if (old.header.manifest_sha256 != h.manifest_sha256 || old.header.shard != h.shard ||
+      old.header.shards != h.shards) {
+    throw frf::InputError(path, 0, "--resume",
+                          "the results are of another manifest or shard, not resumed");
+  }
+  for (ResultRow& r : old.rows) {
+    if (r.item.row >= slots.size()) throw frf::InputError(path, 0, "row", "beyond the manifest");
+    slots[r.item.row].push_back(std::move(r));
+  }
+}
+
+/// Writes the summary beside `out_file` and prints its table on stdout.
+Outcome finish(const std::vector<ResultRow>& rows, const std::string& out_file,
+               const std::string& compare, bool json) {
+  const nlohmann::json summary = batch_summary(rows, compare);
+  frf::write_file_atomically(summary_path(out_file),
+                             [&](std::ostream& out) { out << summary.dump(2) << "\n"; });
+  Outcome out;
+  out.summary = summary;
+  out.summary["output"] = out_file;
+  if (!json) std::cout << summary_table(summary);
+  if (g_batch_signal != 0) {
+    out.exit_code = 128 + static_cast<int>(g_batch_signal);
+    out.human = "frfkit batch: interrupted; the finished rows are in " + out_file +
+                " (--resume runs the rest)\n";
+  } else {
+    out.human = "frfkit batch: " + std::to_string(rows.size()) + " rows -> " + out_file + "\n";
+  }
+  return out;
+}
+
+Outcome run_batch(const BatchFlags& f, bool json) {
+  check_output(f.out_file, false);
+  const Manifest m = read_manifest(f.manifest);
+  const ResultsHeader header = parse_shard(f.shard, m);
+  batch_summary({}, f.compare);  // checks --compare before the work
+  std::vector<std::vector<ResultRow>> slots(m.items.size());
+  if (f.resume) resumed_rows(f.out_file, header, slots);
+  std::vector<std::size_t> todo;
+  std::size_t already = 0;
+  for (std::size_t i = header.shard - 1; i < m.items.size(); i += header.shards) {
+    if (slots[i].empty()) {
+      todo.push_back(i);
+    } else {
+      ++already;
+    }
+  }
+  g_batch_signal = 0;
+  std::signal(SIGINT, on_batch_signal);
+  std::signal(SIGTERM, on_batch_signal);
+  const unsigned jobs = f.jobs > 0 ? f.jobs : std::max(1U, std::thread::hardware_concurrency());
+  run_items(m, todo, std::min<unsigned>(jobs, std::max<std::size_t>(1, todo.size())), slots,
+            already);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  std::vector<ResultRow> rows;
+  for (auto& s : slots) std::move(s.begin(), s.end(), std::back_inserter(rows));
+  write_results(f.out_file, header, rows);
+  return finish(rows, f.out_file, f.compare, json);
+}
+
+/// batch-merge: the parts of one manifest's shards, sorted by row, every row once.
+Outcome merge_parts(const std::vector<std::string>& parts, const std::string& out_file,
+                    const std::string& compare, bool json) {
+  check_output(out_file, false);
+  ResultsHeader header;
+  std::vector<ResultRow> rows;
+  std::set<std::size_t> seen;
+  for (const std::string& p : parts) {
+    ResultsFile part = read_results(p);
+    if (header.manifest_sha256.empty()) header = part.header;
+    if (part.header.manifest_sha256 != header.manifest_sha256) {
+      throw frf::InputError(p, 0, "manifest_sha256", "a part of another manifest");
+    }
+    std::set<std::size_t> here;
+    for (ResultRow& r : part.rows) {
+      if (seen.count(r.item.row) > 0) {
+        throw frf::InputError(p, 0, "row", "row " + std::to_string(r.item.row) + " repeated");
+      }
+      here.insert(r.item.row);
+      rows.push_back(std::move(r));
+    }
+    seen.insert(here.begin(), here.end());
+  }
+  for (std::size_t i = 0; i < header.manifest_rows; ++i) {
+    if (seen.count(i) == 0) {
+      throw frf::InputError("", 0, "row", "row " + std::to_string(i) + " is in no part");
+    }
+  }
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const ResultRow& a, const ResultRow& b) { return a.item.row < b.item.row; });
+  header.shard = header.shards = 1;
+  write_results(out_file, header, rows);
+  return finish(rows, out_file, compare, json);
+}
+
+}  // namespace
+
+Command add_batch(CLI::App& root) {
+  auto f = std::make_shared<BatchFlags>();
+  CLI::App* app = root.add_subcommand(
+      "batch", "Identify many logs from a manifest, in parallel, into one results table");
+  app->add_option("MANIFEST", f->manifest, "Manifest (docs/FORMATS.md §8)")->required();
+  app->add_option("--jobs", f->jobs, "Items at once (default: every core)");
+  app->add_option("--shard", f->shard, "Run shard K of N: the rows i with i mod N = K-1")
+      ->capture_default_str();
+  app->add_flag("--resume", f->resume, "Keep the finished rows of RESULTS.csv, run the rest");
+  app->add_option("--compare", f->compare, "Summary grouping: method, model or strategy")
+      ->capture_default_str();
+  add_output_option(*app, f->out_file, "Results (docs/FORMATS.md §8)");
+  auto json = add_json_flag(*app);
+  return {app, [f, json] { return run_batch(*f, *json); }, json};
+}
+
+Command add_batch_merge(CLI::App& root) {
+  struct Flags {
+    std::vector<std::string> parts;
+    std::string out_file;
+    std::string compare = "method";
+  };
+  auto f = std::make_shared<Flags>();
+  CLI::App* app =
+      root.add_subcommand("batch-merge", "Merge the results of a manifest's shards, row order");
+  app->add_option("PART", f->parts, "Results of `batch --shard K/N`")->required();
+  app->add_option("--compare", f->compare, "Summary grouping: method, model or strategy")
+      ->capture_default_str();
+  add_output_option(*app, f->out_file, "Merged results (docs/FORMATS.md §8)");
+  auto json = add_json_flag(*app);
+  return {app, [f, json] { return merge_parts(f->parts, f->out_file, f->compare, *json); }, json};
+}
+
+}  // namespace frfkit::cli

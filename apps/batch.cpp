@@ -124,22 +124,28 @@ void resumed_rows(const std::string& path, const ResultsHeader& h,
   }
 }
 
-/// Writes the summary beside `out_file` and prints its table on stdout.
-Outcome finish(const std::vector<ResultRow>& rows, const std::string& out_file,
-               const std::string& compare, bool json) {
-  const nlohmann::json summary = batch_summary(rows, compare);
-  frf::write_file_atomically(summary_path(out_file),
+/// Where a run's results went, and how its summary is grouped and shown.
+struct SummaryOut {
+  std::string out_file;
+  std::string compare;
+  bool json = false;
+};
+
+/// Writes the summary beside the results and prints its table on stdout.
+Outcome finish(const std::vector<ResultRow>& rows, const SummaryOut& to) {
+  const nlohmann::json summary = batch_summary(rows, to.compare);
+  frf::write_file_atomically(summary_path(to.out_file),
                              [&](std::ostream& out) { out << summary.dump(2) << "\n"; });
   Outcome out;
   out.summary = summary;
-  out.summary["output"] = out_file;
-  if (!json) std::cout << summary_table(summary);
+  out.summary["output"] = to.out_file;
+  if (!to.json) std::cout << summary_table(summary);
   if (g_batch_signal != 0) {
     out.exit_code = 128 + static_cast<int>(g_batch_signal);
-    out.human = "frfkit batch: interrupted; the finished rows are in " + out_file +
+    out.human = "frfkit batch: interrupted; the finished rows are in " + to.out_file +
                 " (--resume runs the rest)\n";
   } else {
-    out.human = "frfkit batch: " + std::to_string(rows.size()) + " rows -> " + out_file + "\n";
+    out.human = "frfkit batch: " + std::to_string(rows.size()) + " rows -> " + to.out_file + "\n";
   }
   return out;
 }
@@ -171,7 +177,7 @@ Outcome run_batch(const BatchFlags& f, bool json) {
   std::vector<ResultRow> rows;
   for (auto& s : slots) std::move(s.begin(), s.end(), std::back_inserter(rows));
   write_results(f.out_file, header, rows);
-  return finish(rows, f.out_file, f.compare, json);
+  return finish(rows, {.out_file = f.out_file, .compare = f.compare, .json = json});
 }
 
 /// batch-merge: the parts of one manifest's shards, sorted by row, every row once.
@@ -206,7 +212,7 @@ Outcome merge_parts(const std::vector<std::string>& parts, const std::string& ou
                    [](const ResultRow& a, const ResultRow& b) { return a.item.row < b.item.row; });
   header.shard = header.shards = 1;
   write_results(out_file, header, rows);
-  return finish(rows, out_file, compare, json);
+  return finish(rows, {.out_file = out_file, .compare = compare, .json = json});
 }
 
 }  // namespace

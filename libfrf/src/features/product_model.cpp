@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include <Eigen/Cholesky>
 
@@ -21,6 +22,10 @@ constexpr double kLambdaMax = 1e16;
 constexpr double kLambdaFactor = 4.0;
 constexpr double kScaleFloor = 1e-24;
 constexpr double kConverged = 1e-12;
+// A fit that crawls (a flat valley, two sections cancelling) has stalled once kStallWindow
+// accepted steps have lowered the cost by less than kStalled of it, together.
+constexpr int kStallWindow = 10;
+constexpr double kStalled = 1e-5;
 
 /// s²/ω_n² + 2ζ s/ω_n + 1 at s = jω.
 // NOLINTBEGIN(bugprone-easily-swappable-parameters): ω, ω_n, ζ in the order of s²/ω_n² + 2ζ s/ω_n +
@@ -79,6 +84,29 @@ void clamp_bounds(Model& m) {
   }
   for (int r = 0; r < m.n_r; ++r)
     m.theta(m.real_index(r)) = std::max(m.theta(m.real_index(r)), 0.0);
+}
+
+/// Fixes, for the step, each parameter that sits on its bound with the gradient pushing it
+/// further out (the active set of the bounds ζ ∈ [kZetaMin, kZetaMax], τ ≥ 0): its row and column
+/// of the damped normal equations become the identity and its gradient 0, so the step leaves it
+/// where it is and moves the others as the constrained problem wants. Without this the clamped
+/// step is poor, λ grows, and the fit crawls along the bound for hundreds of iterations.
+void hold_active_bounds(const Model& m, Eigen::MatrixXd& damped, Eigen::VectorXd& gradient) {
+  const auto hold = [&](Eigen::Index j) {
+    damped.row(j).setZero();
+    damped.col(j).setZero();
+    damped(j, j) = 1.0;
+    gradient(j) = 0.0;
+  };
+  const auto zeta = [&](Eigen::Index j) {
+    const double z = m.theta(j);
+    if ((z <= kZetaMin && gradient(j) > 0.0) || (z >= kZetaMax && gradient(j) < 0.0)) hold(j);
+  };
+  for (int i = 0; i < m.n_z; ++i) zeta(m.zero_index(i) + 1);
+  for (int i = 0; i < m.n_p; ++i) zeta(m.pole_index(i) + 1);
+  for (int r = 0; r < m.n_r; ++r) {
+    if (m.tau(r) <= 0.0 && gradient(m.real_index(r)) > 0.0) hold(m.real_index(r));
+  }
 }
 
 }  // namespace
@@ -152,6 +180,7 @@ std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& li
   residuals(m, lines, r, &jac);
   double cost = r.squaredNorm();
   double lambda = kLambdaStart;
+  std::vector<double> costs{cost};  // after each accepted step
   int iter = 0;
   for (; iter < kMaxIterations; ++iter) {
     Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(jac.cols(), jac.cols());
@@ -164,7 +193,9 @@ std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& li
     while (lambda < kLambdaMax) {
       Eigen::MatrixXd damped = normal;
       damped.diagonal() += lambda * scale;
-      step = -damped.ldlt().solve(gradient);
+      Eigen::VectorXd free_gradient = gradient;
+      hold_active_bounds(m, damped, free_gradient);
+      step = -damped.ldlt().solve(free_gradient);
       Model trial{m.theta + step, m.n_z, m.n_p, m.n_r};
       clamp_bounds(trial);
       Eigen::VectorXd r_trial;
@@ -178,7 +209,11 @@ std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& li
         lambda = std::max(lambda / kLambdaFactor, kLambdaMin);
         accepted = true;
         // Converged: the step is negligible, or the cost no longer falls (a noisy minimum).
-        if (gain <= kConverged * (cost + gain) || step.lpNorm<Eigen::Infinity>() < kConverged) {
+        costs.push_back(cost);
+        const bool stalled = costs.size() > kStallWindow &&
+                             costs[costs.size() - 1 - kStallWindow] - cost <= kStalled * cost;
+        if (gain <= kConverged * (cost + gain) || step.lpNorm<Eigen::Infinity>() < kConverged ||
+            stalled) {
           return {cost, iter + 1};
         }
         break;

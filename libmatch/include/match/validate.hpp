@@ -117,4 +117,24 @@ ValidationResult validate_tracking(const frf::StateSpace& plant,
                                    const std::optional<InverseModel>& inverse,
                                    const ValidationOptions& options);
 
+/// validate_tracking of one inverse model and one set of options, made ready for many plants:
+/// the trajectory and the feed-forward are sampled once, when it is made (the prediction of
+/// docs/MATH.md §14 runs one inverse on 200 drawn plants). run(plant) gives what
+/// validate_tracking(plant, inverse, options) gives, to the bit. Throws frf::InputError as
+/// validate_tracking does: the options and the inverse when made, the plant in run().
+class TrackingRun {
+ public:
+  TrackingRun(const std::optional<InverseModel>& inverse, const ValidationOptions& options);
+
+  ValidationResult run(const frf::StateSpace& plant) const;
+
+ private:
+  ValidationOptions options_;
+  InverseModel model_;
+  Trajectory trajectory_;
+  /// The references on the servo's grid: the motor's at the sample and mid-interval, the link's
+  /// at the sample and mid-interval.
+  std::vector<MotorReference> at_sample_, mid_, link_, link_mid_;
+};
+
 }  // namespace match::ffw

@@ -146,8 +146,9 @@ TrackingSpread predicted_tracking(const InverseModel& reference,
                                   const InverseModel& inverse, const ValidationOptions& options,
                                   const DrawOptions& draw) {
   Quantiles q;
+  const TrackingRun run(inverse, options);
   for (const InverseModel& plant : draw_models(reference, covariance, draw)) {
-    q.add(validate_tracking(frf::decoupled_state_space(chain(plant)), inverse, options));
+    q.add(run.run(frf::decoupled_state_space(chain(plant))));
   }
   return q.spread();
 }

@@ -44,8 +44,10 @@ Eigen::VectorXd open_loop_bound(const frf::DiscreteStateSpace& d, const std::vec
   return bound;
 }
 
-SampledPlant sample_plant(const frf::StateSpace& plant, const Trajectory& traj, double T,
-                          std::size_t samples) {
+/// `plant` discretised at the servo period T, and its bounds from the rigid-body nominal run under
+/// the torque J_m q̈ of `link_mid`, the rigid-body reference mid-interval (held torque).
+SampledPlant sample_plant(const frf::StateSpace& plant, const std::vector<MotorReference>& link_mid,
+                          double T) {
   plant.check_dimensions();
   if (plant.outputs() < 4) {
     throw frf::InputError("", 0, "plant", "needs the output rows pos_m, vel_m, acc_m, pos_l");
@@ -62,13 +64,8 @@ SampledPlant sample_plant(const frf::StateSpace& plant, const Trajectory& traj, 
   s.C << plant.C.row(kPosM), plant.C.row(kVelM), c_l, c_l * plant.A, c_l * plant.A * plant.A;
   s.D << plant.D(kPosM), plant.D(kVelM), plant.D(kPosL), c_l.dot(plant.B), c_l * plant.A * plant.B;
   SampledPlant out{frf::discretise(s, T, frf::Hold::zoh), Eigen::VectorXd::Zero(plant.states())};
-
-  // Nominal: the plant open loop under the rigid-body torque J_m q̈ (held, mid-interval).
-  const Feedforward link(traj, TwoMassParams{}, {.kind = FeedforwardKind::none});
-  std::vector<MotorReference> ref(samples);
-  link.sample(0.5 * T, T, ref);
-  std::vector<double> tau(samples);
-  for (std::size_t k = 0; k < samples; ++k) tau[k] = ref[k].acceleration / d_acc;
+  std::vector<double> tau(link_mid.size());
+  for (std::size_t k = 0; k < tau.size(); ++k) tau[k] = link_mid[k].acceleration / d_acc;
   out.bound = open_loop_bound(out.d, tau);
   const double floor = kBoundFloor * out.bound.maxCoeff();
   out.bound = out.bound.cwiseMax(floor > 0.0 ? floor : 1.0);
@@ -174,14 +171,21 @@ void add_series(double t, const MotorReference& ref, const MotorReference& link,
   s.tau_m.push_back(u);
 }
 
-Run run_loop(const SampledPlant& plant, const Trajectory& traj, const Feedforward& ff,
-             const ValidationOptions& o, std::size_t samples, bool calibrate) {
+/// What a run reads at each sample: the motor reference and feed-forward at the sample and
+/// mid-interval (the held torque's), and the link's reference.
+struct RunReferences {
+  const std::vector<MotorReference>& at_sample;
+  const std::vector<MotorReference>& mid;
+  const std::vector<MotorReference>& link;
+};
+
+Run run_loop(const SampledPlant& plant, const RunReferences& refs, const ValidationOptions& o,
+             bool calibrate) {
   const double T = o.servo.period_s();
-  std::vector<MotorReference> at_sample(samples), mid(samples), link(samples);
-  ff.sample(0.0, T, at_sample);
-  ff.sample(0.5 * T, T, mid);
-  const Feedforward link_ref(traj, TwoMassParams{}, {.kind = FeedforwardKind::none});
-  link_ref.sample(0.0, T, link);
+  const std::vector<MotorReference>& at_sample = refs.at_sample;
+  const std::vector<MotorReference>& mid = refs.mid;
+  const std::vector<MotorReference>& link = refs.link;
+  const std::size_t samples = at_sample.size();
 
   Run run;
   ValidationResult& r = run.result;
@@ -280,32 +284,56 @@ void ValidationOptions::validate() const {
   }
 }
 
-ValidationResult validate_tracking(const frf::StateSpace& plant,
-                                   const std::optional<InverseModel>& inverse,
-                                   const ValidationOptions& options) {
+namespace {
+
+/// `options`, checked, with the inverse the feed-forward needs.
+const ValidationOptions& checked(const ValidationOptions& options,
+                                 const std::optional<InverseModel>& inverse) {
   options.validate();
   if (options.feedforward != FeedforwardKind::none && !inverse) {
     throw frf::InputError(
         "", 0, "inverse",
         "feedforward " + std::string(to_string(options.feedforward)) + " needs an inverse model");
   }
-  const Trajectory traj(options.trajectory);
-  const double T = options.servo.period_s();
-  const auto samples =
-      static_cast<std::size_t>(std::llround((traj.duration() + options.trajectory.settle_s) / T));
-  const SampledPlant sampled = sample_plant(plant, traj, T, samples);
-  const InverseModel model = inverse.value_or(TwoMassParams{});
-  FeedforwardOptions ff_options{.kind = options.feedforward, .omega_c = options.omega_c};
+  return options;
+}
 
-  if (options.compensation == CompensationMode::none) {
-    return run_loop(sampled, traj, Feedforward(traj, model, ff_options), options, samples, false)
-        .result;
+std::vector<MotorReference> sampled(const Feedforward& ff, double t0, double T,
+                                    std::size_t samples) {
+  std::vector<MotorReference> out(samples);
+  ff.sample(t0, T, out);
+  return out;
+}
+
+}  // namespace
+
+TrackingRun::TrackingRun(const std::optional<InverseModel>& inverse,
+                         const ValidationOptions& options)
+    : options_(checked(options, inverse)),
+      model_(inverse.value_or(TwoMassParams{})),
+      trajectory_(options.trajectory) {
+  const double T = options_.servo.period_s();
+  const auto samples = static_cast<std::size_t>(
+      std::llround((trajectory_.duration() + options_.trajectory.settle_s) / T));
+  const Feedforward ff(trajectory_, model_,
+                       {.kind = options_.feedforward, .omega_c = options_.omega_c});
+  at_sample_ = sampled(ff, 0.0, T, samples);
+  mid_ = sampled(ff, 0.5 * T, T, samples);
+  const Feedforward link(trajectory_, TwoMassParams{}, {.kind = FeedforwardKind::none});
+  link_ = sampled(link, 0.0, T, samples);
+  link_mid_ = sampled(link, 0.5 * T, T, samples);
+}
+
+ValidationResult TrackingRun::run(const frf::StateSpace& plant) const {
+  const double T = options_.servo.period_s();
+  const SampledPlant plant_T = sample_plant(plant, link_mid_, T);
+  if (options_.compensation == CompensationMode::none) {
+    return run_loop(plant_T, {at_sample_, mid_, link_}, options_, false).result;
   }
   // docs/MATH.md §12: calibrate without compensation, fit, run with it.
-  ValidationOptions quiet = options;
+  ValidationOptions quiet = options_;
   quiet.record = false;
-  const Run calibration =
-      run_loop(sampled, traj, Feedforward(traj, model, ff_options), quiet, samples, true);
+  const Run calibration = run_loop(plant_T, {at_sample_, mid_, link_}, quiet, true);
   if (calibration.result.status != ValidationStatus::ok) {
     ValidationResult r = calibration.result;
     r.reason = "calibration run: " + r.reason;
@@ -313,15 +341,25 @@ ValidationResult validate_tracking(const frf::StateSpace& plant,
   }
   const Calibration& cal = calibration.calibration;
   const auto [alpha, beta] = fit_line(cal.c, cal.delta, false);
+  FeedforwardOptions ff_options{.kind = options_.feedforward, .omega_c = options_.omega_c};
   CompensationRelation& rel = ff_options.compensation;
   rel = {.angle_slope = alpha, .angle_offset = beta, .speed_slope = alpha};
-  if (options.compensation == CompensationMode::angle_speed) {
+  if (options_.compensation == CompensationMode::angle_speed) {
     rel.speed_slope = fit_line(cal.c_rate, cal.delta_rate, true).first;
   }
-  ValidationResult r =
-      run_loop(sampled, traj, Feedforward(traj, model, ff_options), options, samples, false).result;
+  const Feedforward compensated(trajectory_, model_, ff_options);
+  const std::size_t samples = at_sample_.size();
+  const std::vector<MotorReference> at_sample = sampled(compensated, 0.0, T, samples);
+  const std::vector<MotorReference> mid = sampled(compensated, 0.5 * T, T, samples);
+  ValidationResult r = run_loop(plant_T, {at_sample, mid, link_}, options_, false).result;
   r.relation = rel;
   return r;
+}
+
+ValidationResult validate_tracking(const frf::StateSpace& plant,
+                                   const std::optional<InverseModel>& inverse,
+                                   const ValidationOptions& options) {
+  return TrackingRun(inverse, options).run(plant);
 }
 
 }  // namespace match::ffw

@@ -23,7 +23,10 @@
 namespace frfkit::cli {
 namespace {
 
-volatile std::sig_atomic_t g_batch_signal = 0;
+// The signal that stops a batch (0: none); a lock-free atomic is safe in a handler and between
+// the workers.
+std::atomic<int> g_batch_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_batch_signal(int sig) { g_batch_signal = sig; }
 
@@ -141,7 +144,7 @@ Outcome finish(const std::vector<ResultRow>& rows, const SummaryOut& to) {
   out.summary["output"] = to.out_file;
   if (!to.json) std::cout << summary_table(summary);
   if (g_batch_signal != 0) {
-    out.exit_code = 128 + static_cast<int>(g_batch_signal);
+    out.exit_code = 128 + g_batch_signal;
     out.human = "frfkit batch: interrupted; the finished rows are in " + to.out_file +
                 " (--resume runs the rest)\n";
   } else {
@@ -150,8 +153,17 @@ Outcome finish(const std::vector<ResultRow>& rows, const SummaryOut& to) {
   return out;
 }
 
+/// batch and batch-merge write a results file and its summary beside it, never stdout.
+void check_results_file(const std::string& out_file) {
+  check_output(out_file, false);
+  if (out_file == "-") {
+    throw frf::InputError("", 0, "-o",
+                          "the results go to a file (with RESULTS.summary.json beside it), not -");
+  }
+}
+
 Outcome run_batch(const BatchFlags& f, bool json) {
-  check_output(f.out_file, false);
+  check_results_file(f.out_file);
   const Manifest m = read_manifest(f.manifest);
   const ResultsHeader header = parse_shard(f.shard, m);
   batch_summary({}, f.compare);  // checks --compare before the work
@@ -183,7 +195,7 @@ Outcome run_batch(const BatchFlags& f, bool json) {
 /// batch-merge: the parts of one manifest's shards, sorted by row, every row once.
 Outcome merge_parts(const std::vector<std::string>& parts, const std::string& out_file,
                     const std::string& compare, bool json) {
-  check_output(out_file, false);
+  check_results_file(out_file);
   ResultsHeader header;
   std::vector<ResultRow> rows;
   std::set<std::size_t> seen;

@@ -45,6 +45,15 @@ ItemFlags item_flags(const Manifest& manifest, const ManifestItem& item) {
   }
   f.match.model = item.model;
   f.match.strategy = item.strategy;
+  f.match.method = item.method == "all" ? "ceres" : item.method;
+  try {
+    validate(f.match);
+  } catch (const frf::InputError& e) {
+    // A manifest column or an option: named as the manifest has it.
+    const std::string field = e.field().rfind("--", 0) == 0 ? e.field().substr(2) : e.field();
+    const bool column = field == "model" || field == "method" || field == "strategy";
+    throw frf::InputError(manifest.path, item.line, column ? field : "options", e.reason());
+  }
   return f;
 }
 

@@ -107,20 +107,24 @@ TEST_F(BatchCli, ABrokenItemIsItsRowWithTheReason) {
   write("m.csv",
         "log,model,method,strategy,true_plant,options\n" + log +
             ",two_mass,ceres,,,\nmissing.csv,two_mass,ceres,,,\nnan.csv,two_mass,ceres,,,\n" + log +
-            ",two_mass,ceres,,,--no-such-flag\n");
+            ",two_mass,ceres,,,--no-such-flag\n" + log + ",foo,ceres,,,\n");
   const CliRun r = run("batch " + path("m.csv").string() + " -o " + path("r.csv").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::vector<ResultRow> rows = cli::read_results(path("r.csv").string()).rows;
-  ASSERT_EQ(rows.size(), 4U);
+  ASSERT_EQ(rows.size(), 5U);
   EXPECT_EQ(rows[0].status, "ok");
   EXPECT_EQ(rows[0].parameters.size(), 4U);
-  for (std::size_t i = 1; i < 4; ++i) EXPECT_EQ(rows[i].status, "failed") << i;
+  for (std::size_t i = 1; i < 5; ++i) EXPECT_EQ(rows[i].status, "failed") << i;
   EXPECT_EQ(rows[1].reason.rfind("input: " + path("missing.csv").string(), 0), 0U)
       << rows[1].reason;
   EXPECT_EQ(rows[2].reason.rfind("input: " + path("nan.csv").string() + ":56: acc_m", 0), 0U)
       << rows[2].reason;
   EXPECT_EQ(rows[3].reason.rfind("input: " + path("m.csv").string() + ":5: options", 0), 0U)
       << rows[3].reason;
+  EXPECT_EQ(rows[4].reason.rfind("input: " + path("m.csv").string() + ":6: model: unknown", 0), 0U)
+      << rows[4].reason;
+  // The results and their summary go to files, never stdout.
+  EXPECT_EQ(run("batch " + path("m.csv").string() + " -o -").status, 2);
 }
 
 TEST_F(BatchCli, ResumeAfterSigtermGivesTheUninterruptedRun) {

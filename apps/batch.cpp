@@ -84,36 +84,85 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
-/// Runs the items not yet in `results` (by manifest row) on `jobs` threads until done or a
-/// signal; each item's rows go to its slot.
-void run_items(const Manifest& m, const std::vector<std::size_t>& todo, unsigned jobs,
-               std::vector<std::vector<ResultRow>>& slots, std::size_t already) {
+/// The items of one run: their result rows by manifest row, which of them are filled, and how
+/// far the results file has been written. Workers fill a slot and then mark it ready; the main
+/// thread streams the ready rows to the file in manifest order.
+class BatchSlots {
+ public:
+  explicit BatchSlots(std::size_t items) : rows_(items), ready_(items) {}
+
+  /// The rows of `item` are complete (a worker's last touch of its slot).
+  void fill(std::size_t item, std::vector<ResultRow> rows) {
+    rows_[item] = std::move(rows);
+    ready_[item].store(true, std::memory_order_release);
+  }
+  bool ready(std::size_t item) const { return ready_[item].load(std::memory_order_acquire); }
+
+  /// Writes the rows of `order` from where the file stands while they are ready; with `to_end`
+  /// past the items that are not (an interrupted run leaves them out).
+  void stream(const std::vector<std::size_t>& order, std::ostream& out, bool to_end) {
+    for (; written_ < order.size(); ++written_) {
+      const std::size_t item = order[written_];
+      if (ready(item)) {
+        write_result_rows(out, rows_[item]);
+      } else if (!to_end) {
+        break;
+      }
+    }
+    out.flush();
+  }
+
+  /// Every row, in manifest order.
+  std::vector<ResultRow> all() const {
+    std::vector<ResultRow> out;
+    for (const auto& r : rows_) out.insert(out.end(), r.begin(), r.end());
+    return out;
+  }
+
+ private:
+  std::vector<std::vector<ResultRow>> rows_;
+  std::vector<std::atomic<bool>> ready_;
+  std::size_t written_ = 0;
+};
+
+/// This run's items in manifest order (`order`), those without rows yet (`todo`).
+struct BatchPlan {
+  std::vector<std::size_t> order, todo;
+};
+
+/// Runs `plan.todo` on `jobs` threads until done or a signal, streaming the rows to `out`.
+void run_items(const Manifest& m, const BatchPlan& plan, unsigned jobs, BatchSlots& slots,
+               std::ostream& out) {
   std::atomic<std::size_t> next{0}, done{0}, failed{0};
+  const std::vector<std::size_t>& todo = plan.todo;
   const auto worker = [&] {
     for (std::size_t i = next++; i < todo.size() && g_batch_signal == 0; i = next++) {
       std::vector<ResultRow> rows = run_batch_item(m, m.items[todo[i]]);
       const bool bad = std::any_of(rows.begin(), rows.end(),
                                    [](const ResultRow& r) { return r.status != "ok"; });
-      slots[todo[i]] = std::move(rows);
+      slots.fill(todo[i], std::move(rows));
       failed += bad ? 1 : 0;
       ++done;
     }
   };
-  Progress progress(todo.size() + already);
+  const std::size_t already = plan.order.size() - todo.size();
+  Progress progress(plan.order.size());
   {
     std::vector<std::jthread> pool;
     for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
     while (done < todo.size() && g_batch_signal == 0) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      slots.stream(plan.order, out, false);
       if (done < todo.size()) progress.show(already + done, failed, false);
     }
   }
+  slots.stream(plan.order, out, true);
   progress.show(already + done, failed, true);
 }
 
 /// The rows of an earlier run of the same manifest and shard kept by --resume, by item.
-void resumed_rows(const std::string& path, const ResultsHeader& h,
-                  std::vector<std::vector<ResultRow>>& slots) {
+void resumed_rows(const std::string& path, const ResultsHeader& h, BatchSlots& slots,
+                  std::size_t items) {
   if (!std::filesystem::exists(path)) return;
   ResultsFile old = read_results(path);
   if (old.header.manifest_sha256 != h.manifest_sha256 || old.header.shard != h.shard ||
@@ -121,9 +170,13 @@ void resumed_rows(const std::string& path, const ResultsHeader& h,
     throw frf::InputError(path, 0, "--resume",
                           "the results are of another manifest or shard, not resumed");
   }
+  std::vector<std::vector<ResultRow>> by_item(items);
   for (ResultRow& r : old.rows) {
-    if (r.item.row >= slots.size()) throw frf::InputError(path, 0, "row", "beyond the manifest");
-    slots[r.item.row].push_back(std::move(r));
+    if (r.item.row >= items) throw frf::InputError(path, 0, "row", "beyond the manifest");
+    by_item[r.item.row].push_back(std::move(r));
+  }
+  for (std::size_t i = 0; i < items; ++i) {
+    if (!by_item[i].empty()) slots.fill(i, std::move(by_item[i]));
   }
 }
 
@@ -167,29 +220,26 @@ Outcome run_batch(const BatchFlags& f, bool json) {
   const Manifest m = read_manifest(f.manifest);
   const ResultsHeader header = parse_shard(f.shard, m);
   batch_summary({}, f.compare);  // checks --compare before the work
-  std::vector<std::vector<ResultRow>> slots(m.items.size());
-  if (f.resume) resumed_rows(f.out_file, header, slots);
-  std::vector<std::size_t> todo;
-  std::size_t already = 0;
+  BatchSlots slots(m.items.size());
+  if (f.resume) resumed_rows(f.out_file, header, slots, m.items.size());
+  BatchPlan plan;
   for (std::size_t i = header.shard - 1; i < m.items.size(); i += header.shards) {
-    if (slots[i].empty()) {
-      todo.push_back(i);
-    } else {
-      ++already;
-    }
+    plan.order.push_back(i);
+    if (!slots.ready(i)) plan.todo.push_back(i);
   }
   g_batch_signal = 0;
   std::signal(SIGINT, on_batch_signal);
   std::signal(SIGTERM, on_batch_signal);
   const unsigned jobs = f.jobs > 0 ? f.jobs : std::max(1U, std::thread::hardware_concurrency());
-  run_items(m, todo, std::min<unsigned>(jobs, std::max<std::size_t>(1, todo.size())), slots,
-            already);
+  // The rows stream to a temporary file beside the results, renamed onto them at the end.
+  frf::write_file_atomically(f.out_file, [&](std::ostream& out) {
+    write_results_header(out, header);
+    run_items(m, plan, std::min<unsigned>(jobs, std::max<std::size_t>(1, plan.todo.size())), slots,
+              out);
+  });
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  std::vector<ResultRow> rows;
-  for (auto& s : slots) std::move(s.begin(), s.end(), std::back_inserter(rows));
-  write_results(f.out_file, header, rows);
-  return finish(rows, {.out_file = f.out_file, .compare = f.compare, .json = json});
+  return finish(slots.all(), {.out_file = f.out_file, .compare = f.compare, .json = json});
 }
 
 /// batch-merge: the parts of one manifest's shards, sorted by row, every row once.

@@ -110,16 +110,24 @@ bool read_header_line(const std::string& text, ResultsHeader& h, const std::stri
 
 }  // namespace
 
+void write_results_header(std::ostream& out, const ResultsHeader& header) {
+  out << "# format: " << kFormat << "\n# manifest_sha256: " << header.manifest_sha256
+      << "\n# manifest_rows: " << header.manifest_rows << "\n# shard: " << header.shard << "/"
+      << header.shards << "\n";
+  const std::vector<std::string> names = results_columns();
+  for (std::size_t c = 0; c < names.size(); ++c) out << (c == 0 ? "" : ",") << names[c];
+  out << "\n";
+}
+
+void write_result_rows(std::ostream& out, const std::vector<ResultRow>& rows) {
+  for (const ResultRow& r : rows) out << results_line(r) << "\n";
+}
+
 void write_results(const std::string& path, const ResultsHeader& header,
                    const std::vector<ResultRow>& rows) {
   frf::write_file_atomically(path, [&](std::ostream& out) {
-    out << "# format: " << kFormat << "\n# manifest_sha256: " << header.manifest_sha256
-        << "\n# manifest_rows: " << header.manifest_rows << "\n# shard: " << header.shard << "/"
-        << header.shards << "\n";
-    const std::vector<std::string> names = results_columns();
-    for (std::size_t c = 0; c < names.size(); ++c) out << (c == 0 ? "" : ",") << names[c];
-    out << "\n";
-    for (const ResultRow& r : rows) out << results_line(r) << "\n";
+    write_results_header(out, header);
+    write_result_rows(out, rows);
   });
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <iosfwd>
 #include <map>
 #include <optional>
 #include <string>
@@ -46,6 +47,12 @@ struct ResultsFile {
 /// Writes `rows` (sorted by manifest row, each row's methods in their order) atomically.
 void write_results(const std::string& path, const ResultsHeader& header,
                    const std::vector<ResultRow>& rows);
+
+/// The `# key: value` lines and the column header of a results file.
+void write_results_header(std::ostream& out, const ResultsHeader& header);
+
+/// Result rows, one line each, as write_results writes them.
+void write_result_rows(std::ostream& out, const std::vector<ResultRow>& rows);
 
 /// Reads a results file written by write_results. Throws frf::InputError(path, line, field).
 ResultsFile read_results(const std::string& path);

@@ -478,4 +478,29 @@ TEST(Features, StatusNamesRoundTrip) {
   EXPECT_FALSE(frf::features_status_from_string("bogus").has_value());
 }
 
+// Appendix C k_g = 65 (docs/MATH.md §13): its second resonance at 18.2 Hz sits 1.1x below a
+// 20 Hz sweep's end, where the record's end transient biases it (MATH.md §7); at 30 Hz it is
+// clear. A periodic estimate has no end transient.
+TEST(Features, AResonanceCloseBelowTheTopLineIsWarnedAbout) {
+  const frf::Chain chain = frf::three_mass_chain(
+      {.J_m = 0.006, .J_g = 0.03, .J_l = 0.06, .k_g = 65, .k_l = 20, .d_g = 0.03, .d_l = 0.03});
+  const auto warned = [](const frf::Features& f) {
+    return std::count_if(f.warnings.begin(), f.warnings.end(), [](const std::string& w) {
+      return w.find("of the top line") != std::string::npos;
+    });
+  };
+  frf::Frf to20 = exact_frf(chain, log_grid(0.1, 20.0));
+  to20.set_meta("estimator", "lpm");
+  const frf::Features near = frf::extract_features(to20, {});
+  ASSERT_EQ(near.status, frf::Features::Status::ok) << near.message;
+  ASSERT_EQ(near.resonances.size(), 2U);
+  EXPECT_NEAR(near.resonances[1].freq_hz, 18.2, 0.1);
+  EXPECT_EQ(warned(near), 1);
+  frf::Frf to30 = exact_frf(chain, log_grid(0.1, 30.0));
+  to30.set_meta("estimator", "lpm");
+  EXPECT_EQ(warned(frf::extract_features(to30, {})), 0);
+  to20.set_meta("estimator", "periodic");
+  EXPECT_EQ(warned(frf::extract_features(to20, {})), 0);
+}
+
 }  // namespace

@@ -40,6 +40,8 @@ constexpr int kMaxPairsLimit = 10;
 constexpr double kCancelOmega = 1e-3;    // |ω_z − ω_p|/ω_p below this: a cancelling pair
 constexpr double kCancelZeta = 0.5;      // … with |ζ_z − ζ_p| ≤ this · max(ζ_z, ζ_p)
 constexpr double kCloseSections = 0.05;  // neighbouring sections closer than 5 %: a warning
+// A resonance above the FRF's top line / kEndMargin: a sweep that ends there biases it (a warning).
+constexpr double kEndMargin = 1.25;
 constexpr double kRmsFloor = 1e-10;      // rms log residual treated as exact in the BIC
 constexpr double kBoundSlack = 10.0;     // ζ within this factor of a bound is at the bound
 constexpr double kZetaDefault = 0.05;    // start when the half-power width is not found
@@ -713,6 +715,23 @@ void add_close_pair_warnings(const Sections& zeros, const Sections& poles,
   }
 }
 
+/// A resonance close below the FRF's top line, where a swept excitation ends: the record stops
+/// with the mode still ringing, and the estimate's lines there carry that end transient
+/// (docs/MATH.md §7). Not for a periodic estimate or an exact response, which have none.
+void add_excitation_end_warnings(const Frf& frf, Features& out) {
+  const std::string estimator = find_meta(frf.metadata, "estimator").value_or("");
+  if (estimator == "periodic" || estimator == "exact") return;
+  const double top_hz = frf.freq_hz.back();
+  for (const Section& r : out.resonances) {
+    if (r.freq_hz * kEndMargin <= top_hz) continue;
+    out.warnings.push_back("the resonance at " + num(r.freq_hz) + " Hz is within " +
+                           num(kEndMargin) + "x of the top line, " + num(top_hz) +
+                           " Hz: a sweep that ends there leaves the mode ringing at the "
+                           "record's end, which biases this pair (docs/MATH.md §7); sweep to at "
+                           "least 1.5x the highest resonance");
+  }
+}
+
 /// Fewer pairs chosen than picked, and the picked counts whose fit was rejected.
 void add_count_warnings(const Candidate& best, const std::vector<Candidate>& candidates,
                         std::vector<std::string>& warnings) {
@@ -979,6 +998,7 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
   const Candidate& best = *fits.selection.best;
   report(best, fits.collocated, d, fits.scale, out);
   if (!frf.coherence.empty()) add_coherence_warnings(frf, band, options.min_coherence, out);
+  add_excitation_end_warnings(frf, out);
   if (best.noncollocated) {
     out.message =
         "non-collocated (collocated: false): " + std::to_string(out.anti_resonances.size()) +

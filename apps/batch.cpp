@@ -28,7 +28,12 @@ namespace {
 std::atomic<int> g_batch_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
-extern "C" void on_batch_signal(int sig) { g_batch_signal = sig; }
+// The first SIGINT or SIGTERM stops the batch taking items; a second one ends it at once, as the
+// default action does (signal() is async-signal-safe).
+extern "C" void on_batch_signal(int sig) {
+  g_batch_signal = sig;
+  std::signal(sig, SIG_DFL);
+}
 
 struct BatchFlags {
   std::string manifest;
@@ -59,11 +64,20 @@ std::string summary_path(const std::string& results) {
   return (p.parent_path() / (p.stem().string() + ".summary.json")).string();
 }
 
-/// Progress on stderr: one rewritten line on a terminal, else a plain line every 1 %.
+/// This run's items in manifest order (`order`), those without rows yet (`todo`).
+struct BatchPlan {
+  std::vector<std::size_t> order, todo;
+};
+
+/// Progress on stderr: one rewritten line on a terminal, else a plain line every 1 %. The rate
+/// and the ETA are of this run's items (not those a --resume kept).
 class Progress {
  public:
-  explicit Progress(std::size_t total)
-      : total_(total), tty_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+  explicit Progress(const BatchPlan& plan)
+      : total_(plan.order.size()),
+        already_(plan.order.size() - plan.todo.size()),
+        tty_(isatty(STDERR_FILENO) == 1),
+        start_(std::chrono::steady_clock::now()) {}
 
   void show(std::size_t done, std::size_t failed, bool last) {
     const std::size_t step = std::max<std::size_t>(1, total_ / 100);
@@ -71,7 +85,7 @@ class Progress {
     shown_ = done;
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double rate = s > 0.0 ? static_cast<double>(done) / s : 0.0;
+    const double rate = s > 0.0 ? static_cast<double>(done - already_) / s : 0.0;
     const double eta = rate > 0.0 ? static_cast<double>(total_ - done) / rate : 0.0;
     std::fprintf(stderr, "%sbatch: %zu/%zu items, %zu failed, %.2f items/s, ETA %.0f s%s",
                  tty_ ? "\r\033[K" : "", done, total_, failed, rate, eta,
@@ -79,7 +93,7 @@ class Progress {
   }
 
  private:
-  std::size_t total_, shown_ = 0;
+  std::size_t total_, already_, shown_ = 0;
   bool tty_;
   std::chrono::steady_clock::time_point start_;
 };
@@ -125,11 +139,6 @@ class BatchSlots {
   std::size_t written_ = 0;
 };
 
-/// This run's items in manifest order (`order`), those without rows yet (`todo`).
-struct BatchPlan {
-  std::vector<std::size_t> order, todo;
-};
-
 /// Runs `plan.todo` on `jobs` threads until done or a signal, streaming the rows to `out`.
 void run_items(const Manifest& m, const BatchPlan& plan, unsigned jobs, BatchSlots& slots,
                std::ostream& out) {
@@ -146,7 +155,7 @@ void run_items(const Manifest& m, const BatchPlan& plan, unsigned jobs, BatchSlo
     }
   };
   const std::size_t already = plan.order.size() - todo.size();
-  Progress progress(plan.order.size());
+  Progress progress(plan);
   {
     std::vector<std::jthread> pool;
     for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
@@ -165,15 +174,28 @@ void resumed_rows(const std::string& path, const ResultsHeader& h, BatchSlots& s
                   std::size_t items) {
   if (!std::filesystem::exists(path)) return;
   ResultsFile old = read_results(path);
-  if (old.header.manifest_sha256 != h.manifest_sha256 || old.header.shard != h.shard ||
-      old.header.shards != h.shards) {
+  const auto shard = [](const ResultsHeader& x) {
+    return std::to_string(x.shard) + "/" + std::to_string(x.shards);
+  };
+  if (old.header.manifest_sha256 != h.manifest_sha256 || shard(old.header) != shard(h)) {
     throw frf::InputError(path, 0, "--resume",
-                          "the results are of another manifest or shard, not resumed");
+                          "not resumed: the results are of manifest " +
+                              old.header.manifest_sha256.substr(0, 12) + "…, shard " +
+                              shard(old.header) + "; this run is of " +
+                              h.manifest_sha256.substr(0, 12) + "…, shard " + shard(h));
   }
   std::vector<std::vector<ResultRow>> by_item(items);
   for (ResultRow& r : old.rows) {
-    if (r.item.row >= items) throw frf::InputError(path, 0, "row", "beyond the manifest");
-    by_item[r.item.row].push_back(std::move(r));
+    const std::size_t i = r.item.row;
+    if (i >= items || i % h.shards != h.shard - 1) {
+      throw frf::InputError(path, 0, "row", "row " + std::to_string(i) + " is not in this shard");
+    }
+    for (const ResultRow& kept : by_item[i]) {
+      if (kept.item.method == r.item.method) {
+        throw frf::InputError(path, 0, "row", "row " + std::to_string(i) + " repeated");
+      }
+    }
+    by_item[i].push_back(std::move(r));
   }
   for (std::size_t i = 0; i < items; ++i) {
     if (!by_item[i].empty()) slots.fill(i, std::move(by_item[i]));
@@ -182,6 +204,7 @@ void resumed_rows(const std::string& path, const ResultsHeader& h, BatchSlots& s
 
 /// Where a run's results went, and how its summary is grouped and shown.
 struct SummaryOut {
+  std::string command;  ///< batch or batch-merge
   std::string out_file;
   std::string compare;
   bool json = false;
@@ -198,10 +221,11 @@ Outcome finish(const std::vector<ResultRow>& rows, const SummaryOut& to) {
   if (!to.json) std::cout << summary_table(summary);
   if (g_batch_signal != 0) {
     out.exit_code = 128 + g_batch_signal;
-    out.human = "frfkit batch: interrupted; the finished rows are in " + to.out_file +
+    out.human = "frfkit " + to.command + ": interrupted; the finished rows are in " + to.out_file +
                 " (--resume runs the rest)\n";
   } else {
-    out.human = "frfkit batch: " + std::to_string(rows.size()) + " rows -> " + to.out_file + "\n";
+    out.human = "frfkit " + to.command + ": " + std::to_string(rows.size()) + " rows -> " +
+                to.out_file + "\n";
   }
   return out;
 }
@@ -218,6 +242,10 @@ void check_results_file(const std::string& out_file) {
 Outcome run_batch(const BatchFlags& f, bool json) {
   check_results_file(f.out_file);
   const Manifest m = read_manifest(f.manifest);
+  std::error_code ec;
+  if (std::filesystem::equivalent(f.out_file, f.manifest, ec)) {
+    throw frf::InputError("", 0, "-o", f.out_file + " is the manifest itself");
+  }
   const ResultsHeader header = parse_shard(f.shard, m);
   batch_summary({}, f.compare);  // checks --compare before the work
   BatchSlots slots(m.items.size());
@@ -239,7 +267,8 @@ Outcome run_batch(const BatchFlags& f, bool json) {
   });
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  return finish(slots.all(), {.out_file = f.out_file, .compare = f.compare, .json = json});
+  return finish(slots.all(),
+                {.command = "batch", .out_file = f.out_file, .compare = f.compare, .json = json});
 }
 
 /// batch-merge: the parts of one manifest's shards, sorted by row, every row once.
@@ -257,6 +286,11 @@ Outcome merge_parts(const std::vector<std::string>& parts, const std::string& ou
     }
     std::set<std::size_t> here;
     for (ResultRow& r : part.rows) {
+      if (r.item.row >= header.manifest_rows) {
+        throw frf::InputError(p, 0, "row",
+                              "row " + std::to_string(r.item.row) + " is beyond the manifest's " +
+                                  std::to_string(header.manifest_rows) + " rows");
+      }
       if (seen.count(r.item.row) > 0) {
         throw frf::InputError(p, 0, "row", "row " + std::to_string(r.item.row) + " repeated");
       }
@@ -267,14 +301,21 @@ Outcome merge_parts(const std::vector<std::string>& parts, const std::string& ou
   }
   for (std::size_t i = 0; i < header.manifest_rows; ++i) {
     if (seen.count(i) == 0) {
-      throw frf::InputError("", 0, "row", "row " + std::to_string(i) + " is in no part");
+      throw frf::InputError("", 0, "row",
+                            "manifest row " + std::to_string(i) + " (0-based) is in no part");
     }
   }
   std::stable_sort(rows.begin(), rows.end(),
                    [](const ResultRow& a, const ResultRow& b) { return a.item.row < b.item.row; });
   header.shard = header.shards = 1;
   write_results(out_file, header, rows);
-  return finish(rows, {.out_file = out_file, .compare = compare, .json = json});
+  return finish(rows,
+                {.command = "batch-merge", .out_file = out_file, .compare = compare, .json = json});
+}
+
+void add_compare_option(CLI::App& app, std::string& compare) {
+  app.add_option("--compare", compare, "Summary grouping: method, model or strategy")
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -288,8 +329,7 @@ Command add_batch(CLI::App& root) {
   app->add_option("--shard", f->shard, "Run shard K of N: the rows i with i mod N = K-1")
       ->capture_default_str();
   app->add_flag("--resume", f->resume, "Keep the finished rows of RESULTS.csv, run the rest");
-  app->add_option("--compare", f->compare, "Summary grouping: method, model or strategy")
-      ->capture_default_str();
+  add_compare_option(*app, f->compare);
   add_output_option(*app, f->out_file, "Results (docs/FORMATS.md §8)");
   auto json = add_json_flag(*app);
   return {app, [f, json] { return run_batch(*f, *json); }, json};
@@ -305,8 +345,7 @@ Command add_batch_merge(CLI::App& root) {
   CLI::App* app =
       root.add_subcommand("batch-merge", "Merge the results of a manifest's shards, row order");
   app->add_option("PART", f->parts, "Results of `batch --shard K/N`")->required();
-  app->add_option("--compare", f->compare, "Summary grouping: method, model or strategy")
-      ->capture_default_str();
+  add_compare_option(*app, f->compare);
   add_output_option(*app, f->out_file, "Merged results (docs/FORMATS.md §8)");
   auto json = add_json_flag(*app);
   return {app, [f, json] { return merge_parts(f->parts, f->out_file, f->compare, *json); }, json};

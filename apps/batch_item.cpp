@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <map>
+#include <numbers>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -43,6 +44,10 @@ ItemFlags item_flags(const Manifest& manifest, const ManifestItem& item) {
                             std::string(own) + " belongs in its own column");
     }
   }
+  if (!match::model_type_from_string(item.model)) {
+    throw frf::InputError(manifest.path, item.line, "model",
+                          "'" + item.model + "': expected two_mass or three_mass");
+  }
   f.match.model = item.model;
   f.match.strategy = item.strategy;
   f.match.method = item.method == "all" ? "ceres" : item.method;
@@ -66,7 +71,7 @@ frf::Features true_features(const frf::PlantModel& plant, double top_hz) {
   const auto sections = [&](const std::vector<frf::Mode>& modes) {
     std::vector<frf::Section> s;
     for (const frf::Mode& m : modes) {
-      const double hz = m.omega_rad_s / (2.0 * M_PI);
+      const double hz = m.omega_rad_s / (2.0 * std::numbers::pi);
       if (hz <= top_hz) s.push_back({m.omega_rad_s, hz, m.zeta, hz, 0.0, 0});
     }
     return s;
@@ -144,13 +149,12 @@ std::vector<ResultRow> expanded_rows(const ManifestItem& item) {
 
 /// Matches each row's method on the item's FRF and scores it.
 void match_rows(std::vector<ResultRow>& rows, const frf::Frf& frf, ItemFlags& flags,
-                const std::string& log, const std::map<std::string, double>& truth,
-                double estimate_seconds) {
+                const std::map<std::string, double>& truth, double estimate_seconds) {
   for (ResultRow& r : rows) {
     const auto t0 = std::chrono::steady_clock::now();
     flags.match.method = r.item.method;
     try {
-      const MatchedModel m = match_model(frf, flags.match, {"batch", log});
+      const MatchedModel m = match_model(frf, flags.match, {"batch", ""});  // no file: no hash
       const match::MatchOutcome& o = m.choice.candidates[m.choice.chosen].outcome;
       if (m.file && o.status == match::MatchStatus::ok) {
         score(r, *m.file, truth);
@@ -188,7 +192,7 @@ std::vector<ResultRow> run_batch_item(const Manifest& manifest, const ManifestIt
       }
     }
     for (ResultRow& r : rows) r.true_plant_model = plant_model;
-    match_rows(rows, est.frf, flags, log, truth,
+    match_rows(rows, est.frf, flags, truth,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   } catch (const frf::InputError& e) {
     fail(rows, std::string("input: ") + e.what());

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "frf/error.hpp"
+#include "io/csv_table.hpp"
 #include "match/sha256.hpp"
 
 namespace frfkit::cli {
@@ -16,14 +17,29 @@ namespace {
 constexpr std::array<std::string_view, 6> kManifestColumns = {"log",      "model",      "method",
                                                               "strategy", "true_plant", "options"};
 
-/// Where each manifest column is in the header (options may be absent).
+// Indices into kManifestColumns (a namespace of their own: the command line builds as unity
+// batches, where kLog and the like are taken).
+namespace manifest_column {
+enum : std::size_t { log, model, method, strategy, true_plant, options };
+}  // namespace manifest_column
+
+/// Where each manifest column is in the header (options may be absent). A column of another
+/// name is refused: a misspelt "option" would otherwise drop the item's flags unseen.
 std::array<std::optional<std::size_t>, 6> manifest_columns(const std::vector<std::string>& header,
                                                            const std::string& path) {
+  for (const std::string& name : header) {
+    if (std::find(kManifestColumns.begin(), kManifestColumns.end(), name) ==
+        kManifestColumns.end()) {
+      throw frf::InputError(path, 1, "header",
+                            "unknown column '" + name +
+                                "' (expected log, model, method, strategy, true_plant, options)");
+    }
+  }
   std::array<std::optional<std::size_t>, 6> at;
   for (std::size_t c = 0; c < kManifestColumns.size(); ++c) {
     const auto it = std::find(header.begin(), header.end(), kManifestColumns[c]);
     if (it != header.end()) at[c] = static_cast<std::size_t>(it - header.begin());
-    if (!at[c] && kManifestColumns[c] != "options") {
+    if (!at[c] && c != manifest_column::options) {
       throw frf::InputError(path, 1, "header",
                             "missing column '" + std::string(kManifestColumns[c]) + "'");
     }
@@ -31,18 +47,22 @@ std::array<std::optional<std::size_t>, 6> manifest_columns(const std::vector<std
   return at;
 }
 
+/// One row's fields by column, without the blanks around them (a spreadsheet's padding).
 ManifestItem manifest_item(const std::vector<std::string>& fields,
                            const std::array<std::optional<std::size_t>, 6>& at,
                            const std::string& path, std::size_t line) {
-  const auto field = [&](std::size_t c) { return at[c] ? fields[*at[c]] : std::string(); };
+  const auto field = [&](std::size_t c) {
+    return at[c] ? std::string(frf::detail::trim(fields[*at[c]])) : std::string();
+  };
+  namespace col = manifest_column;
   ManifestItem item{.line = line,
-                    .log = field(0),
-                    .model = field(1),
-                    .method = field(2),
-                    .strategy = field(3),
-                    .true_plant = field(4),
-                    .options = field(5)};
-  for (std::size_t c = 0; c < 3; ++c) {
+                    .log = field(col::log),
+                    .model = field(col::model),
+                    .method = field(col::method),
+                    .strategy = field(col::strategy),
+                    .true_plant = field(col::true_plant),
+                    .options = field(col::options)};
+  for (const std::size_t c : {col::log, col::model, col::method}) {
     if (field(c).empty()) {
       throw frf::InputError(path, line, std::string(kManifestColumns[c]), "empty");
     }
@@ -107,6 +127,7 @@ Manifest read_manifest(const std::string& path) {
   while (std::getline(in, text)) {
     ++line;
     if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (line == 1 && text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 BOM
     if (text.find_first_not_of(" \t") == std::string::npos) continue;
     std::vector<std::string> fields = split_csv_record(text, path, line);
     if (header.empty()) {

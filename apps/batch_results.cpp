@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <fstream>
+#include <limits>
 #include <ostream>
 
 #include "common/atomic_file.hpp"
@@ -138,8 +139,11 @@ ResultsFile read_results(const std::string& path) {
   std::string text;
   std::size_t line = 0;
   bool header_seen = false;
+  bool format_seen = false;
+  file.header.manifest_rows = std::numeric_limits<std::size_t>::max();  // until its line
   while (std::getline(in, text)) {
     ++line;
+    format_seen = format_seen || text.rfind("# format: ", 0) == 0;
     if (read_header_line(text, file.header, path, line)) continue;
     if (!header_seen) {
       if (split_csv_record(text, path, line) != results_columns()) {
@@ -150,8 +154,11 @@ ResultsFile read_results(const std::string& path) {
     }
     file.rows.push_back(results_row(split_csv_record(text, path, line), path, line));
   }
-  if (!header_seen || file.header.manifest_sha256.empty()) {
-    throw frf::InputError(path, line, "header", "not a frfkit batch results file");
+  if (!header_seen || !format_seen || file.header.manifest_sha256.empty() ||
+      file.header.manifest_rows == std::numeric_limits<std::size_t>::max()) {
+    throw frf::InputError(path, line, "header",
+                          "not a frfkit batch results file (it needs the # format, "
+                          "manifest_sha256 and manifest_rows lines)");
   }
   return file;
 }

@@ -26,9 +26,11 @@ nlohmann::json value_or_null(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json();
 }
 
-const std::string& grouped_by(const ResultRow& r, const std::string& compare) {
+/// The row's group under `compare`; a two-mass row without a strategy used lowest_pair.
+std::string grouped_by(const ResultRow& r, const std::string& compare) {
   if (compare == "method") return r.item.method;
   if (compare == "model") return r.item.model;
+  if (r.item.strategy.empty() && r.item.model == "two_mass") return "lowest_pair";
   return r.item.strategy;
 }
 
@@ -47,7 +49,7 @@ nlohmann::json group_json(const std::vector<const ResultRow*>& rows) {
     if (r->max_param_rel_err) err.push_back(*r->max_param_rel_err);
   }
   return {
-      {"items", rows.size()},
+      {"rows", rows.size()},
       {"ok", rows.size() - static_cast<std::size_t>(failed)},
       {"failed", failed},
       {"failures", failures},
@@ -81,7 +83,7 @@ nlohmann::json batch_summary(const std::vector<ResultRow>& rows, const std::stri
   nlohmann::json list = nlohmann::json::array();
   for (const auto& [key, members] : groups) {
     nlohmann::json g = group_json(members);
-    g[compare] = std::get<0>(key).empty() ? "(default)" : std::get<0>(key);
+    g[compare] = std::get<0>(key).empty() ? "(none)" : std::get<0>(key);
     g["model"] = std::get<1>(key);
     g["plant_type"] = std::get<2>(key);
     list.push_back(g);
@@ -94,14 +96,14 @@ std::string summary_table(const nlohmann::json& summary) {
   std::ostringstream t;
   std::array<char, 256> line{};
   std::snprintf(line.data(), line.size(), "%-14s %-11s %-11s %5s %4s %6s %11s %11s %10s %8s\n",
-                compare.c_str(), "model", "plant", "items", "ok", "failed", "median_err",
+                compare.c_str(), "model", "plant", "rows", "ok", "failed", "median_err",
                 "worst_err", "median_rms", "median_s");
   t << line.data();
   for (const nlohmann::json& g : summary["groups"]) {
     std::snprintf(
         line.data(), line.size(), "%-14s %-11s %-11s %5d %4d %6d %11s %11s %10s %8s\n",
         g[compare].get<std::string>().c_str(), g["model"].get<std::string>().c_str(),
-        g["plant_type"].get<std::string>().c_str(), g["items"].get<int>(), g["ok"].get<int>(),
+        g["plant_type"].get<std::string>().c_str(), g["rows"].get<int>(), g["ok"].get<int>(),
         g["failed"].get<int>(), cell(g["median_max_param_rel_err"], "%.3g").c_str(),
         cell(g["worst_max_param_rel_err"], "%.3g").c_str(),
         cell(g["median_rms_log_error"], "%.3g").c_str(), cell(g["median_seconds"], "%.3f").c_str());

@@ -238,7 +238,7 @@ MatchedModel match_model(const frf::Frf& frf, const MatchFlags& flags, const Mat
   if (r.status != match::MatchStatus::ok && !keep) return m;
   frf::ModelFile file = match::model_file(m.choice, choice);
   file.source_file = source.file;
-  file.source_sha256 = match::sha256_file(source.file);
+  if (!source.file.empty()) file.source_sha256 = match::sha256_file(source.file);
   file.frf_unit = frf::find_meta(frf.metadata, "frf_unit").value_or("");
   file.generator = "frfkit " FRFKIT_VERSION;
   if (keep) file.status = "poor_fit";

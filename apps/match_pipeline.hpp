@@ -38,7 +38,7 @@ void validate(const MatchFlags& flags);
 /// Where the FRF came from, for the model file's `source` and the summary.
 struct MatchSource {
   std::string command;  ///< "match" or "identify"
-  std::string file;     ///< the FRF or log file (hashed for source.sha256)
+  std::string file;     ///< the FRF or log file (hashed for source.sha256); empty: no hash
 };
 
 /// A match by `flags` in memory: what match::choose_model found, and the model file (source,

@@ -121,10 +121,21 @@ TEST_F(BatchCli, ABrokenItemIsItsRowWithTheReason) {
       << rows[2].reason;
   EXPECT_EQ(rows[3].reason.rfind("input: " + path("m.csv").string() + ":5: options", 0), 0U)
       << rows[3].reason;
-  EXPECT_EQ(rows[4].reason.rfind("input: " + path("m.csv").string() + ":6: model: unknown", 0), 0U)
+  EXPECT_EQ(rows[4].reason.rfind("input: " + path("m.csv").string() + ":6: model: 'foo'", 0), 0U)
       << rows[4].reason;
-  // The results and their summary go to files, never stdout.
+  // The results and their summary go to files, never stdout nor over the manifest.
   EXPECT_EQ(run("batch " + path("m.csv").string() + " -o -").status, 2);
+  const CliRun over = run("batch " + path("m.csv").string() + " -o " + path("m.csv").string());
+  EXPECT_EQ(over.status, 2);
+  EXPECT_NE(over.err.find("is the manifest itself"), std::string::npos) << over.err;
+  // A misspelt column is an error, not options dropped unseen.
+  write("typo.csv", "log,model,method,strategy,true_plant,option\n" + log + ",two_mass,ceres,,,\n");
+  const CliRun typo = run("batch " + path("typo.csv").string() + " -o " + path("t.csv").string());
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_EQ(typo.err, "frfkit batch: " + path("typo.csv").string() +
+                          ":1: header: unknown column 'option' (expected log, model, method, "
+                          "strategy, true_plant, options)\n");
+  EXPECT_FALSE(fs::exists(path("t.csv")));
 }
 
 TEST_F(BatchCli, ResumeAfterSigtermGivesTheUninterruptedRun) {

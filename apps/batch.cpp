@@ -44,7 +44,8 @@ struct BatchFlags {
   std::string compare = "method";
 };
 
-ResultsHeader parse_shard(const std::string& text, const Manifest& m) {
+/// The results file's header for manifest `m` and the shard `text` ("K/N") of it.
+ResultsHeader results_header(const Manifest& m, const std::string& text) {
   ResultsHeader h;
   h.manifest_sha256 = m.sha256;
   h.manifest_rows = m.items.size();
@@ -246,8 +247,8 @@ Outcome run_batch(const BatchFlags& f, bool json) {
   if (std::filesystem::equivalent(f.out_file, f.manifest, ec)) {
     throw frf::InputError("", 0, "-o", f.out_file + " is the manifest itself");
   }
-  const ResultsHeader header = parse_shard(f.shard, m);
-  batch_summary({}, f.compare);  // checks --compare before the work
+  const ResultsHeader header = results_header(m, f.shard);
+  check_compare(f.compare);
   BatchSlots slots(m.items.size());
   if (f.resume) resumed_rows(f.out_file, header, slots, m.items.size());
   BatchPlan plan;
@@ -275,6 +276,7 @@ Outcome run_batch(const BatchFlags& f, bool json) {
 Outcome merge_parts(const std::vector<std::string>& parts, const std::string& out_file,
                     const std::string& compare, bool json) {
   check_results_file(out_file);
+  check_compare(compare);
   ResultsHeader header;
   std::vector<ResultRow> rows;
   std::set<std::size_t> seen;

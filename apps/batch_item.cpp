@@ -15,6 +15,7 @@
 #include "frf/error.hpp"
 #include "frf/model_file.hpp"
 #include "frf/modes.hpp"
+#include "frf/signal.hpp"
 #include "match/closed_form.hpp"
 #include "match/inverse_model.hpp"
 #include "match_pipeline.hpp"
@@ -64,7 +65,7 @@ ItemFlags item_flags(const Manifest& manifest, const ManifestItem& item) {
 
 /// The true plant's pairs below `top_hz` (what the FRF could show) as features.
 frf::Features true_features(const frf::PlantModel& plant, double top_hz) {
-  constexpr Eigen::Index kAccMRow = 2;  // frf::kChainOutputs: pos_m, vel_m, acc_m, pos_l
+  const auto acc_m = static_cast<Eigen::Index>(frf::Signal::acc_m);  // row of frf::kChainOutputs
   frf::Features f;
   f.status = frf::Features::Status::ok;
   f.dc_gain = 1.0 / plant.total_inertia;
@@ -76,22 +77,27 @@ frf::Features true_features(const frf::PlantModel& plant, double top_hz) {
     }
     return s;
   };
-  f.anti_resonances = sections(frf::zeros(plant.system, kAccMRow));
+  f.anti_resonances = sections(frf::zeros(plant.system, acc_m));
   f.resonances = sections(frf::poles(plant.system));
   return f;
 }
 
-/// The parameters to score `type` against: the plant's own when it is of that type, else the
-/// closed form of its true pairs below `top_hz` without dampings (they have no true value).
-std::map<std::string, double> batch_truth(const std::string& path, match::ModelType type,
-                                          match::Strategy strategy, double top_hz,
-                                          std::string& plant_model) {
+/// What a row is scored against: the true plant's `model`, and the parameters that have a
+/// true value.
+struct Truth {
+  std::string plant_model;
+  std::map<std::string, double> values;
+};
+
+/// The plant's own parameters when it is of `type`, else the closed form of its true pairs
+/// below `top_hz` without dampings (they have no true value).
+Truth batch_truth(const std::string& path, match::ModelType type, match::Strategy strategy,
+                  double top_hz) {
   const frf::PlantModel plant = frf::read_plant_model(path);
-  plant_model = plant.model;
-  std::map<std::string, double> truth;
+  Truth truth{plant.model, {}};
   if (plant.model == match::to_string(type)) {
     for (const auto& [name, v] : match::named_parameters(match::read_inverse_model(path))) {
-      truth[name] = v;
+      truth.values[name] = v;
     }
     return truth;
   }
@@ -107,7 +113,7 @@ std::map<std::string, double> batch_truth(const std::string& path, match::ModelT
     m = c.params;
   }
   for (const auto& [name, v] : match::named_parameters(m)) {
-    if (name.rfind("d_", 0) != 0) truth[name] = v;
+    if (name.rfind("d_", 0) != 0) truth.values[name] = v;
   }
   return truth;
 }
@@ -124,12 +130,15 @@ void score(ResultRow& row, const frf::ModelFile& file, const std::map<std::strin
   if (worst >= 0.0) row.max_param_rel_err = worst;
 }
 
-void fail(std::vector<ResultRow>& rows, const std::string& reason) {
+void fail(ResultRow& row, const std::string& reason) {
+  row.status = "failed";
+  row.reason = reason;
+}
+
+/// Fails the rows that have no outcome yet.
+void fail_rest(std::vector<ResultRow>& rows, const std::string& reason) {
   for (ResultRow& r : rows) {
-    if (r.status.empty()) {
-      r.status = "failed";
-      r.reason = reason;
-    }
+    if (r.status.empty()) fail(r, reason);
   }
 }
 
@@ -149,7 +158,7 @@ std::vector<ResultRow> expanded_rows(const ManifestItem& item) {
 
 /// Matches each row's method on the item's FRF and scores it.
 void match_rows(std::vector<ResultRow>& rows, const frf::Frf& frf, ItemFlags& flags,
-                const std::map<std::string, double>& truth, double estimate_seconds) {
+                const Truth& truth, double estimate_seconds) {
   for (ResultRow& r : rows) {
     const auto t0 = std::chrono::steady_clock::now();
     flags.match.method = r.item.method;
@@ -157,14 +166,12 @@ void match_rows(std::vector<ResultRow>& rows, const frf::Frf& frf, ItemFlags& fl
       const MatchedModel m = match_model(frf, flags.match, {"batch", ""});  // no file: no hash
       const match::MatchOutcome& o = m.choice.candidates[m.choice.chosen].outcome;
       if (m.file && o.status == match::MatchStatus::ok) {
-        score(r, *m.file, truth);
+        score(r, *m.file, truth.values);
       } else {
-        r.status = "failed";
-        r.reason = std::string(match::to_string(o.status)) + ": " + o.message;
+        fail(r, std::string(match::to_string(o.status)) + ": " + o.message);
       }
     } catch (const frf::InputError& e) {
-      r.status = "failed";
-      r.reason = std::string("input: ") + e.what();
+      fail(r, std::string("input: ") + e.what());
     }
     r.seconds = estimate_seconds +
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -180,24 +187,22 @@ std::vector<ResultRow> run_batch_item(const Manifest& manifest, const ManifestIt
     ItemFlags flags = item_flags(manifest, item);
     const std::string log = manifest.resolve(item.log);
     const EstimatedFrf est = estimate_frf({log}, flags.estimate);
-    std::map<std::string, double> truth;
-    std::string plant_model;
+    Truth truth;
     if (!item.true_plant.empty()) {
+      // item_flags has checked both names.
       const auto type = match::model_type_from_string(item.model);
       const auto strategy =
           match::strategy_from_string(item.strategy.empty() ? "lowest_pair" : item.strategy);
-      if (type && strategy) {
-        truth = batch_truth(manifest.resolve(item.true_plant), *type, *strategy,
-                            est.frf.freq_hz.back(), plant_model);
-      }
+      truth = batch_truth(manifest.resolve(item.true_plant), type.value(), strategy.value(),
+                          est.frf.freq_hz.back());
     }
-    for (ResultRow& r : rows) r.true_plant_model = plant_model;
+    for (ResultRow& r : rows) r.true_plant_model = truth.plant_model;
     match_rows(rows, est.frf, flags, truth,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   } catch (const frf::InputError& e) {
-    fail(rows, std::string("input: ") + e.what());
+    fail_rest(rows, std::string("input: ") + e.what());
   } catch (const std::exception& e) {
-    fail(rows, std::string("internal_error: ") + e.what());
+    fail_rest(rows, std::string("internal_error: ") + e.what());
   }
   for (ResultRow& r : rows) {
     if (r.seconds == 0.0) {

@@ -69,12 +69,16 @@ std::string cell(const nlohmann::json& v, const char* format) {
 
 }  // namespace
 
-nlohmann::json batch_summary(const std::vector<ResultRow>& rows, const std::string& compare) {
+void check_compare(const std::string& compare) {
   if (compare != "method" && compare != "model" && compare != "strategy") {
     throw frf::InputError(
         "", 0, "--compare",
         "unknown grouping '" + compare + "' (expected method, model or strategy)");
   }
+}
+
+nlohmann::json batch_summary(const std::vector<ResultRow>& rows, const std::string& compare) {
+  check_compare(compare);
   std::map<std::tuple<std::string, std::string, std::string>, std::vector<const ResultRow*>> groups;
   for (const ResultRow& r : rows) {
     const std::string plant = r.true_plant_model.empty() ? "unknown" : r.true_plant_model;

@@ -12,10 +12,12 @@
 
 namespace frfkit::cli {
 
+/// Throws frf::InputError("--compare") unless `compare` is method, model or strategy.
+void check_compare(const std::string& compare);
+
 /// `rows` grouped by (`compare` — method, model or strategy —, model, true plant type), each
 /// group with its item count, failures by reason, median and worst max_param_rel_err (rows
-/// with a true plant), median rms_log_error and seconds. Throws frf::InputError("--compare")
-/// for another grouping.
+/// with a true plant), median rms_log_error and seconds. Throws as check_compare does.
 nlohmann::json batch_summary(const std::vector<ResultRow>& rows, const std::string& compare);
 
 /// The summary as a fixed-width table, one line per group.

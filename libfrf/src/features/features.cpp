@@ -56,6 +56,10 @@ constexpr double kHalfPowerZetaMax = 0.7;
 // A section that moved more than this factor in ω below the first or above the last line used
 // is not something the lines measure: the fit is rejected.
 constexpr double kBandReach = 2.0;
+// A fit that has been rejectable (why_rejected) for kRejectedPatience accepted steps in a row
+// is given up, rejected: on the bundled logs a fit that ends accepted is rejectable for at most
+// 14 steps on its way, one that ends rejected stays so for up to 200 (docs/MATH.md §7).
+constexpr int kRejectedPatience = 20;
 // The correlation length is at most K / kCorrelationCapDivisor for K lines.
 constexpr double kCorrelationCapDivisor = 10.0;
 // A fit with RSS ≤ kExactFitFactor · n · kRmsFloor² (rms log error ≤ 10 kRmsFloor) is exact:
@@ -456,9 +460,15 @@ struct FitLines {
   double n_res() const { return 2.0 * static_cast<double>(lines.size()); }
 };
 
-/// Fits a candidate from its start model and records why it is rejected, if it is.
+/// Fits a candidate from its start model and records why it is rejected, if it is. The fit is
+/// given up once it has been rejectable for kRejectedPatience accepted steps in a row.
 void fit(Candidate& c, const FitLines& d) {
-  const auto [rss, iterations] = detail::levenberg_marquardt(c.model, d.lines);
+  int rejectable = 0;
+  const detail::GiveUp give_up = [&](const Model& m) {
+    rejectable = why_rejected(m, d.omega_lo, d.omega_hi).empty() ? 0 : rejectable + 1;
+    return rejectable >= kRejectedPatience;
+  };
+  const auto [rss, iterations] = detail::levenberg_marquardt(c.model, d.lines, give_up);
   c.rss = rss;
   c.iterations = iterations;
   c.rejected = why_rejected(c.model, d.omega_lo, d.omega_hi);

@@ -27,15 +27,6 @@ constexpr double kConverged = 1e-12;
 constexpr int kStallWindow = 10;
 constexpr double kStalled = 1e-5;
 
-/// s²/ω_n² + 2ζ s/ω_n + 1 at s = jω.
-// NOLINTBEGIN(bugprone-easily-swappable-parameters): ω, ω_n, ζ in the order of s²/ω_n² + 2ζ s/ω_n +
-// 1
-Complex section(double omega, double omega_n, double zeta) {
-  // NOLINTEND(bugprone-easily-swappable-parameters)
-  const double x = omega / omega_n;
-  return {1.0 - x * x, 2.0 * zeta * x};
-}
-
 /// A section of the model: ω_n, ζ, whether it is a zero, and its θ index (log ω_n; ζ next).
 struct SectionAt {
   double omega_n;
@@ -43,6 +34,37 @@ struct SectionAt {
   bool is_zero;
   Eigen::Index col;
 };
+
+/// q = s²/ω_n² + 2ζ s/ω_n + 1 at s = jω, as re + j im, and the derivatives of log q by log ω_n and
+/// by ζ: ∂q/∂log ω_n = 2x² − 2jζx and ∂q/∂ζ = 2jx (x = ω/ω_n), each over q.
+struct SectionValue {
+  double re;
+  double im;
+  double d_log_omega_re = 0.0;
+  double d_log_omega_im = 0.0;
+  double d_zeta_re = 0.0;
+  double d_zeta_im = 0.0;
+};
+
+SectionValue section_value(double x, double zeta, bool derivatives) {
+  SectionValue v{1.0 - x * x, 2.0 * zeta * x};
+  if (!derivatives) return v;
+  const double inv_norm = 1.0 / (v.re * v.re + v.im * v.im);
+  const double c = 2.0 * x * x;  // ∂q/∂log ω_n = c + j d
+  const double d = -v.im;
+  v.d_log_omega_re = (c * v.re + d * v.im) * inv_norm;
+  v.d_log_omega_im = (d * v.re - c * v.im) * inv_norm;
+  v.d_zeta_re = 2.0 * x * v.im * inv_norm;  // ∂q/∂ζ = 2jx
+  v.d_zeta_im = 2.0 * x * v.re * inv_norm;
+  return v;
+}
+
+/// (a + jb) *= (c + jd).
+void multiply(double& a, double& b, double c, double d) {
+  const double re = a * c - b * d;
+  b = a * d + b * c;
+  a = re;
+}
 
 /// The model's sections in θ order: pair p's zero then its pole, then the unpaired ones.
 std::vector<SectionAt> sections_of(const Model& m) {
@@ -63,7 +85,7 @@ std::vector<SectionAt> sections_of(const Model& m) {
 
 /// Multiplies line i's real zeros into `zeros`, with their Jacobian columns.
 void real_zeros(const Model& m, const Line& l, Eigen::Index i, Eigen::Index k, Complex& zeros,
-                Eigen::MatrixXd* jac) {
+                Jacobian* jac) {
   for (int r = 0; r < m.n_r; ++r) {
     const Complex q(1.0, l.omega * m.tau(r));
     zeros *= q;
@@ -134,34 +156,42 @@ Model make_model(double log_j_tot, const Sections& zeros, const Sections& poles,
 /// G_θ = Z/(J_tot P) with Z, P the products of the zero and pole factors, so each line takes
 /// one log, ½ ln(|Z|²/|P|²), and one atan2, arg(Z P̄ conj(Ĝ)): the sum of the sections'
 /// arguments modulo 2π, which the wrap needs anyway. Z and P stay far inside double range:
-/// |q| ≤ (ω/ω_n)² per section, ≤ 20 sections.
-void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& r,
-               Eigen::MatrixXd* jac) {
+/// |q| ≤ (ω/ω_n)² per section, ≤ 20 sections. Real arithmetic and a row-major Jacobian: this is
+/// where the features spend their time.
+void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& r, Jacobian* jac) {
   const auto k = static_cast<Eigen::Index>(lines.size());
   r.resize(2 * k);
   if (jac != nullptr) jac->resize(2 * k, m.theta.size());
   const std::vector<SectionAt> sections = sections_of(m);
+  std::vector<double> inv_omega_n;
+  inv_omega_n.reserve(sections.size());
+  for (const SectionAt& s : sections) inv_omega_n.push_back(1.0 / s.omega_n);
   for (Eigen::Index i = 0; i < k; ++i) {
     const Line& l = lines[static_cast<std::size_t>(i)];
     const double sw = l.sqrt_weight;
-    Complex zeros = 1.0;
-    Complex poles = 1.0;
-    for (const SectionAt& s : sections) {
-      const Complex q = section(l.omega, s.omega_n, s.zeta);
-      (s.is_zero ? zeros : poles) *= q;
+    double z_re = 1.0;
+    double z_im = 0.0;
+    double p_re = 1.0;
+    double p_im = 0.0;
+    for (std::size_t j = 0; j < sections.size(); ++j) {
+      const SectionAt& s = sections[j];
+      const SectionValue q = section_value(l.omega * inv_omega_n[j], s.zeta, jac != nullptr);
+      if (s.is_zero) {
+        multiply(z_re, z_im, q.re, q.im);
+      } else {
+        multiply(p_re, p_im, q.re, q.im);
+      }
       if (jac != nullptr) {
-        const double sign = s.is_zero ? 1.0 : -1.0;
-        const double x = l.omega / s.omega_n;
-        const Complex inv_q = std::conj(q) / std::norm(q);
-        const Complex d_log_omega = Complex(2.0 * x * x, -2.0 * s.zeta * x) * inv_q;
-        const Complex d_zeta = Complex(0.0, 2.0 * x) * inv_q;
-        (*jac)(i, s.col) = sw * sign * d_log_omega.real();
-        (*jac)(i + k, s.col) = sw * sign * d_log_omega.imag();
-        (*jac)(i, s.col + 1) = sw * sign * d_zeta.real();
-        (*jac)(i + k, s.col + 1) = sw * sign * d_zeta.imag();
+        const double f = s.is_zero ? sw : -sw;
+        (*jac)(i, s.col) = f * q.d_log_omega_re;
+        (*jac)(i + k, s.col) = f * q.d_log_omega_im;
+        (*jac)(i, s.col + 1) = f * q.d_zeta_re;
+        (*jac)(i + k, s.col + 1) = f * q.d_zeta_im;
       }
     }
+    Complex zeros(z_re, z_im);
     real_zeros(m, l, i, k, zeros, jac);
+    const Complex poles(p_re, p_im);
     const Complex phase = zeros * std::conj(poles) * std::conj(l.g);
     r(i) = sw * (0.5 * std::log(std::norm(zeros) / std::norm(poles)) - m.theta(0) - l.log_g.real());
     r(i + k) = sw * std::atan2(phase.imag(), phase.real());
@@ -174,9 +204,10 @@ void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& 
 
 /// Marquardt's diagonal scaling, each step from the damped normal equations (at most 41
 /// parameters).
-std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& lines) {
+std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& lines,
+                                           const GiveUp& give_up) {
   Eigen::VectorXd r;
-  Eigen::MatrixXd jac;
+  Jacobian jac;
   residuals(m, lines, r, &jac);
   double cost = r.squaredNorm();
   double lambda = kLambdaStart;
@@ -213,7 +244,7 @@ std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& li
         const bool stalled = costs.size() > kStallWindow &&
                              costs[costs.size() - 1 - kStallWindow] - cost <= kStalled * cost;
         if (gain <= kConverged * (cost + gain) || step.lpNorm<Eigen::Infinity>() < kConverged ||
-            stalled) {
+            stalled || (give_up && give_up(m))) {
           return {cost, iter + 1};
         }
         break;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -61,13 +62,20 @@ struct Model {
 Model make_model(double log_j_tot, const Sections& zeros, const Sections& poles,
                  const std::vector<double>& taus);
 
-/// The weighted complex log residuals √w (log G_θ − log Ĝ), real parts then imaginary parts
-/// (wrapped into (−π, π]), and optionally the Jacobian (2K × θ).
-void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& r,
-               Eigen::MatrixXd* jac);
+/// The Jacobian of the residuals, 2K × θ; row-major, so that a line's entries lie together.
+using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-/// Levenberg–Marquardt from m (ζ kept in [kZetaMin, kZetaMax], τ ≥ 0). Returns the final sum of
-/// squares and the iteration count.
-std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& lines);
+/// The weighted complex log residuals √w (log G_θ − log Ĝ), real parts then imaginary parts
+/// (wrapped into (−π, π]), and optionally the Jacobian.
+void residuals(const Model& m, const std::vector<Line>& lines, Eigen::VectorXd& r, Jacobian* jac);
+
+/// Called with the model after each accepted step of the fit: true abandons the fit there.
+using GiveUp = std::function<bool(const Model&)>;
+
+/// Levenberg–Marquardt from m (ζ kept in [kZetaMin, kZetaMax], τ ≥ 0), until it converges, stalls,
+/// runs out of iterations or `give_up` says so. Returns the final sum of squares and the
+/// iteration count.
+std::pair<double, int> levenberg_marquardt(Model& m, const std::vector<Line>& lines,
+                                           const GiveUp& give_up = {});
 
 }  // namespace frf::detail

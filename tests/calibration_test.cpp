@@ -153,9 +153,11 @@ void check_tracking(const std::vector<Identified>& cases) {
     const bool inside = band.holds(e);
     held += inside ? 1 : 0;
     // What identify predicts, knowing only its model: the band of plants drawn around it.
-    const match::ffw::TrackingSpread predicted = match::ffw::predicted_tracking(
-        r.fit.model, match::parameter_covariance(r.fit.std, r.fit.covariance), r.fit.model, options,
-        {.draws = 100, .seed = 1});
+    const match::ffw::TrackingSpread predicted =
+        match::ffw::predicted_tracking(r.fit.model,
+                                       match::parameter_covariance(r.fit.std, r.fit.covariance),
+                                       {r.fit.model}, options, {.draws = 100, .seed = 1})
+            .front();
     predicted_held += predicted.holds(e) ? 1 : 0;
     const double bar = std::max(3.0 * oracle, 1e-4);
     const bool is_near = e <= bar;

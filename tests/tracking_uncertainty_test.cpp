@@ -4,7 +4,9 @@
 // and record_factor_for's factor brings the p95 to the target.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
@@ -97,12 +99,37 @@ TEST(TrackingSpread, AModelKnownExactlyHasItsOwnRunAsEveryQuantile) {
   for (const double q : {s.p5, s.p50, s.p95}) EXPECT_NEAR(q, own, 1e-9 * own);
 }
 
+TEST(TrackingSpread, ThePredictionOfSeveralInversesIsEachOnesRunOnTheDrawnPlants) {
+  const match::ffw::ValidationOptions o = thesis_run();
+  const match::TwoMassParams softer{.J_m = 6e-3, .J_g = 0.03, .k_g = 4.8, .d_g = 0.03};
+  const DrawOptions draw{.draws = 21, .seed = 4};
+  const std::vector<match::ffw::TrackingSpread> both =
+      match::ffw::predicted_tracking(kTwoMass, example_covariance(), {kTwoMass, softer}, o, draw);
+  ASSERT_EQ(both.size(), 2U);
+  const std::vector<match::InverseModel> plants =
+      match::ffw::draw_models(kTwoMass, example_covariance(), draw);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const match::InverseModel inverse = i == 0 ? match::InverseModel(kTwoMass) : softer;
+    // The median of 21 runs is the 11th smallest max angle error.
+    std::vector<double> errors;
+    for (const match::InverseModel& p : plants) {
+      const frf::StateSpace plant = frf::decoupled_state_space(match::chain(p));
+      errors.push_back(match::ffw::validate_tracking(plant, inverse, o).max_error.angle_rad);
+    }
+    std::sort(errors.begin(), errors.end());
+    EXPECT_EQ(both[i].p50, errors[10]) << "inverse " << i;
+    EXPECT_EQ(both[i].draws, 21U);
+  }
+  EXPECT_NE(both[0].p50, both[1].p50);
+}
+
 TEST(TrackingSpread, TheBandGoesAsTheStd) {
   const frf::StateSpace plant = frf::decoupled_state_space(kTwoMass.chain());
   const match::ffw::ValidationOptions o = thesis_run();
   const auto at = [&](double scale) {
-    return match::ffw::predicted_tracking(kTwoMass, example_covariance(), kTwoMass, o,
-                                          {.draws = 100, .seed = 1, .covariance_scale = scale});
+    return match::ffw::predicted_tracking(kTwoMass, example_covariance(), {kTwoMass}, o,
+                                          {.draws = 100, .seed = 1, .covariance_scale = scale})
+        .front();
   };
   const match::ffw::TrackingSpread small = at(0.01), full = at(1.0);
   EXPECT_LT(small.p5, small.p50);
@@ -117,7 +144,9 @@ TEST(RecordFactor, ItsFactorBringsTheP95ToTheTarget) {
   const match::ffw::ValidationOptions o = thesis_run();
   const match::ffw::DrawOptions draw{.draws = 50, .seed = 2};
   const double now =
-      match::ffw::predicted_tracking(kTwoMass, example_covariance(), kTwoMass, o, draw).p95;
+      match::ffw::predicted_tracking(kTwoMass, example_covariance(), {kTwoMass}, o, draw)
+          .front()
+          .p95;
   const double target = now / 5.0;
   const auto f =
       match::ffw::record_factor_for(target, kTwoMass, example_covariance(), kTwoMass, o, draw);
@@ -127,9 +156,10 @@ TEST(RecordFactor, ItsFactorBringsTheP95ToTheTarget) {
   EXPECT_NEAR(*f, 25.0, 25.0 * 0.03);
   DrawOptions longer = draw;
   longer.covariance_scale = 1.0 / *f;
-  EXPECT_NEAR(
-      match::ffw::predicted_tracking(kTwoMass, example_covariance(), kTwoMass, o, longer).p95,
-      target, target * 1e-3);
+  EXPECT_NEAR(match::ffw::predicted_tracking(kTwoMass, example_covariance(), {kTwoMass}, o, longer)
+                  .front()
+                  .p95,
+              target, target * 1e-3);
 }
 
 TEST(RecordFactor, ATargetBelowTheInversesOwnErrorIsNotReachable) {

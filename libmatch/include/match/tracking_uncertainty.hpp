@@ -55,15 +55,18 @@ TrackingSpread tracking_spread(const frf::StateSpace& plant, const InverseModel&
                                const ParameterCovariance& covariance,
                                const ValidationOptions& options, const DrawOptions& draw);
 
-/// What an identified model predicts for the tracking of `inverse` on the true plant, which it
-/// knows only as `reference` within `covariance` (docs/MATH.md §14): the max angle error of
-/// `inverse` run on the plants of draw_models(reference, covariance, draw) (their
-/// frf::decoupled_state_space). For inverse = reference its spread is tracking_spread's on the
-/// true plant, to first order. Thread safe; cost draws × one validation run.
-TrackingSpread predicted_tracking(const InverseModel& reference,
-                                  const ParameterCovariance& covariance,
-                                  const InverseModel& inverse, const ValidationOptions& options,
-                                  const DrawOptions& draw);
+/// What an identified model predicts for the tracking of each of `inverses` on the true plant,
+/// which it knows only as `reference` within `covariance` (docs/MATH.md §14): the max angle error
+/// of the inverse run on the plants of draw_models(reference, covariance, draw) (their
+/// frf::decoupled_state_space), one spread per inverse. Each drawn plant is discretised once for
+/// all the inverses. For inverse = reference its spread is tracking_spread's on the true plant,
+/// to first order. Thread safe; cost draws × (one discretisation + one validation run per
+/// inverse).
+std::vector<TrackingSpread> predicted_tracking(const InverseModel& reference,
+                                               const ParameterCovariance& covariance,
+                                               const std::vector<InverseModel>& inverses,
+                                               const ValidationOptions& options,
+                                               const DrawOptions& draw);
 
 /// How much more data brings the p95 of predicted_tracking to `target_rad` (docs/MATH.md §14):
 /// the factor f = 1/s on the record length at which the p95 with the covariance scaled by s

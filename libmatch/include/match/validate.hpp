@@ -117,16 +117,28 @@ ValidationResult validate_tracking(const frf::StateSpace& plant,
                                    const std::optional<InverseModel>& inverse,
                                    const ValidationOptions& options);
 
+/// A plant discretised at the servo's rate (zoh, with the rows a run reads) and the state
+/// bounds of its rigid-body nominal run (docs/FORMATS.md §6): what every run of that plant on
+/// one trajectory and servo rate shares, whatever the inverse.
+struct SampledPlant {
+  frf::DiscreteStateSpace d;
+  Eigen::VectorXd bound;
+};
+
 /// validate_tracking of one inverse model and one set of options, made ready for many plants:
 /// the trajectory and the feed-forward are sampled once, when it is made (the prediction of
-/// docs/MATH.md §14 runs one inverse on 200 drawn plants). run(plant) gives what
-/// validate_tracking(plant, inverse, options) gives, to the bit. Throws frf::InputError as
-/// validate_tracking does: the options and the inverse when made, the plant in run().
+/// docs/MATH.md §14 runs each candidate inverse on 200 drawn plants). run(plant) gives what
+/// validate_tracking(plant, inverse, options) gives, to the bit; sample(plant) can be shared by
+/// the runs of every TrackingRun with the same trajectory and servo rate. Throws
+/// frf::InputError as validate_tracking does: the options and the inverse when made, the plant
+/// in sample().
 class TrackingRun {
  public:
   TrackingRun(const std::optional<InverseModel>& inverse, const ValidationOptions& options);
 
-  ValidationResult run(const frf::StateSpace& plant) const;
+  SampledPlant sample(const frf::StateSpace& plant) const;
+  ValidationResult run(const SampledPlant& plant) const;
+  ValidationResult run(const frf::StateSpace& plant) const { return run(sample(plant)); }
 
  private:
   ValidationOptions options_;

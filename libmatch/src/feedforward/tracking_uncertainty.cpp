@@ -141,16 +141,24 @@ TrackingSpread tracking_spread(const frf::StateSpace& plant, const InverseModel&
   return q.spread();
 }
 
-TrackingSpread predicted_tracking(const InverseModel& reference,
-                                  const ParameterCovariance& covariance,
-                                  const InverseModel& inverse, const ValidationOptions& options,
-                                  const DrawOptions& draw) {
-  Quantiles q;
-  const TrackingRun run(inverse, options);
+std::vector<TrackingSpread> predicted_tracking(const InverseModel& reference,
+                                               const ParameterCovariance& covariance,
+                                               const std::vector<InverseModel>& inverses,
+                                               const ValidationOptions& options,
+                                               const DrawOptions& draw) {
+  std::vector<TrackingRun> runs;
+  runs.reserve(inverses.size());
+  for (const InverseModel& inverse : inverses) runs.emplace_back(inverse, options);
+  std::vector<Quantiles> q(inverses.size());
   for (const InverseModel& plant : draw_models(reference, covariance, draw)) {
-    q.add(run.run(frf::decoupled_state_space(chain(plant))));
+    if (runs.empty()) break;
+    const SampledPlant sampled = runs.front().sample(frf::decoupled_state_space(chain(plant)));
+    for (std::size_t i = 0; i < runs.size(); ++i) q[i].add(runs[i].run(sampled));
   }
-  return q.spread();
+  std::vector<TrackingSpread> out;
+  out.reserve(q.size());
+  for (Quantiles& quantiles : q) out.push_back(quantiles.spread());
+  return out;
 }
 
 std::optional<double> record_factor_for(double target_rad, const InverseModel& reference,
@@ -163,7 +171,7 @@ std::optional<double> record_factor_for(double target_rad, const InverseModel& r
   }
   const auto p95_at = [&](double log_scale) {
     draw.covariance_scale = std::exp(log_scale);
-    return predicted_tracking(reference, covariance, inverse, options, draw).p95;
+    return predicted_tracking(reference, covariance, {inverse}, options, draw).front().p95;
   };
   double lo = std::log(kMinScale), hi = std::log(kMaxScale);  // p95 ≤ target at lo, > at hi
   if (p95_at(lo) > target_rad) return std::nullopt;

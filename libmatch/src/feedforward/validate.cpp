@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -22,26 +23,55 @@ constexpr Eigen::Index kPosM = 0, kVelM = 1, kAccM = 2, kPosL = 3;
 // Rows of the discretised plant used here.
 constexpr Eigen::Index kOutPosM = 0, kOutVelM = 1, kOutPosL = 2, kOutVelL = 3, kOutAccL = 4;
 
-/// The plant discretised at the servo rate with the rows the run reads, and the state bounds
-/// of the rigid-body nominal run.
-struct SampledPlant {
-  frf::DiscreteStateSpace d;
-  Eigen::VectorXd bound;
+/// The sampled plant's matrices with N states fixed at compile time (Eigen::Dynamic: any count).
+/// The products of each sample are what a validation spends its time on, and identify's
+/// prediction runs hundreds of two- and three-mass plants.
+template <int N>
+struct Stepper {
+  using State = Eigen::Matrix<double, N, 1>;
+  Eigen::Matrix<double, N, N> Phi;
+  State Gamma0;
+  Eigen::Matrix<double, 5, N> C;
+  Eigen::Matrix<double, 5, 1> D;
+
+  explicit Stepper(const frf::DiscreteStateSpace& d) : Phi(d.Phi), Gamma0(d.Gamma0), C(d.C) {
+    if (d.D.size() == D.size()) D = d.D;
+  }
+  /// x ← Φ x + Γ₀ u.
+  void step(State& x, double u) const {
+    const State next = Phi * x + Gamma0 * u;
+    x = next;
+  }
 };
+
+/// f(std::integral_constant<int, N>{}) for N the state count of a two- or three-mass chain
+/// (4 or 6), else for Eigen::Dynamic.
+template <class F>
+auto with_state_count(Eigen::Index states, F&& f) {
+  switch (states) {
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    case 6:
+      return f(std::integral_constant<int, 6>{});
+    default:
+      return f(std::integral_constant<int, Eigen::Dynamic>{});
+  }
+}
 
 /// The largest |x_i| of the sampled plant run open loop from rest under the held torques
 /// `tau`: a nominal run of docs/FORMATS.md §6.
 Eigen::VectorXd open_loop_bound(const frf::DiscreteStateSpace& d, const std::vector<double>& tau) {
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(d.Phi.rows());
-  Eigen::VectorXd next(x.size());
-  Eigen::VectorXd bound = Eigen::VectorXd::Zero(x.size());
-  for (const double u : tau) {
-    next.noalias() = d.Phi * x;
-    next += d.Gamma0 * u;
-    x.swap(next);
-    bound = bound.cwiseMax(x.cwiseAbs());
-  }
-  return bound;
+  return with_state_count(d.Phi.rows(), [&](auto n) -> Eigen::VectorXd {
+    const Stepper<decltype(n)::value> stepper(d);
+    using State = typename decltype(stepper)::State;
+    State x = State::Zero(d.Phi.rows());
+    State bound = State::Zero(d.Phi.rows());
+    for (const double u : tau) {
+      stepper.step(x, u);
+      bound = bound.cwiseMax(x.cwiseAbs());
+    }
+    return bound;
+  });
 }
 
 /// `plant` discretised at the servo period T, and its bounds from the rigid-body nominal run under
@@ -179,8 +209,9 @@ struct RunReferences {
   const std::vector<MotorReference>& link;
 };
 
-Run run_loop(const SampledPlant& plant, const RunReferences& refs, const ValidationOptions& o,
-             bool calibrate) {
+template <int N>
+Run run_loop_with(const SampledPlant& plant, const RunReferences& refs, const ValidationOptions& o,
+                  bool calibrate) {
   const double T = o.servo.period_s();
   const std::vector<MotorReference>& at_sample = refs.at_sample;
   const std::vector<MotorReference>& mid = refs.mid;
@@ -192,11 +223,10 @@ Run run_loop(const SampledPlant& plant, const RunReferences& refs, const Validat
   r.sample_rate_hz = o.servo.sample_rate_hz;
   r.duration_s = static_cast<double>(samples) * T;
   reserve(run, samples, calibrate, o.record);
-  const frf::DiscreteStateSpace& d = plant.d;
+  const Stepper<N> d(plant.d);
   StateBound bound(plant, mid);
   Servo servo(o.servo);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(d.Phi.rows());
-  Eigen::VectorXd next(x.size());
+  typename Stepper<N>::State x = Stepper<N>::State::Zero(plant.d.Phi.rows());
   Outputs y;
   TrackingErrors sq;
   for (std::size_t k = 0; k < samples; ++k) {
@@ -212,9 +242,7 @@ Run run_loop(const SampledPlant& plant, const RunReferences& refs, const Validat
     if (calibrate) add_calibration(ref, link[k], y, run.calibration);
     if (o.record)
       add_series(static_cast<double>(k) * T, ref, link[k], mid[k].torque, y, u, r.series);
-    next.noalias() = d.Phi * x;
-    next += d.Gamma0 * u;
-    x.swap(next);
+    d.step(x, u);
     r.samples = k + 1;
     for (Eigen::Index i = 0; i < x.size(); ++i) {
       if (!bound.within(i, x(i))) {
@@ -231,6 +259,13 @@ Run run_loop(const SampledPlant& plant, const RunReferences& refs, const Validat
   r.rms_error = {std::sqrt(sq.angle_rad / n), std::sqrt(sq.speed_rad_s / n),
                  std::sqrt(sq.acceleration_rad_s2 / n)};
   return run;
+}
+
+Run run_loop(const SampledPlant& plant, const RunReferences& refs, const ValidationOptions& o,
+             bool calibrate) {
+  return with_state_count(plant.d.Phi.rows(), [&](auto n) {
+    return run_loop_with<decltype(n)::value>(plant, refs, o, calibrate);
+  });
 }
 
 /// Least-squares y ≈ slope x + offset (offset = 0 when through_origin).
@@ -324,9 +359,12 @@ TrackingRun::TrackingRun(const std::optional<InverseModel>& inverse,
   link_mid_ = sampled(link, 0.5 * T, T, samples);
 }
 
-ValidationResult TrackingRun::run(const frf::StateSpace& plant) const {
+SampledPlant TrackingRun::sample(const frf::StateSpace& plant) const {
+  return sample_plant(plant, link_mid_, options_.servo.period_s());
+}
+
+ValidationResult TrackingRun::run(const SampledPlant& plant_T) const {
   const double T = options_.servo.period_s();
-  const SampledPlant plant_T = sample_plant(plant, link_mid_, T);
   if (options_.compensation == CompensationMode::none) {
     return run_loop(plant_T, {at_sample_, mid_, link_}, options_, false).result;
   }

@@ -71,13 +71,26 @@ Reference reference_of(const Candidate& c) {
           frf::decoupled_state_space(chain(fit.model))};
 }
 
-void predict(Candidate& c, const Reference& ref, const ChoiceOptions& choice) {
-  c.predicted = ffw::predicted_tracking(ref.model, ref.covariance, c.outcome.fit.model,
-                                        choice.tracking, choice.draw);
-  const ffw::ValidationResult r =
-      ffw::validate_tracking(ref.plant, c.outcome.fit.model, choice.tracking);
-  c.nominal = r.status == ffw::ValidationStatus::ok ? r.max_error.angle_rad
-                                                    : std::numeric_limits<double>::infinity();
+/// The predicted tracking of every usable candidate over one set of drawn plants, and each one's
+/// error on the reference itself.
+void predict(std::vector<Candidate>& cs, const Reference& ref, const ChoiceOptions& choice) {
+  std::vector<Candidate*> usable_ones;
+  std::vector<InverseModel> inverses;
+  for (Candidate& c : cs) {
+    if (!usable(c)) continue;
+    usable_ones.push_back(&c);
+    inverses.push_back(c.outcome.fit.model);
+  }
+  const std::vector<ffw::TrackingSpread> spreads =
+      ffw::predicted_tracking(ref.model, ref.covariance, inverses, choice.tracking, choice.draw);
+  for (std::size_t i = 0; i < usable_ones.size(); ++i) {
+    Candidate& c = *usable_ones[i];
+    c.predicted = spreads[i];
+    const ffw::ValidationResult r =
+        ffw::validate_tracking(ref.plant, c.outcome.fit.model, choice.tracking);
+    c.nominal = r.status == ffw::ValidationStatus::ok ? r.max_error.angle_rad
+                                                      : std::numeric_limits<double>::infinity();
+  }
 }
 
 /// auto's choice: the smallest predicted p95 among the eligible ok candidates; without a
@@ -119,9 +132,7 @@ ModelChoice choose_model(const frf::Frf& frf, const MatchOptions& options,
   }
   const Candidate& by = out.candidates[*out.reference];
   const Reference ref = reference_of(by);
-  for (Candidate& c : out.candidates) {
-    if (usable(c)) predict(c, ref, choice);
-  }
+  predict(out.candidates, ref, choice);
   out.message = std::to_string(choice.draw.draws) + " plants drawn around the " +
                 std::string(to_string(by.options.model)) + " " +
                 std::string(to_string(by.options.method)) + " fit";

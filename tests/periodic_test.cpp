@@ -13,8 +13,10 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "estimate/fftw_r2c.hpp"
 #include "frf/error.hpp"
 #include "frf/excitation.hpp"
 #include "frf/metadata.hpp"
@@ -220,3 +222,14 @@ TEST(ExcitationTest, RepeatedPeriodsAndTheirMetadata) {
 }
 
 }  // namespace
+
+// The smallest 2^a 3^b 5^c ≥ n, as Python finds it by brute force:
+// min(2**a * 3**b * 5**c for a in range(40) for b in range(26) for c in range(18)
+//     if 2**a * 3**b * 5**c >= n)
+TEST(FastFftLengthTest, IsTheSmallestFiveSmoothLengthAtLeastN) {
+  const std::vector<std::pair<std::size_t, std::size_t>> cases{
+      {1, 1}, {7, 8}, {11, 12}, {97, 100}, {120002, 121500}, {1000001, 1012500}};
+  for (const auto& [n, length] : cases) {
+    EXPECT_EQ(frf::detail::fast_fft_length(n), length) << "n = " << n;
+  }
+}

@@ -50,6 +50,19 @@ void R2cPlan::execute(double* in, std::complex<double>* out) const {
   fftw_execute_dft_r2c(plan_, in, as_fftw(out));
 }
 
+std::size_t fast_fft_length(std::size_t n) {
+  std::size_t best = 1;
+  while (best < n) best *= 2;
+  for (std::size_t p5 = 1; p5 < best; p5 *= 5) {
+    for (std::size_t p35 = p5; p35 < best; p35 *= 3) {
+      std::size_t m = p35;
+      while (m < n) m *= 2;
+      best = std::min(best, m);
+    }
+  }
+  return best;
+}
+
 std::vector<std::complex<double>> real_dft(const std::vector<double>& x) {
   const std::size_t lines = x.size() / 2 + 1;
   const RealBuffer in = real_buffer(x.size());

@@ -44,10 +44,10 @@ std::vector<double> mean_free(std::span<const double> x, const char* field) {
 }
 
 /// r(L) = Σ_k x_k x_{k+L} for L = 0 … N−1: the inverse DFT of |X|² with X the DFT of x padded
-/// to 2N (no wrap-around). |X|² is real and even, so its inverse DFT is the real part of its
-/// forward one, divided by 2N.
+/// to M ≥ 2N (no wrap-around; M the fast FFT length). |X|² is real and even, so its inverse DFT
+/// is the real part of its forward one, divided by M.
 std::vector<double> autocorrelation(const std::vector<double>& x) {
-  std::vector<double> padded(2 * x.size(), 0.0);
+  std::vector<double> padded(detail::fast_fft_length(2 * x.size()), 0.0);
   std::copy(x.begin(), x.end(), padded.begin());
   const std::vector<cd> X = detail::real_dft(padded);
   std::vector<double> power(padded.size());

@@ -121,24 +121,33 @@ struct Run {
 class StateBound {
  public:
   StateBound(const SampledPlant& plant, const std::vector<MotorReference>& mid)
-      : plant_(plant), mid_(mid), bound_(plant.bound) {}
+      : plant_(plant), mid_(mid), bound_(plant.bound), limit_(kUnstableFactor * bound_) {}
 
-  /// |v| within kUnstableFactor × the bound of state i.
-  bool within(Eigen::Index i, double v) {
-    if (std::abs(v) <= kUnstableFactor * bound_(i)) return true;
-    if (with_feedforward_) return false;
-    std::vector<double> tau_ff(mid_.size());
-    for (std::size_t k = 0; k < mid_.size(); ++k) tau_ff[k] = mid_[k].torque;
-    bound_ = bound_.cwiseMax(open_loop_bound(plant_.d, tau_ff));
-    with_feedforward_ = true;
-    return std::abs(v) <= kUnstableFactor * bound_(i);
+  /// The first state of x beyond kUnstableFactor × its bound, or not finite; −1 when none is.
+  template <class State>
+  Eigen::Index beyond(const State& x) {
+    if ((x.array().abs() <= limit_.array()).all()) return -1;
+    if (!with_feedforward_) widen();
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      if (!(std::abs(x(i)) <= limit_(i))) return i;
+    }
+    return -1;
   }
   double operator()(Eigen::Index i) const { return bound_(i); }
 
  private:
+  void widen() {
+    std::vector<double> tau_ff(mid_.size());
+    for (std::size_t k = 0; k < mid_.size(); ++k) tau_ff[k] = mid_[k].torque;
+    bound_ = bound_.cwiseMax(open_loop_bound(plant_.d, tau_ff));
+    limit_ = kUnstableFactor * bound_;
+    with_feedforward_ = true;
+  }
+
   const SampledPlant& plant_;
   const std::vector<MotorReference>& mid_;
   Eigen::VectorXd bound_;
+  Eigen::VectorXd limit_;
   bool with_feedforward_ = false;
 };
 
@@ -244,15 +253,13 @@ Run run_loop_with(const SampledPlant& plant, const RunReferences& refs, const Va
       add_series(static_cast<double>(k) * T, ref, link[k], mid[k].torque, y, u, r.series);
     d.step(x, u);
     r.samples = k + 1;
-    for (Eigen::Index i = 0; i < x.size(); ++i) {
-      if (!bound.within(i, x(i))) {
-        r.status = ValidationStatus::unstable;
-        r.reason = "state " + std::to_string(i) + " reached " + frf::format_double(x(i)) +
-                   " (nominal bound " + frf::format_double(bound(i)) +
-                   ") at t = " + frf::format_double(static_cast<double>(k + 1) * T) + " s";
-        r.max_error = r.rms_error = {};
-        return run;
-      }
+    if (const Eigen::Index i = bound.beyond(x); i >= 0) {
+      r.status = ValidationStatus::unstable;
+      r.reason = "state " + std::to_string(i) + " reached " + frf::format_double(x(i)) +
+                 " (nominal bound " + frf::format_double(bound(i)) +
+                 ") at t = " + frf::format_double(static_cast<double>(k + 1) * T) + " s";
+      r.max_error = r.rms_error = {};
+      return run;
     }
   }
   const auto n = static_cast<double>(samples);

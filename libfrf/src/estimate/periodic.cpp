@@ -47,16 +47,18 @@ std::vector<double> mean_free(std::span<const double> x, const char* field) {
 /// to M ≥ 2N (no wrap-around; M the fast FFT length). |X|² is real and even, so its inverse DFT
 /// is the real part of its forward one, divided by M.
 std::vector<double> autocorrelation(const std::vector<double>& x) {
-  std::vector<double> padded(detail::fast_fft_length(2 * x.size()), 0.0);
-  std::copy(x.begin(), x.end(), padded.begin());
-  const std::vector<cd> X = detail::real_dft(padded);
-  std::vector<double> power(padded.size());
-  for (std::size_t m = 0; m < power.size(); ++m) {
-    power[m] = std::norm(X[std::min(m, power.size() - m)]);
-  }
-  const std::vector<cd> R = detail::real_dft(power);
+  // One plan and one pair of buffers for both transforms: at 60 000 samples each fresh
+  // megabyte costs more in page faults than the FFT itself.
+  const std::size_t M = detail::fast_fft_length(2 * x.size());
+  const detail::RealBuffer in = detail::real_buffer(M);
+  const detail::ComplexBuffer out = detail::complex_buffer(M / 2 + 1);
+  const detail::R2cPlan plan(M, in.get(), out.get(), FFTW_ESTIMATE);
+  std::fill(std::copy(x.begin(), x.end(), in.get()), in.get() + M, 0.0);
+  plan.execute(in.get(), out.get());
+  for (std::size_t m = 0; m < M; ++m) in[m] = std::norm(out[std::min(m, M - m)]);
+  plan.execute(in.get(), out.get());
   std::vector<double> r(x.size());
-  for (std::size_t L = 0; L < r.size(); ++L) r[L] = R[L].real() / static_cast<double>(power.size());
+  for (std::size_t L = 0; L < r.size(); ++L) r[L] = out[L].real() / static_cast<double>(M);
   return r;
 }
 

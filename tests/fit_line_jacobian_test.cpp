@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The continuous fit's analytic per-line Jacobian (the covariance's, docs/MATH.md §8.4) equals
-// central differences of its residuals, with and without the extras, two- and three-mass.
+// The fits' analytic per-line Jacobians (the covariance's, docs/MATH.md §8.4, and for the sampled
+// model Ceres' too) equal central differences of their residuals, with and without the extras,
+// two- and three-mass, continuous and sampled (zoh and foh, each sensor order).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "frf/hold.hpp"
 #include "match/fit_model.hpp"  // private to libmatch (libmatch/src)
 #include "match/params.hpp"
 
@@ -17,6 +20,7 @@ namespace {
 
 using match::ModelType;
 using match::detail::ContinuousCost;
+using match::detail::SampledCost;
 
 /// 300 log-spaced lines 0.1–30 Hz of `g` (a model's FRF), perturbed by a smooth 2 % ripple so
 /// that the residuals are not zero, with weights 1…4.
@@ -34,33 +38,58 @@ match::detail::FitLines lines_of(G g) {
     lines.log_mag.push_back(0.5 * std::log(std::norm(v)));
     lines.unwind_re.push_back(v.real() / std::abs(v));
     lines.unwind_im.push_back(-v.imag() / std::abs(v));
+    lines.phase.push_back(std::arg(v));
     lines.sqrt_w.push_back(1.0 + 0.01 * i);
   }
   return lines;
 }
 
-template <ModelType M, bool kExtras>
-void expect_analytic_equals_central(const match::detail::FitLines& lines, std::vector<double> x) {
-  const ContinuousCost<M, kExtras> cost(&lines);
+/// The central difference of the 2K line_residuals by variable c at x with step h.
+template <class Cost>
+Eigen::VectorXd central_difference(const Cost& cost, Eigen::Index rows, std::vector<double> x,
+                                   std::size_t c, double h) {
+  Eigen::VectorXd plus(rows), minus(rows);
+  const double centre = x[c];
+  x[c] = centre + h;
+  EXPECT_TRUE(cost.line_residuals(x.data(), plus.data()));
+  x[c] = centre - h;
+  EXPECT_TRUE(cost.line_residuals(x.data(), minus.data()));
+  return (plus - minus) / (2.0 * h);
+}
+
+/// The analytic Jacobian against central differences with step `step` (relative), or, with
+/// `richardson`, their Richardson extrapolation from steps h and h/2 (O(h⁴)): the sampled model's
+/// values lose digits to the cancellation of its terms at s = 0 at low ωT, which a small step
+/// would amplify.
+template <class Cost>
+void expect_analytic_equals_central(const match::detail::FitLines& lines, std::vector<double> x,
+                                    double tolerance, double step = 1e-6, bool richardson = false) {
+  const Cost cost(&lines);
   Eigen::MatrixXd jac;
   ASSERT_TRUE(cost.line_jacobian(x.data(), jac));
   const auto rows = static_cast<Eigen::Index>(2 * lines.size());
   ASSERT_EQ(jac.rows(), rows);
   ASSERT_EQ(jac.cols(), static_cast<Eigen::Index>(x.size()));
-  Eigen::VectorXd plus(rows), minus(rows);
   for (std::size_t c = 0; c < x.size(); ++c) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[c]));
-    const double centre = x[c];
-    x[c] = centre + h;
-    ASSERT_TRUE(cost.line_residuals(x.data(), plus.data()));
-    x[c] = centre - h;
-    ASSERT_TRUE(cost.line_residuals(x.data(), minus.data()));
-    x[c] = centre;
-    const Eigen::VectorXd central = (plus - minus) / (2.0 * h);
-    // Central differences err by O(h²) and by rounding, ~1e-16/h.
-    const double rel = (jac.col(static_cast<Eigen::Index>(c)) - central).norm() / central.norm();
-    EXPECT_LT(rel, 2e-9) << "variable " << c;  // measured at most 8.4e-10
+    const double h = step * std::max(1.0, std::abs(x[c]));
+    Eigen::VectorXd numeric = central_difference(cost, rows, x, c, h);
+    if (richardson) {
+      numeric = (4.0 * central_difference(cost, rows, x, c, h / 2.0) - numeric) / 3.0;
+    }
+    const double rel = (jac.col(static_cast<Eigen::Index>(c)) - numeric).norm() / numeric.norm();
+    EXPECT_LT(rel, tolerance) << "variable " << c;
   }
+}
+
+// The largest relative differences measured: 8.4e-10 (continuous, central, h = 1e-6); sampled,
+// Richardson from h = 1e-3, 4.7e-7, except for a position sensor under a foh (fractions of G/s⁴),
+// 1.6e-4: there the terms at s = 0, T³/(1 − z⁻¹)⁴ ~ 1/(ωT)⁴ = 7e12 at the lowest line, cancel
+// in the residuals themselves, and their differences inherit the lost digits.
+constexpr double kContinuous = 2e-9;
+
+double sampled_tolerance(const match::detail::SampledForm& form) {
+  const bool q4 = form.hold == frf::Hold::foh && form.sensor_order == 2;
+  return q4 ? 3e-4 : 1e-6;
 }
 
 const match::ThreeMassParams kThree{
@@ -77,15 +106,81 @@ TEST(FitLineJacobian, ThreeMassEqualsCentralDifferences) {
   const auto lines = lines_of([](double w) { return kThree.motor_frf({0.0, w}); });
   const std::vector<double> theta{kThree.J_m, kThree.J_g, kThree.J_l, kThree.k_g,
                                   kThree.k_l, kThree.d_g, kThree.d_l};
-  expect_analytic_equals_central<ModelType::three_mass, false>(lines, log_x(theta, false));
-  expect_analytic_equals_central<ModelType::three_mass, true>(lines, log_x(theta, true));
+  expect_analytic_equals_central<ContinuousCost<ModelType::three_mass, false>>(
+      lines, log_x(theta, false), kContinuous);
+  expect_analytic_equals_central<ContinuousCost<ModelType::three_mass, true>>(
+      lines, log_x(theta, true), kContinuous);
 }
 
 TEST(FitLineJacobian, TwoMassEqualsCentralDifferences) {
   const auto lines = lines_of([](double w) { return kTwo.motor_frf({0.0, w}); });
   const std::vector<double> theta{kTwo.J_m, kTwo.J_g, kTwo.k_g, kTwo.d_g};
-  expect_analytic_equals_central<ModelType::two_mass, false>(lines, log_x(theta, false));
-  expect_analytic_equals_central<ModelType::two_mass, true>(lines, log_x(theta, true));
+  expect_analytic_equals_central<ContinuousCost<ModelType::two_mass, false>>(
+      lines, log_x(theta, false), kContinuous);
+  expect_analytic_equals_central<ContinuousCost<ModelType::two_mass, true>>(
+      lines, log_x(theta, true), kContinuous);
+}
+
+/// The lines of lines_of, measured as `form` says (1 ms, each hold and sensor order).
+std::vector<match::detail::FitLines> sampled_lines(const match::detail::FitLines& base) {
+  std::vector<match::detail::FitLines> out;
+  for (const frf::Hold hold : {frf::Hold::zoh, frf::Hold::foh}) {
+    for (int order = 0; order <= 2; ++order) {
+      out.push_back(base);
+      out.back().form = {.period_s = 1e-3, .hold = hold, .sensor_order = order};
+    }
+  }
+  return out;
+}
+
+TEST(FitLineJacobian, SampledThreeMassEqualsCentralDifferences) {
+  const auto base = lines_of([](double w) { return kThree.motor_frf({0.0, w}); });
+  const std::vector<double> theta{kThree.J_m, kThree.J_g, kThree.J_l, kThree.k_g,
+                                  kThree.k_l, kThree.d_g, kThree.d_l};
+  for (const auto& lines : sampled_lines(base)) {
+    SCOPED_TRACE("sensor order " + std::to_string(lines.form.sensor_order) +
+                 (lines.form.hold == frf::Hold::zoh ? ", zoh" : ", foh"));
+    expect_analytic_equals_central<SampledCost<ModelType::three_mass, false>>(
+        lines, log_x(theta, false), sampled_tolerance(lines.form), 1e-3, true);
+    expect_analytic_equals_central<SampledCost<ModelType::three_mass, true>>(
+        lines, log_x(theta, true), sampled_tolerance(lines.form), 1e-3, true);
+  }
+}
+
+TEST(FitLineJacobian, SampledTwoMassEqualsCentralDifferences) {
+  const auto base = lines_of([](double w) { return kTwo.motor_frf({0.0, w}); });
+  const std::vector<double> theta{kTwo.J_m, kTwo.J_g, kTwo.k_g, kTwo.d_g};
+  for (const auto& lines : sampled_lines(base)) {
+    SCOPED_TRACE("sensor order " + std::to_string(lines.form.sensor_order) +
+                 (lines.form.hold == frf::Hold::zoh ? ", zoh" : ", foh"));
+    expect_analytic_equals_central<SampledCost<ModelType::two_mass, false>>(
+        lines, log_x(theta, false), sampled_tolerance(lines.form), 1e-3, true);
+    expect_analytic_equals_central<SampledCost<ModelType::two_mass, true>>(
+        lines, log_x(theta, true), sampled_tolerance(lines.form), 1e-3, true);
+  }
+}
+
+// At d_m = 0 (its bound) the friction's column is a forward difference; it must agree with the
+// analytic column just inside the bound to the difference's O(h) (measured 7.5e-6 relative).
+TEST(FitLineJacobian, SampledFrictionColumnAtItsBound) {
+  auto lines = lines_of([](double w) { return kThree.motor_frf({0.0, w}); });
+  lines.form = {.period_s = 1e-3, .hold = frf::Hold::zoh, .sensor_order = 0};
+  const std::vector<double> theta{kThree.J_m, kThree.J_g, kThree.J_l, kThree.k_g,
+                                  kThree.k_l, kThree.d_g, kThree.d_l};
+  std::vector<double> x = log_x(theta, true);
+  const SampledCost<ModelType::three_mass, true> cost(&lines);
+  constexpr Eigen::Index kFriction = 8;
+  x[kFriction] = 0.0;
+  Eigen::MatrixXd at_bound;
+  ASSERT_TRUE(cost.line_jacobian(x.data(), at_bound));
+  x[kFriction] = 1e-9;
+  Eigen::MatrixXd inside;
+  ASSERT_TRUE(cost.line_jacobian(x.data(), inside));
+  const double rel =
+      (at_bound.col(kFriction) - inside.col(kFriction)).norm() / inside.col(kFriction).norm();
+  EXPECT_LT(rel, 2e-5);
+  EXPECT_LT((at_bound.leftCols(kFriction) - inside.leftCols(kFriction)).norm(),
+            1e-6 * inside.leftCols(kFriction).norm());
 }
 
 }  // namespace

@@ -516,8 +516,27 @@ bool sampled_frf(std::span<const double> n, std::span<const double> d, double d_
                  std::span<std::complex<double>> out);
 // NOLINTEND(bugprone-easily-swappable-parameters)
 
+/// The derivatives of the coefficients of N and D (rows: s⁰ first) and of d_m by each of P
+/// variables (columns).
+struct CoefficientDerivatives {
+  Eigen::MatrixXd n, d;
+  Eigen::RowVectorXd d_m;
+};
+
+/// sampled_frf, and the derivatives of ln G at each line by the variables `dc` is taken by
+/// (d_log: K × P), from the derivatives of the partial fractions: of each pole, by implicit
+/// differentiation of P(p_i) = 0, of its residue, and of the terms at s = 0 by their Taylor
+/// recurrence (docs/MATH.md §6). d_m > 0 only (the fractions of sN/Q); returns false when a value
+/// or a derivative is not finite.
+// NOLINTBEGIN(bugprone-easily-swappable-parameters): N then D of docs/MATH.md §2–§3, then d_m
+bool sampled_frf_log_derivatives(std::span<const double> n, std::span<const double> d, double d_m,
+                                 const CoefficientDerivatives& dc, const SampledForm& form,
+                                 std::span<const double> omega, std::span<std::complex<double>> out,
+                                 Eigen::MatrixXcd& d_log);
+// NOLINTEND(bugprone-easily-swappable-parameters)
+
 /// The residuals of ContinuousCost for the sampled-data model (sampled_frf with the lines' hold),
-/// times e^{−jωT_d} with the delay extra. Double only (numeric derivatives).
+/// times e^{−jωT_d} with the delay extra.
 template <ModelType M, bool kExtras>
 struct SampledResiduals {
   using L = Layout<M, kExtras>;
@@ -543,6 +562,111 @@ struct SampledResiduals {
     }
     return true;
   }
+};
+
+/// The sampled-data model's cost for Ceres, with the analytic Jacobian of its 2K residuals
+/// (SampledResiduals): the coefficients' derivatives from Model::polynomials on Jets, then
+/// sampled_frf_log_derivatives. At d_m = 0 the friction's column is a forward difference at
+/// d_m = 1e-6 (the fractions of sN/Q need d_m > 0; d_m ≥ 0 is the bound).
+template <ModelType M, bool kExtras>
+class SampledCost final : public ceres::CostFunction {
+ public:
+  using L = Layout<M, kExtras>;
+
+  explicit SampledCost(const FitLines* lines) : lines_(lines) {
+    set_num_residuals(2 * static_cast<int>(lines->size()));
+    mutable_parameter_block_sizes()->push_back(L::kSize);
+  }
+
+  bool line_residuals(const double* x, double* r) const {
+    return SampledResiduals<M, kExtras>{lines_}(x, r);
+  }
+
+  /// The Jacobian of line_residuals at x into jac (2K × kSize, the real rows then the imaginary
+  /// ones). False when not finite.
+  bool line_jacobian(const double* x, Eigen::MatrixXd& jac) const {
+    std::vector<double> r(2 * lines_->size());
+    return evaluate(x, r.data(), jac);
+  }
+
+  bool Evaluate(double const* const* parameters, double* r, double** jacobians) const override {
+    if (jacobians == nullptr || jacobians[0] == nullptr) return line_residuals(parameters[0], r);
+    Eigen::MatrixXd jac;
+    if (!evaluate(parameters[0], r, jac)) return false;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, L::kSize, Eigen::RowMajor>>(
+        jacobians[0], jac.rows(), L::kSize) = jac;
+    return true;
+  }
+
+ private:
+  static constexpr int m = Model<M>::kDegree;
+  static constexpr double kFrictionStep = 1e-6;  // N·m·s/rad
+
+  /// The residuals and their Jacobian at x.
+  bool evaluate(const double* x, double* r, Eigen::MatrixXd& jac) const {
+    using Jet = ceres::Jet<double, L::kSize>;
+    std::array<Jet, L::kParams> p;
+    for (int i = 0; i < L::kParams; ++i) {
+      const double theta = std::exp(x[i]);
+      p[static_cast<std::size_t>(i)] = Jet(theta, i);
+      p[static_cast<std::size_t>(i)].v[i] = theta;  // d θ / d log θ
+    }
+    std::array<Jet, m + 1> nj;
+    std::array<Jet, m + 1> dj;
+    Model<M>::polynomials(p.data(), nj.data(), dj.data());
+    std::array<double, m + 1> n;
+    std::array<double, m + 1> d;
+    CoefficientDerivatives dc{Eigen::MatrixXd(m + 1, L::kSize), Eigen::MatrixXd(m + 1, L::kSize),
+                              Eigen::RowVectorXd::Zero(L::kSize)};
+    for (int j = 0; j <= m; ++j) {
+      n[static_cast<std::size_t>(j)] = nj[static_cast<std::size_t>(j)].a;
+      d[static_cast<std::size_t>(j)] = dj[static_cast<std::size_t>(j)].a;
+      dc.n.row(j) = nj[static_cast<std::size_t>(j)].v.transpose();
+      dc.d.row(j) = dj[static_cast<std::size_t>(j)].v.transpose();
+    }
+    const double d_m = kExtras ? x[L::kFriction] : 0.0;
+    const double delay = kExtras ? x[L::kDelay] : 0.0;
+    if constexpr (kExtras) dc.d_m(L::kFriction) = 1.0;
+    const std::size_t k = lines_->size();
+    std::vector<std::complex<double>> g(k);
+    Eigen::MatrixXcd d_log;
+    if (!sampled_frf_log_derivatives(n, d, d_m, dc, lines_->form, lines_->omega, g, d_log)) {
+      return false;
+    }
+    const auto rows = static_cast<Eigen::Index>(k);
+    jac.resize(2 * rows, L::kSize);
+    for (std::size_t i = 0; i < k; ++i) {
+      const std::complex<double> e = std::log(g[i]);
+      const double im = e.imag() - lines_->omega[i] * delay - lines_->phase[i];
+      const double sw = lines_->sqrt_w[i];
+      r[i] = sw * (e.real() - lines_->log_mag[i]);
+      r[i + k] = sw * (im + wrap_shift(im));
+      const auto row = static_cast<Eigen::Index>(i);
+      jac.row(row) = sw * d_log.row(row).real();
+      jac.row(row + rows) = sw * d_log.row(row).imag();
+      if constexpr (kExtras) jac(row + rows, L::kDelay) = -sw * lines_->omega[i];
+    }
+    if constexpr (kExtras) {
+      if (d_m <= 0.0) return friction_column_by_difference(x, {r, 2 * k}, jac);
+    }
+    return true;
+  }
+
+  /// jac's friction column at x by a forward difference of the residuals r there.
+  bool friction_column_by_difference(const double* x, std::span<const double> r,
+                                     Eigen::MatrixXd& jac) const {
+    std::array<double, L::kSize> stepped;
+    std::copy(x, x + L::kSize, stepped.begin());
+    stepped[L::kFriction] = kFrictionStep;
+    std::vector<double> r_step(static_cast<std::size_t>(jac.rows()));
+    if (!line_residuals(stepped.data(), r_step.data())) return false;
+    for (Eigen::Index i = 0; i < jac.rows(); ++i) {
+      jac(i, L::kFriction) = (r_step[static_cast<std::size_t>(i)] - r[i]) / kFrictionStep;
+    }
+    return jac.allFinite();
+  }
+
+  const FitLines* lines_;
 };
 
 /// The outcome of global_search.

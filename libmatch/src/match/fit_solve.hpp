@@ -68,19 +68,15 @@ double cost_at(const ceres::CostFunction& cost, const double* x, std::vector<dou
 struct Cost {
   ceres::CostFunction* function;  // owned by the ceres::Problem it is added to
   std::function<bool(const double*, double*)> line_residuals;
-  LineJacobian line_jacobian;  // analytic for the continuous model; empty: forward differences
+  LineJacobian line_jacobian;  // analytic
 };
 
 template <ModelType M, bool kExtras>
 Cost make_cost(const FitLines& lines) {
-  using L = Layout<M, kExtras>;
-  const int residuals = 2 * static_cast<int>(lines.size());
   if (lines.form.period_s > 0.0) {
-    using F = SampledResiduals<M, kExtras>;
-    return {new ceres::NumericDiffCostFunction<F, ceres::CENTRAL, ceres::DYNAMIC, L::kSize>(
-                new F{&lines}, ceres::TAKE_OWNERSHIP, residuals),
-            F{&lines},
-            {}};
+    auto* cost = new SampledCost<M, kExtras>(&lines);
+    return {cost, [cost](const double* x, double* r) { return cost->line_residuals(x, r); },
+            [cost](const double* x, Eigen::MatrixXd& jac) { return cost->line_jacobian(x, jac); }};
   }
   auto* cost = new ContinuousCost<M, kExtras>(&lines);
   return {cost, [cost](const double* x, double* r) { return cost->line_residuals(x, r); },

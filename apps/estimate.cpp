@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "cli.hpp"
 #include "common/text.hpp"
@@ -92,13 +93,9 @@ void set_period(const frf::Metadata& metadata, const Flags& f, Record& rec) {
   }
 }
 
-Record load(const std::string& path, const Flags& f, LoadNotes& notes) {
+/// The record of `log` (named `path` in messages), read or made in memory.
+Record record_of(frf::TimeLog log, const std::string& path, const Flags& f, LoadNotes& notes) {
   std::string& output_name = notes.output_name;
-  frf::ReadLogOptions opts;
-  opts.require_even_time = !f.resample;
-  opts.time_column = f.time;
-  opts.sample_rate_known = f.sample_rate_hz.has_value();
-  frf::TimeLog log = frf::read_log(path, opts);
   if (f.resample && log.has("t")) {
     frf::ResampleReport rep;
     log = frf::resample_to_mean_step(log, &rep);
@@ -435,12 +432,11 @@ void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
                "Interpolate a jittery t onto its mean step instead of refusing the log");
 }
 
-EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFlags& f) {
-  check_flags(f);
-  LoadNotes notes;
-  std::vector<Record> records;
-  records.reserve(logs.size());
-  for (const std::string& path : logs) records.push_back(load(path, f, notes));
+namespace {
+
+/// The FRF of the records of one experiment (named `logs` in messages).
+EstimatedFrf estimate_records(std::vector<Record>& records, const std::vector<std::string>& logs,
+                              const EstimateFlags& f, LoadNotes& notes) {
   const std::string& output_name = notes.output_name;
   const int order = derivatives_to_acceleration(output_name, f.output_quantity);
   const double fs = records.front().fs;
@@ -477,6 +473,38 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
   note_excitation(records.front(), chosen.estimator, result, notes);
   return {std::move(result),    chosen.estimator, output_name, order > 0, fs,
           records.front().hold, notes.summary};
+}
+
+}  // namespace
+
+EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFlags& f) {
+  check_flags(f);
+  frf::ReadLogOptions opts;
+  opts.require_even_time = !f.resample;
+  opts.time_column = f.time;
+  opts.sample_rate_known = f.sample_rate_hz.has_value();
+  LoadNotes notes;
+  std::vector<Record> records;
+  records.reserve(logs.size());
+  for (const std::string& path : logs) {
+    records.push_back(record_of(frf::read_log(path, opts), path, f, notes));
+  }
+  return estimate_records(records, logs, f, notes);
+}
+
+EstimatedFrf estimate_frf(std::vector<frf::TimeLog> logs, const std::vector<std::string>& names,
+                          const EstimateFlags& f) {
+  check_flags(f);
+  if (logs.empty() || names.size() != logs.size()) {
+    throw std::invalid_argument("estimate_frf: one name per log, and at least one log");
+  }
+  LoadNotes notes;
+  std::vector<Record> records;
+  records.reserve(logs.size());
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    records.push_back(record_of(std::move(logs[i]), names[i], f, notes));
+  }
+  return estimate_records(records, names, f, notes);
 }
 
 Command add_estimate(CLI::App& root) {

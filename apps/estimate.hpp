@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "frf/frf.hpp"
+#include "frf/time_log.hpp"
 
 namespace frfkit::cli {
 
@@ -53,5 +54,11 @@ struct EstimatedFrf {
 /// Reads the logs (records of one experiment) and estimates their FRF as `frfkit estimate`
 /// does. Throws frf::InputError naming the log or the flag.
 EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFlags& flags);
+
+/// estimate_frf of logs already in memory (the Python module's arrays), each named for the
+/// messages by `names`. Throws as the other does; std::invalid_argument unless there is one name
+/// per log and at least one log.
+EstimatedFrf estimate_frf(std::vector<frf::TimeLog> logs, const std::vector<std::string>& names,
+                          const EstimateFlags& flags);
 
 }  // namespace frfkit::cli

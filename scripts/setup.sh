@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format clang-tidy ccache
   python3 python3-numpy python3-scipy python3-pandas
+  python3-dev pybind11-dev python3-pytest python3-distributed
   parallel
 )
 

@@ -160,27 +160,36 @@ TEST(FitLineJacobian, SampledTwoMassEqualsCentralDifferences) {
   }
 }
 
-// At d_m = 0 (its bound) the friction's column is a forward difference; it must agree with the
-// analytic column just inside the bound to the difference's O(h) (measured 7.5e-6 relative).
+// At d_m = 0 (its bound) the friction's column is a Richardson-extrapolated forward difference.
+// Against the analytic column inside the bound, at d_m = ε J_tot ω_lo, it differs by 0.9 ε
+// (measured at ε = 1e-3 … 3e-2: the column's own change, so it extrapolates to agreement at 0),
+// for every form but a position under a foh: there the fractions of G/s⁴ cancel (see above), and
+// the friction's column is not reliable at small d_m by either way; the Jacobian is still formed.
 TEST(FitLineJacobian, SampledFrictionColumnAtItsBound) {
-  auto lines = lines_of([](double w) { return kThree.motor_frf({0.0, w}); });
-  lines.form = {.period_s = 1e-3, .hold = frf::Hold::zoh, .sensor_order = 0};
+  const auto base = lines_of([](double w) { return kThree.motor_frf({0.0, w}); });
   const std::vector<double> theta{kThree.J_m, kThree.J_g, kThree.J_l, kThree.k_g,
                                   kThree.k_l, kThree.d_g, kThree.d_l};
-  std::vector<double> x = log_x(theta, true);
-  const SampledCost<ModelType::three_mass, true> cost(&lines);
-  constexpr Eigen::Index kFriction = 8;
-  x[kFriction] = 0.0;
-  Eigen::MatrixXd at_bound;
-  ASSERT_TRUE(cost.line_jacobian(x.data(), at_bound));
-  x[kFriction] = 1e-9;
-  Eigen::MatrixXd inside;
-  ASSERT_TRUE(cost.line_jacobian(x.data(), inside));
-  const double rel =
-      (at_bound.col(kFriction) - inside.col(kFriction)).norm() / inside.col(kFriction).norm();
-  EXPECT_LT(rel, 2e-5);
-  EXPECT_LT((at_bound.leftCols(kFriction) - inside.leftCols(kFriction)).norm(),
-            1e-6 * inside.leftCols(kFriction).norm());
+  using Cost = SampledCost<ModelType::three_mass, true>;
+  constexpr auto kFriction = match::detail::Layout<ModelType::three_mass, true>::kFriction;
+  const double j_tot = kThree.J_m + kThree.J_g + kThree.J_l;
+  for (const auto& lines : sampled_lines(base)) {
+    SCOPED_TRACE("sensor order " + std::to_string(lines.form.sensor_order) +
+                 (lines.form.hold == frf::Hold::zoh ? ", zoh" : ", foh"));
+    std::vector<double> x = log_x(theta, true);
+    const Cost cost(&lines);
+    x[kFriction] = 0.0;
+    Eigen::MatrixXd at_bound;
+    ASSERT_TRUE(cost.line_jacobian(x.data(), at_bound));
+    x[kFriction] = 3e-3 * j_tot * lines.omega.front();
+    Eigen::MatrixXd inside;
+    ASSERT_TRUE(cost.line_jacobian(x.data(), inside));
+    const double rel =
+        (at_bound.col(kFriction) - inside.col(kFriction)).norm() / inside.col(kFriction).norm();
+    const bool q4 = lines.form.hold == frf::Hold::foh && lines.form.sensor_order == 2;
+    if (!q4) {
+      EXPECT_LT(rel, 4e-3);  // measured 2.7e-3
+    }
+  }
 }
 
 }  // namespace

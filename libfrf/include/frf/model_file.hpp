@@ -114,4 +114,8 @@ struct ModelFile {
 /// the file cannot be written.
 void write_model_file(const std::string& path, const ModelFile& m);
 
+/// The JSON text write_model_file writes (without its final newline), checked as it checks;
+/// `path` names the model in its errors.
+std::string model_file_text(const std::string& path, const ModelFile& m);
+
 }  // namespace frf

@@ -306,7 +306,7 @@ ordered_json selection_of(const ModelFile& m) {
 
 }  // namespace
 
-void write_model_file(const std::string& path, const ModelFile& m) {
+std::string model_file_text(const std::string& path, const ModelFile& m) {
   ordered_json j;
   j["format"] = "frfkit.model/1";
   j["model"] = m.model;
@@ -334,7 +334,11 @@ void write_model_file(const std::string& path, const ModelFile& m) {
   j["generator"] = m.generator;
   if (!m.tracking.model.empty()) j["tracking"] = tracking_of(m);
   if (!m.selection.empty()) j["selection"] = selection_of(m);
-  const std::string text = j.dump(2);
+  return j.dump(2);
+}
+
+void write_model_file(const std::string& path, const ModelFile& m) {
+  const std::string text = model_file_text(path, m);
   write_file_atomically(path, [&](std::ostream& os) { os << text << '\n'; });
 }
 

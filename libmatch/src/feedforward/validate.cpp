@@ -27,21 +27,25 @@ constexpr Eigen::Index kOutPosM = 0, kOutVelM = 1, kOutPosL = 2, kOutVelL = 3, k
 /// The products of each sample are what a validation spends its time on, and identify's
 /// prediction runs hundreds of two- and three-mass plants.
 template <int N>
-struct Stepper {
+class Stepper {
+ public:
   using State = Eigen::Matrix<double, N, 1>;
   Eigen::Matrix<double, N, N> Phi;
   State Gamma0;
   Eigen::Matrix<double, 5, N> C;
   Eigen::Matrix<double, 5, 1> D;
 
-  explicit Stepper(const frf::DiscreteStateSpace& d) : Phi(d.Phi), Gamma0(d.Gamma0), C(d.C) {
-    if (d.D.size() == D.size()) D = d.D;
+  explicit Stepper(const frf::DiscreteStateSpace& d)
+      : Phi(d.Phi), Gamma0(d.Gamma0), C(d.C), D(d.D), next_(d.Phi.rows()) {}
+  /// x ← Φ x + Γ₀ u (through a scratch state: no allocation at any size).
+  void step(State& x, double u) {
+    next_.noalias() = Phi * x;
+    next_ += Gamma0 * u;
+    x.swap(next_);
   }
-  /// x ← Φ x + Γ₀ u.
-  void step(State& x, double u) const {
-    const State next = Phi * x + Gamma0 * u;
-    x = next;
-  }
+
+ private:
+  State next_;
 };
 
 /// f(std::integral_constant<int, N>{}) for N the state count of a two- or three-mass chain
@@ -62,7 +66,7 @@ auto with_state_count(Eigen::Index states, F&& f) {
 /// `tau`: a nominal run of docs/FORMATS.md §6.
 Eigen::VectorXd open_loop_bound(const frf::DiscreteStateSpace& d, const std::vector<double>& tau) {
   return with_state_count(d.Phi.rows(), [&](auto n) -> Eigen::VectorXd {
-    const Stepper<decltype(n)::value> stepper(d);
+    Stepper<decltype(n)::value> stepper(d);
     using State = typename decltype(stepper)::State;
     State x = State::Zero(d.Phi.rows());
     State bound = State::Zero(d.Phi.rows());
@@ -232,7 +236,7 @@ Run run_loop_with(const SampledPlant& plant, const RunReferences& refs, const Va
   r.sample_rate_hz = o.servo.sample_rate_hz;
   r.duration_s = static_cast<double>(samples) * T;
   reserve(run, samples, calibrate, o.record);
-  const Stepper<N> d(plant.d);
+  Stepper<N> d(plant.d);
   StateBound bound(plant, mid);
   Servo servo(o.servo);
   typename Stepper<N>::State x = Stepper<N>::State::Zero(plant.d.Phi.rows());

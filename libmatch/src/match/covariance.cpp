@@ -16,27 +16,7 @@ namespace match::detail {
 namespace {
 
 constexpr double kMinReciprocalCondition = 1e-14;
-constexpr double kStep = 1e-7;  // forward-difference step in log θ (relative in T_d, d_m)
 constexpr double kBandwidthCapDivisor = 10.0;  // b ≤ K/10
-
-/// The per-line Jacobian (2K × p) by forward differences of the residuals `r0` at x (one sweep
-/// per variable: the covariance needs it to a few digits, and the fit's own cost is a few sweeps).
-bool line_jacobian(const LineResiduals& residuals, std::vector<double>& x,
-                   const Eigen::VectorXd& r0, const std::vector<int>& free_index,
-                   Eigen::MatrixXd& jac) {
-  Eigen::VectorXd plus(jac.rows());
-  for (std::size_t c = 0; c < free_index.size(); ++c) {
-    double& v = x[static_cast<std::size_t>(free_index[c])];
-    const double centre = v;
-    const double h = kStep * std::max(1.0, std::abs(centre));
-    v = centre + h;
-    const bool ok = residuals(x.data(), plus.data());
-    v = centre;
-    if (!ok) return false;
-    jac.col(static_cast<Eigen::Index>(c)) = (plus - r0) / h;
-  }
-  return jac.allFinite();
-}
 
 /// The Newey–West middle S = Σ_{|d| ≤ b} (1 − |d|/(b + 1)) Σ_k g_k g_{k+d}ᵀ of scores g (K × p),
 /// as (1/(b + 1)) Σ_m s_m s_mᵀ over the sums s_m of g over the windows [m, m + b] (g taken as 0
@@ -66,15 +46,11 @@ bool fit_covariance(const LineResiduals& residuals, const LineJacobian& jacobian
   if (!(n > static_cast<double>(p))) return false;
   Eigen::VectorXd r(2 * k);
   if (!residuals(x.data(), r.data()) || !r.allFinite()) return false;
+  Eigen::MatrixXd all;
+  if (!jacobian(x.data(), all) || !all.allFinite()) return false;
   Eigen::MatrixXd jac(2 * k, p);
-  if (jacobian) {
-    Eigen::MatrixXd all;
-    if (!jacobian(x.data(), all) || !all.allFinite()) return false;
-    for (Eigen::Index c = 0; c < p; ++c)
-      jac.col(c) = all.col(free_index[static_cast<std::size_t>(c)]);
-  } else if (!line_jacobian(residuals, x, r, free_index, jac)) {
-    return false;
-  }
+  for (Eigen::Index c = 0; c < p; ++c)
+    jac.col(c) = all.col(free_index[static_cast<std::size_t>(c)]);
   Eigen::VectorXd scale(p);
   for (Eigen::Index c = 0; c < p; ++c) {
     const double norm = jac.col(c).norm();

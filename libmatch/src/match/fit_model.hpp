@@ -526,8 +526,8 @@ struct CoefficientDerivatives {
 /// sampled_frf, and the derivatives of ln G at each line by the variables `dc` is taken by
 /// (d_log: K × P), from the derivatives of the partial fractions: of each pole, by implicit
 /// differentiation of P(p_i) = 0, of its residue, and of the terms at s = 0 by their Taylor
-/// recurrence (docs/MATH.md §6). d_m > 0 only (the fractions of sN/Q); returns false when a value
-/// or a derivative is not finite.
+/// recurrence (docs/MATH.md §8). At d_m ≤ 0 the fractions are N/D's and dc.d_m is not used (the
+/// caller forms d_m's column); returns false when a value or a derivative is not finite.
 // NOLINTBEGIN(bugprone-easily-swappable-parameters): N then D of docs/MATH.md §2–§3, then d_m
 bool sampled_frf_log_derivatives(std::span<const double> n, std::span<const double> d, double d_m,
                                  const CoefficientDerivatives& dc, const SampledForm& form,
@@ -566,8 +566,9 @@ struct SampledResiduals {
 
 /// The sampled-data model's cost for Ceres, with the analytic Jacobian of its 2K residuals
 /// (SampledResiduals): the coefficients' derivatives from Model::polynomials on Jets, then
-/// sampled_frf_log_derivatives. At d_m = 0 the friction's column is a forward difference at
-/// d_m = 1e-6 (the fractions of sN/Q need d_m > 0; d_m ≥ 0 is the bound).
+/// sampled_frf_log_derivatives. At d_m = 0 (its bound) the friction's column is the Richardson
+/// extrapolation of forward differences at h = 0.01 J_tot ω_lo and h/2: the fractions of sN/Q
+/// need d_m > 0, and their pole near −d_m/J_tot cancels the others' terms below that step.
 template <ModelType M, bool kExtras>
 class SampledCost final : public ceres::CostFunction {
  public:
@@ -600,7 +601,7 @@ class SampledCost final : public ceres::CostFunction {
 
  private:
   static constexpr int m = Model<M>::kDegree;
-  static constexpr double kFrictionStep = 1e-6;  // N·m·s/rad
+  static constexpr double kFrictionStep = 0.01;  // of J_tot ω_lo
 
   /// The residuals and their Jacobian at x.
   bool evaluate(const double* x, double* r, Eigen::MatrixXd& jac) const {
@@ -647,21 +648,29 @@ class SampledCost final : public ceres::CostFunction {
       if constexpr (kExtras) jac(row + rows, L::kDelay) = -sw * lines_->omega[i];
     }
     if constexpr (kExtras) {
-      if (d_m <= 0.0) return friction_column_by_difference(x, {r, 2 * k}, jac);
+      if (d_m <= 0.0) {
+        const double step = kFrictionStep * (d[0] / n[0]) * lines_->omega.front();  // J_tot ω_lo
+        return friction_column_by_difference(x, {r, 2 * k}, step, jac);
+      }
     }
     return true;
   }
 
-  /// jac's friction column at x by a forward difference of the residuals r there.
-  bool friction_column_by_difference(const double* x, std::span<const double> r,
+  /// jac's friction column at x (d_m = 0) from the residuals r there: 2 D(h/2) − D(h) of the
+  /// forward differences D, which is O(h²).
+  bool friction_column_by_difference(const double* x, std::span<const double> r, double h,
                                      Eigen::MatrixXd& jac) const {
     std::array<double, L::kSize> stepped;
     std::copy(x, x + L::kSize, stepped.begin());
-    stepped[L::kFriction] = kFrictionStep;
-    std::vector<double> r_step(static_cast<std::size_t>(jac.rows()));
-    if (!line_residuals(stepped.data(), r_step.data())) return false;
-    for (Eigen::Index i = 0; i < jac.rows(); ++i) {
-      jac(i, L::kFriction) = (r_step[static_cast<std::size_t>(i)] - r[i]) / kFrictionStep;
+    const auto rows = static_cast<std::size_t>(jac.rows());
+    std::vector<double> full(rows), half(rows);
+    stepped[L::kFriction] = h;
+    if (!line_residuals(stepped.data(), full.data())) return false;
+    stepped[L::kFriction] = h / 2.0;
+    if (!line_residuals(stepped.data(), half.data())) return false;
+    for (std::size_t i = 0; i < rows; ++i) {
+      jac(static_cast<Eigen::Index>(i), L::kFriction) =
+          2.0 * (half[i] - r[i]) / (h / 2.0) - (full[i] - r[i]) / h;
     }
     return jac.allFinite();
   }

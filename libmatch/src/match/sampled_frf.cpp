@@ -174,7 +174,10 @@ bool sampled_frf(std::span<const double> n, std::span<const double> d, double d_
   for (std::size_t k = 0; k < omega.size(); ++k) {
     const Complex x = std::polar(1.0, -omega[k] * T);  // z⁻¹
     Complex sum = pole_at_zero_sum(f.c, x, T);
-    for (std::size_t i = 0; i < f.poles.size(); ++i) sum += f.residues[i] / (1.0 - decay[i] * x);
+    // As sampled_frf_log_derivatives sums them: the same residuals with and without a Jacobian.
+    for (std::size_t i = 0; i < f.poles.size(); ++i) {
+      sum += f.residues[i] * reciprocal(1.0 - decay[i] * x);
+    }
     out[k] = held(sum, x, omega[k], form);
     all_finite = all_finite && finite(out[k]);
   }

@@ -104,17 +104,20 @@ def read_log(path):
     return d["columns"], dict(d["metadata"])
 
 
-def estimate(u, y, fs, reference=None, hold="zoh", input="tau_m", output="acc_m", **options):
+def estimate(u, y, fs, reference=None, hold="zoh", input="tau_m", output="acc_m",
+             metadata=None, **options):
     """The FRF y/u of one record sampled at ``fs`` Hz, as ``frfkit estimate`` estimates a log
     with columns ``input`` (u) and ``output`` (y; its name says the quantity: acc_m, vel_m,
-    pos_m, or any name with ``output_quantity``) and ``ref`` (``reference``), under ``hold``.
+    pos_m, or any name with ``output_quantity``) and ``ref`` (``reference``), under ``hold``,
+    with the log's ``metadata`` (dict; e.g. the excitation's, as read_log gives it) if any.
     ``options``: the estimation flags (estimator, segment_samples, input_scale, …)."""
     columns = {input: u, output: y}
     if reference is not None:
         columns["ref"] = reference
-    metadata = [("sample_rate_hz", repr(float(fs))), ("hold", hold)]
+    meta = dict(metadata or {})
+    meta.update({"sample_rate_hz": repr(float(fs)), "hold": hold})
     args = _flags(dict(options, input=input, output=output))
-    return Frf(_frfkit.estimate_arrays(columns, metadata, args))
+    return Frf(_frfkit.estimate_arrays(columns, list(meta.items()), args))
 
 
 def estimate_logs(logs, **options):

@@ -111,11 +111,12 @@ py::dict estimate_logs(const std::vector<std::string>& logs, const std::vector<s
 }
 
 /// One record in memory: named columns (copied from the arrays) and metadata.
-py::dict estimate_arrays(const py::dict& columns, const frf::Metadata& metadata,
+py::dict estimate_arrays(const py::dict& columns,
+                         const std::vector<std::pair<std::string, std::string>>& metadata,
                          const std::vector<std::string>& args) {
   const IdentifyFlags f = frfkit::cli::parse_identify_flags(args);
   frf::TimeLog log;
-  log.metadata = metadata;
+  for (const auto& [key, value] : metadata) log.set_meta(key, value);
   for (const auto& [name, values] : columns) {
     log.add_column(name.cast<std::string>(),
                    to_vector(values.cast<py::array_t<double, py::array::forcecast>>()));

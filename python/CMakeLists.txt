@@ -28,9 +28,9 @@ foreach(file ${FRFKIT_PYTHON_FILES})
   configure_file("${file}" "${FRFKIT_PYTHON_PACKAGE}/${name}" COPYONLY)
 endforeach()
 
-execute_process(COMMAND "${Python3_EXECUTABLE}" -c
-  "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '${CMAKE_INSTALL_PREFIX}', 'base': '${CMAKE_INSTALL_PREFIX}'}))"
-  OUTPUT_VARIABLE FRFKIT_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+# Relative to the install prefix: under /usr/local, a folder on Debian's Python path.
+set(FRFKIT_PYTHON_SITE "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+  CACHE STRING "Where the Python package is installed, relative to CMAKE_INSTALL_PREFIX")
 install(TARGETS _frfkit LIBRARY DESTINATION "${FRFKIT_PYTHON_SITE}/frfkit")
 install(FILES ${FRFKIT_PYTHON_FILES} DESTINATION "${FRFKIT_PYTHON_SITE}/frfkit")
 

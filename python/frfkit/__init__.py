@@ -21,7 +21,8 @@ from ._frfkit import InputError
 
 __version__ = _frfkit.__version__
 __all__ = ["InputError", "Frf", "Model", "read_log", "estimate", "estimate_logs", "features",
-           "match", "identify", "read_model", "write_model", "__version__"]
+           "match", "identify", "simulate", "validate", "read_model", "write_model",
+           "__version__"]
 
 
 def _flags(options):
@@ -167,3 +168,45 @@ def write_model(model, path):
     """Writes a :class:`Model` (or a model file's dict) atomically, after the reader's checks."""
     text = model.json if isinstance(model, Model) else json.dumps(model, indent=2)
     _frfkit.write_model(text, str(path))
+
+
+def _run(command, options):
+    code, summary, human = _frfkit.run_command(command, _flags(options))
+    result = json.loads(summary)
+    result["exit_code"] = code
+    result["human"] = human
+    return result
+
+
+def simulate(plant, out=None, **options):
+    """A chirp experiment on a plant model file (``frfkit simulate --plant PLANT``), logged to
+    ``out`` (docs/FORMATS.md §1), or to a temporary file when ``out`` is None. Returns
+    ``(columns, metadata, summary)``: the log as read_log reads it, and the command's summary.
+    ``options``: its flags (hold, noise_snr_db, seed, encoder_counts, excitation flags, …)."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as folder:
+        path = str(out) if out is not None else folder + "/log.csv"
+        summary = _run("simulate", dict(options, plant=str(plant), output_file=path))
+        if summary["exit_code"] != 0:
+            return None, None, summary
+        columns, metadata = read_log(path)
+        return {k: v.copy() for k, v in columns.items()}, metadata, summary
+
+
+def validate(plant, inverse=None, **options):
+    """The closed-loop run of ``frfkit validate --plant PLANT --inverse INVERSE`` (None: none,
+    PID only): its summary (docs/FORMATS.md §7) as a dict, with ``exit_code`` and ``result``,
+    the validation file (docs/FORMATS.md §6). ``options``: its flags (trajectory,
+    feedforward, compensation, kp, kv, ti, fs, uncertainty, seed, …)."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as folder:
+        path = folder + "/result.json"
+        summary = _run("validate", dict(options, plant=str(plant), output_file=path,
+                                        inverse="none" if inverse is None else str(inverse)))
+        try:
+            with open(path, encoding="utf-8") as f:
+                summary["result"] = json.load(f)
+        except FileNotFoundError:
+            summary["result"] = None
+        return summary
+

@@ -18,6 +18,7 @@
 #include "batch_item.hpp"
 #include "batch_manifest.hpp"
 #include "batch_results.hpp"
+#include "cli.hpp"
 #include "common/atomic_file.hpp"
 #include "estimate.hpp"
 #include "frf/error.hpp"
@@ -252,6 +253,34 @@ std::size_t manifest_rows(const std::string& manifest_path) {
   return frfkit::cli::read_manifest(manifest_path).items.size();
 }
 
+/// The command line's `simulate` or `validate` run in-process on `args` (its flags, as typed):
+/// its exit code, its summary (the --json object) as text, and its human lines. Bad input throws
+/// frf::InputError as the command would report it.
+py::tuple run_command(const std::string& name, const std::vector<std::string>& args) {
+  CLI::App root("frfkit");
+  frfkit::cli::Command command;
+  if (name == "simulate") {
+    command = frfkit::cli::add_simulate(root);
+  } else if (name == "validate") {
+    command = frfkit::cli::add_validate(root);
+  } else {
+    throw frf::InputError("", 0, "command", "'" + name + "': expected simulate or validate");
+  }
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them from the back
+  reversed.push_back(name);
+  try {
+    root.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw frf::InputError("", 0, "options", e.what());
+  }
+  frfkit::cli::Outcome out;
+  {
+    const py::gil_scoped_release free;
+    out = command.run();
+  }
+  return py::make_tuple(out.exit_code, out.summary.dump(), out.human);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_frfkit, m) {
@@ -273,4 +302,5 @@ PYBIND11_MODULE(_frfkit, m) {
   m.def("batch_header", &batch_header, py::arg("manifest"));
   m.def("batch_item", &batch_item, py::arg("manifest"), py::arg("row"));
   m.def("manifest_rows", &manifest_rows, py::arg("manifest"));
+  m.def("run_command", &run_command, py::arg("name"), py::arg("args"));
 }

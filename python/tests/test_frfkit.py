@@ -194,3 +194,24 @@ def test_a_worker_killed_mid_batch_loses_no_item(cli_batch):
         client.run(lambda: threading.Timer(1.0, os._exit, [1]).start(), workers=[worker])
         text = frfkit.dask.results_text(manifest, client)
     assert rows_without_seconds(text) == rows_without_seconds(cli_batch)
+
+
+def test_simulate_and_validate_equal_the_command_line(tmp_path):
+    plant = os.path.join(ROOT, "datasets", "plants", "thesis_fig_2_7.json")
+    log = tmp_path / "log.csv"
+    assert cli("simulate", "--plant", plant, "--hold", "zoh", "--noise-snr-db", "40", "--seed",
+               "3", "-o", str(log)).returncode == 0
+    columns, metadata, summary = frfkit.simulate(plant, hold="zoh", noise_snr_db=40, seed=3)
+    assert summary["exit_code"] == 0
+    written, written_meta = frfkit.read_log(log)
+    assert sorted(columns) == sorted(written)
+    for name in written:
+        np.testing.assert_array_equal(columns[name], written[name])
+    assert metadata == written_meta
+    result = tmp_path / "v.json"
+    assert cli("validate", "--plant", plant, "--inverse", plant, "-o", str(result)).returncode == 0
+    run = frfkit.validate(plant, plant)
+    assert run["exit_code"] == 0
+    assert run["result"] == json.loads(result.read_text())
+    with pytest.raises(frfkit.InputError, match="--kp"):
+        frfkit.validate(plant, plant, kp=-1)

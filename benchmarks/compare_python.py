@@ -15,6 +15,7 @@ Usage: OMP_NUM_THREADS=1 PYTHONPATH=build /usr/bin/python3 benchmarks/compare_py
 import os
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 
@@ -86,10 +87,12 @@ def identify_figures():
 
 def batch_figures():
     from dask.distributed import Client, LocalCluster
-    rows = 28
-    cli = best_of(2, lambda: subprocess.run([CLI, "batch", MANIFEST, "--jobs", "2", "-o",
-                                             "/tmp/frfkit_batch_bench.csv"],
-                                            capture_output=True, check=True))
+    with tempfile.TemporaryDirectory() as folder:
+        out = os.path.join(folder, "results.csv")
+        cli = best_of(2, lambda: subprocess.run([CLI, "batch", MANIFEST, "--jobs", "2", "-o", out],
+                                                capture_output=True, check=True))
+        with open(out, encoding="utf-8") as f:
+            rows = sum(1 for line in f if not line.startswith("#")) - 1  # less the column line
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster, Client(cluster) as client:
         frfkit.dask.results_text(MANIFEST, client)  # workers warm

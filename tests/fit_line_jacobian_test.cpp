@@ -133,31 +133,37 @@ std::vector<match::detail::FitLines> sampled_lines(const match::detail::FitLines
   return out;
 }
 
-TEST(FitLineJacobian, SampledThreeMassEqualsCentralDifferences) {
-  const auto base = lines_of([](double w) { return kThree.motor_frf({0.0, w}); });
-  const std::vector<double> theta{kThree.J_m, kThree.J_g, kThree.J_l, kThree.k_g,
-                                  kThree.k_l, kThree.d_g, kThree.d_l};
-  for (const auto& lines : sampled_lines(base)) {
-    SCOPED_TRACE("sensor order " + std::to_string(lines.form.sensor_order) +
-                 (lines.form.hold == frf::Hold::zoh ? ", zoh" : ", foh"));
-    expect_analytic_equals_central<SampledCost<ModelType::three_mass, false>>(
+std::string form_name(const match::detail::SampledForm& form) {
+  return "sensor order " + std::to_string(form.sensor_order) +
+         (form.hold == frf::Hold::zoh ? ", zoh" : ", foh");
+}
+
+/// The sampled model's Jacobian of lines_of(frf) near θ, for each form, with and without extras.
+template <ModelType M, class Frf>
+void expect_sampled_equals_central(Frf frf, const std::vector<double>& theta) {
+  for (const auto& lines : sampled_lines(lines_of(frf))) {
+    SCOPED_TRACE(form_name(lines.form));
+    expect_analytic_equals_central<SampledCost<M, false>>(
         lines, log_x(theta, false), sampled_tolerance(lines.form), 1e-3, true);
-    expect_analytic_equals_central<SampledCost<ModelType::three_mass, true>>(
-        lines, log_x(theta, true), sampled_tolerance(lines.form), 1e-3, true);
+    expect_analytic_equals_central<SampledCost<M, true>>(lines, log_x(theta, true),
+                                                         sampled_tolerance(lines.form), 1e-3, true);
   }
 }
 
+TEST(FitLineJacobian, SampledThreeMassEqualsCentralDifferences) {
+  expect_sampled_equals_central<ModelType::three_mass>(
+      [](double w) {
+        return kThree.motor_frf({0.0, w});
+      },
+      {kThree.J_m, kThree.J_g, kThree.J_l, kThree.k_g, kThree.k_l, kThree.d_g, kThree.d_l});
+}
+
 TEST(FitLineJacobian, SampledTwoMassEqualsCentralDifferences) {
-  const auto base = lines_of([](double w) { return kTwo.motor_frf({0.0, w}); });
-  const std::vector<double> theta{kTwo.J_m, kTwo.J_g, kTwo.k_g, kTwo.d_g};
-  for (const auto& lines : sampled_lines(base)) {
-    SCOPED_TRACE("sensor order " + std::to_string(lines.form.sensor_order) +
-                 (lines.form.hold == frf::Hold::zoh ? ", zoh" : ", foh"));
-    expect_analytic_equals_central<SampledCost<ModelType::two_mass, false>>(
-        lines, log_x(theta, false), sampled_tolerance(lines.form), 1e-3, true);
-    expect_analytic_equals_central<SampledCost<ModelType::two_mass, true>>(
-        lines, log_x(theta, true), sampled_tolerance(lines.form), 1e-3, true);
-  }
+  expect_sampled_equals_central<ModelType::two_mass>(
+      [](double w) {
+        return kTwo.motor_frf({0.0, w});
+      },
+      {kTwo.J_m, kTwo.J_g, kTwo.k_g, kTwo.d_g});
 }
 
 // At d_m = 0 (its bound) the friction's column is a Richardson-extrapolated forward difference.
@@ -173,8 +179,7 @@ TEST(FitLineJacobian, SampledFrictionColumnAtItsBound) {
   constexpr auto kFriction = match::detail::Layout<ModelType::three_mass, true>::kFriction;
   const double j_tot = kThree.J_m + kThree.J_g + kThree.J_l;
   for (const auto& lines : sampled_lines(base)) {
-    SCOPED_TRACE("sensor order " + std::to_string(lines.form.sensor_order) +
-                 (lines.form.hold == frf::Hold::zoh ? ", zoh" : ", foh"));
+    SCOPED_TRACE(form_name(lines.form));
     std::vector<double> x = log_x(theta, true);
     const Cost cost(&lines);
     x[kFriction] = 0.0;

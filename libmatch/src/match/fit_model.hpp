@@ -554,13 +554,17 @@ struct SampledResiduals {
     const std::size_t k = lines->size();
     std::vector<std::complex<double>> g(k);
     if (!sampled_frf(n, d, d_m, lines->form, lines->omega, g)) return false;
-    for (std::size_t i = 0; i < k; ++i) {
-      const std::complex<double> e = std::log(g[i]);
-      const double im = e.imag() - lines->omega[i] * delay - lines->phase[i];
-      r[i] = lines->sqrt_w[i] * (e.real() - lines->log_mag[i]);
-      r[i + k] = lines->sqrt_w[i] * (im + wrap_shift(im));
-    }
+    for (std::size_t i = 0; i < k; ++i) line_residual(*lines, i, g[i], delay, r);
     return true;
+  }
+
+  /// Line i's two residuals from the model's sampled FRF g there, delayed by T_d = `delay`.
+  static void line_residual(const FitLines& lines, std::size_t i, std::complex<double> g,
+                            double delay, double* r) {
+    const std::complex<double> e = std::log(g);
+    const double im = e.imag() - lines.omega[i] * delay - lines.phase[i];
+    r[i] = lines.sqrt_w[i] * (e.real() - lines.log_mag[i]);
+    r[i + lines.size()] = lines.sqrt_w[i] * (im + wrap_shift(im));
   }
 };
 
@@ -637,11 +641,8 @@ class SampledCost final : public ceres::CostFunction {
     const auto rows = static_cast<Eigen::Index>(k);
     jac.resize(2 * rows, L::kSize);
     for (std::size_t i = 0; i < k; ++i) {
-      const std::complex<double> e = std::log(g[i]);
-      const double im = e.imag() - lines_->omega[i] * delay - lines_->phase[i];
+      SampledResiduals<M, kExtras>::line_residual(*lines_, i, g[i], delay, r);
       const double sw = lines_->sqrt_w[i];
-      r[i] = sw * (e.real() - lines_->log_mag[i]);
-      r[i + k] = sw * (im + wrap_shift(im));
       const auto row = static_cast<Eigen::Index>(i);
       jac.row(row) = sw * d_log.row(row).real();
       jac.row(row + rows) = sw * d_log.row(row).imag();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,6 +22,7 @@
 #include "frf/resample.hpp"
 #include "frf/time_log.hpp"
 #include "frf/welch.hpp"
+#include "match/pole_refinement.hpp"
 
 namespace frfkit::cli {
 namespace {
@@ -188,19 +190,48 @@ std::string output_side(const std::string& column, const Flags& f) {
 }
 
 // The FRF's units (docs/FORMATS.md §2): (rad/s²)/(N·m) when the input is torque (tau_m, or a
-// torque constant given), else per the logged input unit, which the summary then says.
-void set_units(const EstimateFlags& f, frf::Frf& result, LoadNotes& notes) {
-  const bool torque = f.input == "tau_m" || f.input_scale != 1.0;
-  const std::string logged = f.input_unit.empty() ? (torque ? "N·m" : "input unit") : f.input_unit;
-  result.set_meta("input_unit", logged);
+// torque constant given), else per the logged input unit, which note_units then says.
+bool torque_input(const EstimateFlags& f) { return f.input == "tau_m" || f.input_scale != 1.0; }
+
+std::string logged_unit(const EstimateFlags& f) {
+  return f.input_unit.empty() ? (torque_input(f) ? "N·m" : "input unit") : f.input_unit;
+}
+
+std::string frf_unit(const EstimateFlags& f) {
+  return torque_input(f) ? "(rad/s²)/(N·m)" : "(rad/s²)/" + logged_unit(f);
+}
+
+void set_units(const EstimateFlags& f, frf::Frf& result) {
+  result.set_meta("input_unit", logged_unit(f));
   if (f.input_scale != 1.0) result.set_meta("torque_constant", frf::format_double(f.input_scale));
-  const std::string unit = torque ? "(rad/s²)/(N·m)" : "(rad/s²)/" + logged;
-  result.set_meta("frf_unit", unit);
-  if (!torque) {
-    notes.summary += "  units " + unit +
-                     ": no torque constant given (--torque-constant K, N·m per " + logged +
-                     ", makes them SI)\n";
+  result.set_meta("frf_unit", frf_unit(f));
+}
+
+void note_units(const EstimateFlags& f, LoadNotes& notes) {
+  if (torque_input(f)) return;
+  notes.summary += "  units " + frf_unit(f) + ": no torque constant given (--torque-constant K, " +
+                   "N·m per " + logged_unit(f) + ", makes them SI)\n";
+}
+
+// The LPM estimate refined by the poles of its own lumped fit (docs/MATH.md §6.6), with what was
+// done in the FRF's lpm_poles_from and the summary.
+frf::Frf refine(const match::PoleEstimator& estimate, frf::Frf first, LoadNotes& notes) {
+  match::RefinedEstimate r = match::refine_by_poles(std::move(first), estimate);
+  std::ostringstream s;
+  if (r.passes == 0) {
+    s << "none: " << r.note;
+  } else {
+    s << r.model << " fit, " << r.passes << (r.passes == 1 ? " pass" : " passes") << ", " << r.note;
+    std::string poles;
+    for (const frf::Mode& p : r.poles) {
+      poles += (poles.empty() ? "" : ", ") + frf::num(p.omega_rad_s / (2.0 * std::numbers::pi)) +
+               " Hz ζ " + frf::num(p.zeta);
+    }
+    notes.summary += "  LPM with the poles of its own " + r.model + " fit (" + poles + "; " +
+                     std::to_string(r.passes) + (r.passes == 1 ? " pass" : " passes") + ")\n";
   }
+  r.frf.set_meta("lpm_poles_from", s.str());
+  return std::move(r.frf);
 }
 
 // The estimator `--estimator auto` stands for (docs/FORMATS.md §5, docs/MATH.md §6.2): per
@@ -246,8 +277,9 @@ frf::Frf periodic_record(const Record& rec, const Flags& f, double fs) {
 }
 
 // dft, periodic, lpm or lpm_closed_loop: one FRF per record, averaged (frf::average_records).
+// lpm uses `poles` (frf::LpmOptions::poles), the others none.
 frf::Frf per_record_frf(const std::vector<Record>& records, const std::vector<std::string>& logs,
-                        const Flags& f, double fs) {
+                        const Flags& f, double fs, const std::vector<frf::Mode>& poles) {
   std::vector<frf::Frf> parts;
   for (std::size_t i = 0; i < records.size(); ++i) {
     const Record& rec = records[i];
@@ -270,7 +302,10 @@ frf::Frf per_record_frf(const std::vector<Record>& records, const std::vector<st
         o.f1_hz = rec.band_hz->second;
       }
       parts.push_back(naming_the_log(logs[i], [&] {
-        if (f.estimator == "lpm") return frf::lpm(rec.u, rec.y, fs, o);
+        if (f.estimator == "lpm") {
+          o.poles = poles;
+          return frf::lpm(rec.u, rec.y, fs, o);
+        }
         if (rec.r.empty()) {
           throw frf::InputError("", 0, "ref",
                                 "lpm_closed_loop needs a reference column (ref, or --reference)");
@@ -339,8 +374,7 @@ void check_flags(const EstimateFlags& f) {
 // The FRF of a speed (order 1) or of a position's second difference (order 2) as the
 // acceleration FRF, exactly (docs/MATH.md §6), with a sensor's half-sample delay under a zoh
 // torque removed (§6.5).
-void to_acceleration(frf::Frf& result, int order, const std::string& hold, double fs,
-                     LoadNotes& notes) {
+void to_acceleration(frf::Frf& result, int order, const std::string& hold, double fs) {
   if (order == 2) {
     frf::undo_second_difference(result, fs);
   } else {
@@ -351,11 +385,16 @@ void to_acceleration(frf::Frf& result, int order, const std::string& hold, doubl
     const double half = 0.5 / fs;
     frf::advance(result, half);
     result.set_meta("half_sample_removed_s", frf::format_double(half));
-    notes.summary += "  " + notes.output_name +
-                     " is sampled after the zoh torque step: its half-sample delay (" +
-                     frf::num(half * 1e3) + " ms) is removed and the FRF fitted with the " +
-                     "sampled-data model of that sensor\n";
   }
+}
+
+// The summary line of to_acceleration's half-sample advance.
+void note_half_sample(int order, const std::string& hold, double fs, LoadNotes& notes) {
+  if (order == 0 || hold != "zoh") return;
+  notes.summary += "  " + notes.output_name +
+                   " is sampled after the zoh torque step: its half-sample delay (" +
+                   frf::num(0.5 / fs * 1e3) + " ms) is removed and the FRF fitted with the " +
+                   "sampled-data model of that sensor\n";
 }
 
 // The excited band and the period used, in the FRF's metadata and the summary.
@@ -430,6 +469,12 @@ void add_estimate_options(CLI::App& app, EstimateFlags& flags) {
                  "against them otherwise");
   app.add_flag("--resample", flags.resample,
                "Interpolate a jittery t onto its mean step instead of refusing the log");
+  app.add_option(
+         "--lpm-poles", flags.lpm_poles,
+         "auto: an lpm estimate is refined by the poles of its own lumped fit (docs/MATH.md "
+         "§6.6); none: the plain local polynomials")
+      ->check(CLI::IsMember({"auto", "none"}))
+      ->capture_default_str();
 }
 
 namespace {
@@ -456,20 +501,27 @@ EstimatedFrf estimate_records(std::vector<Record>& records, const std::vector<st
   chosen.estimator = choose_estimator(f, records);
   const bool per_record = chosen.estimator == "dft" || chosen.estimator == "periodic" ||
                           chosen.estimator.starts_with("lpm");
-  frf::Frf result =
-      per_record ? per_record_frf(records, logs, chosen, fs) : welch_frf(records, logs, chosen, fs);
-
-  to_acceleration(result, order, records.front().hold, fs, notes);
-  if (output_name != "acc_m" && output_name != "acc_l") {
-    result.set_meta("measured_output", output_name);
-  }
-  result.set_meta("input", f.input);
-  set_units(f, result, notes);
   const std::string side = output_side(output_name, f);
-  result.set_meta("output", side == "link" ? "acc_l" : "acc_m");
-  result.set_meta("output_side", side);
-  result.set_meta("sample_rate_hz", frf::format_double(fs));
-  result.set_meta("hold", records.front().hold);
+  const auto estimate = [&](const std::vector<frf::Mode>& poles) {
+    frf::Frf g = per_record ? per_record_frf(records, logs, chosen, fs, poles)
+                            : welch_frf(records, logs, chosen, fs);
+    to_acceleration(g, order, records.front().hold, fs);
+    if (output_name != "acc_m" && output_name != "acc_l")
+      g.set_meta("measured_output", output_name);
+    g.set_meta("input", f.input);
+    set_units(f, g);
+    g.set_meta("output", side == "link" ? "acc_l" : "acc_m");
+    g.set_meta("output_side", side);
+    g.set_meta("sample_rate_hz", frf::format_double(fs));
+    g.set_meta("hold", records.front().hold);
+    return g;
+  };
+  frf::Frf result = estimate({});
+  if (chosen.estimator == "lpm" && f.lpm_poles == "auto") {
+    result = refine(estimate, std::move(result), notes);
+  }
+  note_half_sample(order, records.front().hold, fs, notes);
+  note_units(f, notes);
   note_excitation(records.front(), chosen.estimator, result, notes);
   return {std::move(result),    chosen.estimator, output_name, order > 0, fs,
           records.front().hold, notes.summary};

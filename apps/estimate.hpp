@@ -35,6 +35,7 @@ struct EstimateFlags {
   std::string time;  // the time column; default t
   std::optional<double> sample_rate_hz;
   bool resample = false;
+  std::string lpm_poles = "auto";  // or none (docs/MATH.md §6.6)
 };
 
 /// Registers --estimator … --resample on `app`, filling `flags` (its values are the defaults).

@@ -15,14 +15,17 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "common/text.hpp"
 #include "frf/chain.hpp"
 #include "frf/error.hpp"
 #include "frf/excitation.hpp"
 #include "frf/lti_plant.hpp"
+#include "frf/modes.hpp"
 #include "frf/sensor.hpp"
 #include "frf/state_space.hpp"
 #include "frf/welch.hpp"
@@ -287,6 +290,64 @@ std::string lpm_error(const std::vector<double>& u, const std::vector<double>& y
   return "";
 }
 
+/// The Fig 2.10 plant's flexible modes (frf::poles of its state space), with ζ scaled by `zeta`.
+std::vector<frf::Mode> fig_2_10_poles(double zeta = 1.0) {
+  std::vector<frf::Mode> p = frf::poles(frf::physical_state_space(three_mass()));
+  for (frf::Mode& m : p) m.zeta *= zeta;
+  return p;
+}
+
+/// The largest |Ĝ − G|/|G| over the lines in [f_lo, f_hi].
+double max_error(const frf::Frf& est, Plant p, frf::Hold hold, double f_lo, double f_hi) {
+  std::vector<double> f;
+  std::vector<Complex> g;
+  for (std::size_t i = 0; i < est.freq_hz.size(); ++i) {
+    if (est.freq_hz[i] >= f_lo && est.freq_hz[i] <= f_hi) {
+      f.push_back(est.freq_hz[i]);
+      g.push_back(est.G[i]);
+    }
+  }
+  const std::vector<Complex> truth = exact(p, hold, f);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    worst = std::max(worst, std::abs(g[i] - truth[i]) / std::abs(truth[i]));
+  }
+  return worst;
+}
+
+// docs/MATH.md §6.6: with the plant's own poles the window's rational model is exact up to the
+// polynomials' reach, so the noise-free error at the resonances falls by orders of magnitude.
+// Fig 2.10, foh, 60 s linear chirp 0.1–20 Hz, the resonances 2.33 and 5.12 Hz ± 0.3 Hz. Measured:
+// worst relative error 1.29e-2 plain, 1.1e-5 with the true poles, 2.1e-3 with ζ 20 % off.
+TEST(LpmTest, KnownPolesMakeTheResonancesExact) {
+  const Record& r = record(Plant::three_mass, frf::Hold::foh, frf::Sweep::linear);
+  frf::LpmOptions o = band(0.2, 20.0);
+  const double plain = std::max(
+      max_error(frf::lpm(r.tau, r.acc, kFs, o), Plant::three_mass, frf::Hold::foh, 2.03, 2.63),
+      max_error(frf::lpm(r.tau, r.acc, kFs, o), Plant::three_mass, frf::Hold::foh, 4.82, 5.42));
+  o.poles = fig_2_10_poles();
+  const frf::Frf g = frf::lpm(r.tau, r.acc, kFs, o);
+  const double known = std::max(max_error(g, Plant::three_mass, frf::Hold::foh, 2.03, 2.63),
+                                max_error(g, Plant::three_mass, frf::Hold::foh, 4.82, 5.42));
+  o.poles = fig_2_10_poles(1.2);
+  const frf::Frf off = frf::lpm(r.tau, r.acc, kFs, o);
+  const double near = std::max(max_error(off, Plant::three_mass, frf::Hold::foh, 2.03, 2.63),
+                               max_error(off, Plant::three_mass, frf::Hold::foh, 4.82, 5.42));
+  std::printf("resonances of Fig 2.10: worst error plain %.3g, known poles %.3g, ζ +20 %% %.3g\n",
+              plain, known, near);
+  EXPECT_GT(plain, 1.1e-2);
+  EXPECT_LT(known, 1.5e-5);
+  EXPECT_LT(near, 2.5e-3);
+  std::string stated;
+  for (const frf::Mode& m : fig_2_10_poles()) {
+    stated += (stated.empty() ? "" : " ") + frf::format_double(m.omega_rad_s / kTwoPi) + ":" +
+              frf::format_double(m.zeta);
+  }
+  EXPECT_EQ(frf::find_meta(g.metadata, "lpm_poles"), stated);
+  EXPECT_EQ(frf::find_meta(frf::lpm(r.tau, r.acc, kFs, band(0.2, 20.0)).metadata, "lpm_poles"),
+            std::nullopt);
+}
+
 TEST(LpmTest, BadInputIsRejectedWithAMessageNamingTheField) {
   const Record& r = record(Plant::two_mass, frf::Hold::foh, frf::Sweep::linear);
   const std::vector<double> u(r.tau.begin(), r.tau.begin() + 200);
@@ -322,6 +383,16 @@ TEST(LpmTest, BadInputIsRejectedWithAMessageNamingTheField) {
             "--f1: no DFT line lies in [--f0, --f1] = [1, 1.5] Hz (line spacing 4 Hz); widen "
             "the band");
   EXPECT_EQ(lpm_error(u, y, 0.0, o), "--fs: must be finite and positive, got 0");
+  bad = {};
+  bad.poles = {{.omega_rad_s = 10.0, .zeta = 0.0}};
+  EXPECT_EQ(lpm_error(u, y, kFs, bad),
+            "poles: each needs a finite positive ω and 0 < ζ < 1, got ω 10 rad/s, ζ 0");
+  bad.poles = {{.omega_rad_s = -1.0, .zeta = 0.1}};
+  EXPECT_EQ(lpm_error(u, y, kFs, bad),
+            "poles: each needs a finite positive ω and 0 < ζ < 1, got ω -1 rad/s, ζ 0.1");
+  bad.poles = {{.omega_rad_s = 10.0, .zeta = 1.0}};
+  EXPECT_EQ(lpm_error(u, y, kFs, bad),
+            "poles: each needs a finite positive ω and 0 < ζ < 1, got ω 10 rad/s, ζ 1");
 
   const std::vector<double> short_y(y.begin(), y.end() - 1);
   EXPECT_EQ(lpm_error(u, short_y, kFs, o),

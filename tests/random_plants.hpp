@@ -28,6 +28,7 @@
 #include "frf/state_space.hpp"
 #include "match/inverse_model.hpp"
 #include "match/params.hpp"
+#include "match/pole_refinement.hpp"
 
 namespace frfkit::test {
 
@@ -101,8 +102,9 @@ struct Chirp {
 
 /// The FRF `frfkit estimate` would write for the chirp's log on `plant`: LPM on the chirp's band,
 /// acc_m over tau_m (output noise at the chirp's SNR), with the log's sample rate and hold and the
-/// excited band.
-inline frf::Frf chirp_lpm(const match::InverseModel& plant, const Chirp& c) {
+/// excited band, refined by the poles of its own lumped fit (match::refine_by_poles) unless
+/// `refine` is false (`--lpm-poles none`).
+inline frf::Frf chirp_lpm(const match::InverseModel& plant, const Chirp& c, bool refine = true) {
   frf::ChirpOptions chirp;
   chirp.f0_hz = c.f0_hz;
   chirp.f1_hz = c.f1_hz;
@@ -115,18 +117,23 @@ inline frf::Frf chirp_lpm(const match::InverseModel& plant, const Chirp& c) {
   run.seed = c.noise_seed;
   const frf::RunResult r = frf::run_experiment(lti, tau, run);
   EXPECT_EQ(r.status, frf::RunResult::Status::ok) << r.message;
-  frf::LpmOptions lpm;
-  lpm.f0_hz = c.f0_hz;
-  lpm.f1_hz = c.f1_hz;
-  frf::Frf g = frf::lpm(r.log.column("tau_m"), r.log.column("acc_m"), kFs, lpm);
-  g.set_meta("input", "tau_m");
-  g.set_meta("output", "acc_m");
-  g.set_meta("hold", std::string(frf::to_string(c.hold)));
-  std::ostringstream band;
-  band << std::setprecision(17) << c.f0_hz << ":" << c.f1_hz;
-  g.set_meta("excited_band_hz", band.str());
-  g.set_meta("excited_band_from", "excitation metadata");
-  return g;
+  const auto estimate = [&](const std::vector<frf::Mode>& poles) {
+    frf::LpmOptions lpm;
+    lpm.f0_hz = c.f0_hz;
+    lpm.f1_hz = c.f1_hz;
+    lpm.poles = poles;
+    frf::Frf g = frf::lpm(r.log.column("tau_m"), r.log.column("acc_m"), kFs, lpm);
+    g.set_meta("input", "tau_m");
+    g.set_meta("output", "acc_m");
+    g.set_meta("hold", std::string(frf::to_string(c.hold)));
+    std::ostringstream band;
+    band << std::setprecision(17) << c.f0_hz << ":" << c.f1_hz;
+    g.set_meta("excited_band_hz", band.str());
+    g.set_meta("excited_band_from", "excitation metadata");
+    return g;
+  };
+  if (!refine) return estimate({});
+  return match::refine_by_poles(estimate({}), estimate).frf;
 }
 
 }  // namespace frfkit::test

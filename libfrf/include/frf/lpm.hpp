@@ -2,8 +2,10 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "frf/frf.hpp"
+#include "frf/modes.hpp"
 
 namespace frf {
 
@@ -31,6 +33,14 @@ struct LpmOptions {
   /// Per line, keep the fit with or without the transient term, whichever has the smaller
   /// var Ĝ (lpm()); false always fits the transient term (the textbook LPM, for comparison).
   bool choose_transient = true;
+  /// Known poles of the plant (docs/MATH.md §6.6), e.g. those of a lumped model fitted to a first
+  /// estimate. With them G and T share the known denominator A(z) = Π (z − e^{sT})(z − e^{s̄T})
+  /// over the poles s = −ζω + jω√(1 − ζ²): the window's G(k+r) = a_k(r) Σ g_s r^s and T(k+r) =
+  /// a_k(r) Σ t_s r^s, a_k(r) = A(z_k)/A(z_{k+r}), z = e^{jωT}, so that Ĝ(k) = g_0 still. A
+  /// resonance narrower than the window, which the polynomials smooth (and the transient of its
+  /// ringing at the record's ends), is then modelled exactly. Empty: the polynomial model. Each
+  /// ω finite and positive, 0 < ζ < 1.
+  std::vector<Mode> poles = {};
 
   /// The half width actually used: half_width, or R + 3 when it is 0.
   int effective_half_width() const;
@@ -51,9 +61,10 @@ struct LpmOptions {
 /// is fitted by complex least squares (Householder QR of the regressor, with r scaled to
 /// r/n and U to its rms over the window); Ĝ(k) = g_0. The window is shifted, not shrunk,
 /// where it would leave (0, fs/2). The noise variance is σ²_V = |residual|² / dof with
-/// dof = 2n + 1 − 2(R + 1), and var Ĝ = σ²_V (Kᴴ K)⁻¹₀₀. Each line is also fitted without the
-/// transient term (dof = 2n + 1 − (R + 1)), and the fit with the smaller var Ĝ is kept: where
-/// the record's ends are quiet (the end of a log chirp, whose last seconds hold its highest
+/// dof = 2n + 1 − 2(R + 1), and var Ĝ = σ²_V (Kᴴ K)⁻¹₀₀. With options.poles both polynomials
+/// are multiplied by the known poles' factor a_k(r) (LpmOptions::poles). Each line is also fitted
+/// without the transient term (dof = 2n + 1 − (R + 1)), and the fit with the smaller var Ĝ is kept:
+/// where the record's ends are quiet (the end of a log chirp, whose last seconds hold its highest
 /// frequencies) the transient polynomial would otherwise absorb part of G U.
 ///
 /// Result: freq_hz = k fs / N_padded for the lines in the band; std_re = std_im =
@@ -61,7 +72,7 @@ struct LpmOptions {
 /// role of the coherence (1 noise-free, → 0 when the noise hides the response). A line whose
 /// window holds no input at all gets G = 0, an infinite std and γ² = 0. Metadata: estimator
 /// lpm, lpm_order, lpm_half_width, sample_rate_hz, lpm_pad_front (true or false: whether
-/// padding was applied).
+/// padding was applied), and with poles lpm_poles (each pole as f_hz:ζ, separated by blanks).
 ///
 /// Throws InputError for bad input: options out of range (validate()), "--fs" not finite and
 /// positive, "--f1" at or above fs/2 or a band holding no line, "y" of another length than

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <span>
 #include <string>
 #include <utility>
@@ -167,13 +168,15 @@ std::pair<int, int> line_range(const LpmOptions& options, double df, int k_max) 
 /// regressor and the solvers are allocated once and reused for every line.
 class LocalModel {
  public:
-  LocalModel(const LpmOptions& options, const Spectra& s, int k_max)
+  /// `den`: A(z) at lines 0 … k_max (LpmOptions::poles), or empty.
+  LocalModel(const LpmOptions& options, const Spectra& s, int k_max, std::vector<cd> den)
       : s_(s),
         n_(options.effective_half_width()),
         window_(2 * n_ + 1),
         p_(options.order + 1),
         k_max_(k_max),
         choose_transient_(options.choose_transient),
+        den_(std::move(den)),
         K_(window_, 2 * p_),
         Yw_(window_),
         with_transient_(window_),
@@ -197,8 +200,10 @@ class LocalModel {
     for (int i = 0; i < window_; ++i) {
       const std::size_t line = first + static_cast<std::size_t>(i);
       const double x = static_cast<double>(start + i - k) / n_;
+      // a_k(r) = A(z_k)/A(z_{k+r}): 1 at the line itself, so Ĝ(k) = g_0 either way.
+      const cd a = den_.empty() ? cd(1.0) : den_[static_cast<std::size_t>(k)] / den_[line];
       const cd u_i = s_.U[line] / u_scale;
-      double power = 1.0;
+      cd power = a;  // a_k(r) x^c
       for (int c = 0; c < p_; ++c) {
         K_(i, c) = u_i * power;
         K_(i, p_ + c) = power;
@@ -225,11 +230,43 @@ class LocalModel {
   int p_;       // R + 1 coefficients per polynomial
   int k_max_;
   bool choose_transient_;
+  std::vector<cd> den_;
   Regressor K_;
   Column Yw_;
   LocalSolver with_transient_;
   LocalSolver without_transient_;
 };
+
+/// A(z) = Π (z − e^{sT})(z − e^{s̄T}) over the poles at z = e^{j 2π k/M}, k = 0 … k_max
+/// (docs/MATH.md §6.6); empty without poles.
+std::vector<cd> pole_factor(std::span<const Mode> poles, std::size_t M, int k_max,
+                            double sample_rate_hz) {
+  if (poles.empty()) return {};
+  const double T = 1.0 / sample_rate_hz;
+  std::vector<cd> z_p;
+  for (const Mode& p : poles) {
+    const cd s(-p.zeta * p.omega_rad_s, p.omega_rad_s * std::sqrt(1.0 - p.zeta * p.zeta));
+    z_p.push_back(std::exp(s * T));
+  }
+  std::vector<cd> den(static_cast<std::size_t>(k_max) + 1);
+  for (std::size_t k = 0; k < den.size(); ++k) {
+    const cd z =
+        std::polar(1.0, 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(M));
+    cd a = 1.0;
+    for (const cd& q : z_p) a *= (z - q) * (z - std::conj(q));
+    den[k] = a;
+  }
+  return den;
+}
+
+std::string poles_text(std::span<const Mode> poles) {
+  std::string out;
+  for (const Mode& p : poles) {
+    out += (out.empty() ? "" : " ") + format_double(p.omega_rad_s / (2.0 * std::numbers::pi)) +
+           ":" + format_double(p.zeta);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -252,6 +289,12 @@ void LpmOptions::validate() const {
     fail("--f0", "must be finite and non-negative, got " + format_double(f0_hz));
   }
   if (!std::isfinite(f1_hz)) fail("--f1", "must be finite, got " + format_double(f1_hz));
+  for (const Mode& p : poles) {
+    if (!(std::isfinite(p.omega_rad_s) && p.omega_rad_s > 0.0 && p.zeta > 0.0 && p.zeta < 1.0)) {
+      fail("poles", "each needs a finite positive ω and 0 < ζ < 1, got ω " +
+                        format_double(p.omega_rad_s) + " rad/s, ζ " + format_double(p.zeta));
+    }
+  }
   const bool whole = f0_hz == 0.0 && f1_hz == 0.0;
   if (!whole && !(f1_hz > f0_hz)) {
     fail("--f1", "must be above --f0 (" + format_double(f0_hz) +
@@ -282,7 +325,8 @@ Frf lpm(std::span<const double> u, std::span<const double> y, double sample_rate
   out.coherence.resize(lines);
   out.std_re.resize(lines);
   out.std_im.resize(lines);
-  LocalModel model(options, spectra, k_max);
+  LocalModel model(options, spectra, k_max,
+                   pole_factor(options.poles, spectra.M, k_max, sample_rate_hz));
   for (int k = k_lo; k <= k_hi; ++k) {
     const std::size_t j = static_cast<std::size_t>(k) - static_cast<std::size_t>(k_lo);
     out.freq_hz[j] = k * df;
@@ -294,6 +338,7 @@ Frf lpm(std::span<const double> u, std::span<const double> y, double sample_rate
   out.set_meta("lpm_half_width", std::to_string(options.effective_half_width()));
   out.set_meta("sample_rate_hz", format_double(sample_rate_hz));
   out.set_meta("lpm_pad_front", pad ? "true" : "false");
+  if (!options.poles.empty()) out.set_meta("lpm_poles", poles_text(options.poles));
   return out;
 }
 

@@ -5,12 +5,16 @@
 // simulations of the thesis's Fig 2.10 three-mass plant (foh, linear chirp 0.1–20 Hz, LPM and the
 // Ceres fit as identify does), each parameter's std averaged over three noise seeds.
 //
-// Measured (30 s against 120 s at 40 dB): the ratio is 1.63–2.31 over the seven parameters,
-// 1.97 on average, as 1/√T has it. Against SNR it is not: 6.02 dB more gives 1.48–1.71, 1.59 on
-// average, and 40 → 60 dB only 3.0× for J_m. Two floors that do not scale with the noise cause
-// it: the weight floor ε = 0.3 % (frf::log_weight; lines better than that all weigh as 0.3 %) and
-// the LPM's own error on a 30 s sweep (noise-free, the std is 8–23 % of the 40 dB one). So
-// `--target-error` says how much longer a record must be, and not how much more amplitude.
+// Measured at 40 dB with the LPM refined by its fit's poles (docs/MATH.md §6.6): 120 s against
+// 480 s divides the std by 1.92–2.24 over the seven parameters, 2.09 on average, as 1/√T has it.
+// From 30 s to 120 s it is 1.52–1.75, 1.65 on average, and 6.02 dB more SNR on 30 s gives the
+// same, 1.54–1.71, 1.63 on average: T and the SNR act alike, as 1/√(T·SNR) has it, but on short or
+// noisy records the std falls more slowly than that, because the analysis band (lines with a
+// relative std ≤ 0.1, docs/MATH.md §7.1) and the lines near the anti-resonances grow with T·SNR.
+// (Before the refinement 30 → 120 s gave 1.97 and 6 dB 1.59: the plain LPM's own error on a
+// 30 s sweep, 8–23 % of the 40 dB std noise-free, now 0.3–3 %, was a floor that did not scale
+// with the noise.) So `--target-error`'s record factor, which takes 1/√T, is optimistic below
+// about 120 s of record (docs/MATH.md §14).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,19 +50,23 @@ std::vector<double> mean_std(double duration_s, double snr_db) {
   return sum;
 }
 
-TEST(StdScaling, FourTimesTheRecordHalvesEveryStdButSixDecibelsDoNot) {
+TEST(StdScaling, FourTimesTheRecordOrSixDecibelsMoreDoTheSameAndLongRecordsHalveTheStd) {
   const std::vector<double> base = mean_std(30.0, 40.0);
   const std::vector<double> longer = mean_std(120.0, 40.0);
   const std::vector<double> cleaner = mean_std(30.0, 46.02);
-  double mean_longer = 0.0, mean_cleaner = 0.0;
+  const std::vector<double> longest = mean_std(480.0, 40.0);
+  double mean_longer = 0.0, mean_cleaner = 0.0, mean_longest = 0.0;
+  const auto n = static_cast<double>(base.size());
   for (std::size_t k = 0; k < base.size(); ++k) {
     SCOPED_TRACE(k);
-    EXPECT_NEAR(base[k] / longer[k], 2.0, 0.4);  // three seeds: ±20 % a parameter
-    mean_longer += base[k] / longer[k] / static_cast<double>(base.size());
-    mean_cleaner += base[k] / cleaner[k] / static_cast<double>(base.size());
+    EXPECT_NEAR(longer[k] / longest[k], 2.0, 0.3);  // three seeds: ±15 % a parameter
+    mean_longer += base[k] / longer[k] / n;
+    mean_cleaner += base[k] / cleaner[k] / n;
+    mean_longest += longer[k] / longest[k] / n;
   }
-  EXPECT_NEAR(mean_longer, 2.0, 0.1);
-  EXPECT_NEAR(mean_cleaner, 1.59, 0.1);  // not 2: the floors of the header comment
+  EXPECT_NEAR(mean_longest, 2.09, 0.1);       // 1/√T
+  EXPECT_NEAR(mean_longer, 1.65, 0.1);        // the analysis band still growing
+  EXPECT_NEAR(mean_cleaner, mean_longer, 0.1);  // T and the SNR's power ratio alike
 }
 
 }  // namespace

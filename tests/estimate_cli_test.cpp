@@ -112,4 +112,36 @@ TEST_F(EstimateCli, EstimateThenFeaturesFindsTheThesisPair) {
   EXPECT_NEAR(feat["dc_gain"].get<double>(), 1.0 / 0.036, 0.01 / 0.036);
 }
 
+TEST_F(EstimateCli, AnLpmEstimateStatesThePolesOfItsOwnFitThatRefinedIt) {
+  // docs/MATH.md §6.6, docs/FORMATS.md §2: the two-mass plant's one resonance,
+  // ω_p = √(k_g (J_m+J_g)/(J_m J_g)) = 31.6 rad/s (5.03 Hz), as f_hz:ζ, from its own two_mass fit
+  // (the three-mass one finds no second pair).
+  const auto log = simulated_log("--noise-snr-db 40 --seed 5", "60");
+  ASSERT_EQ(run("estimate " + log.string() + " -o " + path("frf.csv").string()).status, 0);
+  const frf::Frf est = frf::read_frf(path("frf.csv").string());
+  EXPECT_EQ(frf::find_meta(est.metadata, "estimator"), "lpm");
+  const auto from = frf::find_meta(est.metadata, "lpm_poles_from");
+  ASSERT_TRUE(from.has_value());
+  EXPECT_EQ(from->rfind("two_mass fit, ", 0), 0U) << *from;
+  const std::string poles = frf::find_meta(est.metadata, "lpm_poles").value_or("");
+  const std::size_t colon = poles.find(':');
+  ASSERT_NE(colon, std::string::npos) << poles;
+  const double wp = std::sqrt(5.0 * 0.036 / (0.006 * 0.03));
+  EXPECT_NEAR(std::stod(poles.substr(0, colon)) * 2.0 * M_PI, wp, 1e-3 * wp);
+  EXPECT_EQ(poles.find(' '), std::string::npos) << "one pole: " << poles;
+
+  ASSERT_EQ(
+      run("estimate " + log.string() + " --lpm-poles none -o " + path("plain.csv").string()).status,
+      0);
+  const frf::Frf plain = frf::read_frf(path("plain.csv").string());
+  EXPECT_EQ(frf::find_meta(plain.metadata, "lpm_poles"), std::nullopt);
+  EXPECT_EQ(frf::find_meta(plain.metadata, "lpm_poles_from"), std::nullopt);
+
+  const frfkit::test::CliRun bad =
+      run("estimate " + log.string() + " --lpm-poles maybe -o " + path("bad.csv").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--lpm-poles"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(path("bad.csv")));
+}
+
 }  // namespace

@@ -64,8 +64,8 @@ TEST(StdScaling, FourTimesTheRecordOrSixDecibelsMoreDoTheSameAndLongRecordsHalve
     mean_cleaner += base[k] / cleaner[k] / n;
     mean_longest += longer[k] / longest[k] / n;
   }
-  EXPECT_NEAR(mean_longest, 2.09, 0.1);       // 1/√T
-  EXPECT_NEAR(mean_longer, 1.65, 0.1);        // the analysis band still growing
+  EXPECT_NEAR(mean_longest, 2.09, 0.1);         // 1/√T
+  EXPECT_NEAR(mean_longer, 1.65, 0.1);          // the analysis band still growing
   EXPECT_NEAR(mean_cleaner, mean_longer, 0.1);  // T and the SNR's power ratio alike
 }
 

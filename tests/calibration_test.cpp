@@ -7,13 +7,13 @@
 // cases (the scatter over the cases in units of their std, so 1/rms z is the std-to-scatter ratio)
 // within 1/1.4 … 1/0.7.
 //
-// Measured (32 cases, kSeed, Release, 45 s with the tracking): 28 ok (two two-mass fits at
-// 22–25 dB diverged: noise cut the anti-resonance out of the band; two three-mass FRFs gave one
-// pair); |z| ≤ 3 for 153 of 154 parameters; rms z 1.11–1.14 for J_m, J_g, J_l, k_g, k_l, d_g,
-// but 1.82 for d_l (14 cases; without case 29, z = 5.2, it is 1.23: d_l +31 % at a ζ = 0.004
-// first pair, +15 ± 4 % over five seeds of that plant, cause not found, docs/MATH.md §8.4). The
-// issue's bar (std/scatter ≥ 0.7 for every parameter) is not met for d_l: it is held to what it
-// measures, ≥ 0.5 (kDlRatioFloor), so that it cannot get worse unseen.
+// Measured (32 cases, kSeed, Release, 14 s with the tracking), the LPM refined by its fit's poles
+// (docs/MATH.md §6.6) as `frfkit estimate` does: 28 ok (two two-mass fits at 22–25 dB diverged or
+// did not converge: noise cut the anti-resonance out of the band; two three-mass FRFs gave one
+// pair); |z| ≤ 3 for 152 of 154 parameters; rms z 1.02–1.15 for J_m, J_g, J_l, k_g, k_l, d_g and
+// 1.33 for d_l (std/scatter 0.75–0.98, the bar 0.7–1.4). Before the refinement d_l's was 1.82:
+// case 29's d_l came out +31 % (z 5.2) from the plain LPM's smoothing of a ζ = 0.0044 resonance
+// 1.2 lines wide (tests/lpm_bias_test.cpp); now z −3.9, with a std 8× smaller.
 //
 // Tracking: the validate --uncertainty band held the true-plant error in 28 of 28 cases, the
 // predicted band of identify in 27 of 28; 7 of the 13 cases at ≥ 40 dB track within 3× of the
@@ -45,7 +45,6 @@ using frfkit::test::Truth;
 constexpr std::uint64_t kSeed = 20261217;
 constexpr int kCases = 32;
 constexpr double kTwoPi = 6.283185307179586;
-constexpr double kDlRatioFloor = 0.5;  // d_l's std/scatter, measured 0.55 (header comment)
 
 /// A case: a plant and its chirp over the whole band, 2–4× below the lowest zero to 1.5–3× above
 /// the highest pole (below 0.45 fs).
@@ -120,7 +119,7 @@ void check_std_calibration(const std::vector<Identified>& cases) {
     }
     const double rms = std::sqrt(ss / static_cast<double>(values.size()));
     std::cout << name << ": " << values.size() << " cases, rms z " << rms << "\n";
-    EXPECT_GE(1.0 / rms, name == "d_l" ? kDlRatioFloor : 0.7) << name;
+    EXPECT_GE(1.0 / rms, 0.7) << name;
     EXPECT_LE(1.0 / rms, 1.4) << name;
   }
   std::cout << ok << " of " << kCases << " ok; |z| <= 3 for " << within << " of " << total << "\n";

@@ -39,6 +39,7 @@ struct MatchOptions {
   double band_lo_hz = 0.0, band_hi_hz = 0.0;
   bool delay = false, friction = false;  ///< fits only
   double min_coherence = 0.5;            ///< lines below it are not used for the features
+  int max_pairs = 6;  ///< the most pairs the features try (frf::FeatureOptions::max_pairs)
 
   bool is_fit() const { return method == Method::ceres || method == Method::nlopt; }
   /// Throws frf::InputError("", 0, FLAG, REASON): extras without a fit ("--extras"), a

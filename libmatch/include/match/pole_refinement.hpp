@@ -26,12 +26,13 @@ using PoleEstimator = std::function<frf::Frf(const std::vector<frf::Mode>&)>;
 
 /// Refines `first` (estimate({}), a plain LPM estimate) by the poles of its own lumped fit
 /// (docs/MATH.md §6.6): the three-mass Ceres fit of its default band (the two-mass one when that
-/// is not ok), its poles fed back as estimate(poles), the same model refitted on that estimate
-/// from the same features, and so on until the poles move by less than 1 % of their half-power
-/// half-width ζω or 4 estimates with poles were made. An estimate is kept only while its fit is
-/// ok and its rms log error is at most 1.1 times the first's (a refinement that fits worse is
-/// not one); with no ok fit of `first` it comes back unchanged, with the reason in `note`. Throws
-/// what estimate throws; numerical failures are notes, never exceptions.
+/// is not ok) from features of at most two pairs, its poles fed back as estimate(poles), the same
+/// model refitted on that estimate from the same features, and so on until the poles move by less
+/// than 1 % of their half-power half-width ζω or 4 estimates with poles were made. An estimate is
+/// kept only while its fit is ok and its rms log error is at most 1.1 times the first's (a
+/// refinement that fits worse is not one); with no ok fit of `first` it comes back unchanged, with
+/// the reason in `note`. Throws what estimate throws; numerical failures are notes, never
+/// exceptions.
 RefinedEstimate refine_by_poles(frf::Frf first, const PoleEstimator& estimate);
 
 }  // namespace match

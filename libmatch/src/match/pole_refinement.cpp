@@ -63,6 +63,7 @@ RefinedEstimate refine_by_poles(frf::Frf first, const PoleEstimator& estimate) {
   RefinedEstimate out;
   MatchOptions options;
   options.method = MatchOptions::Method::ceres;
+  options.max_pairs = 2;  // the reference models hold at most two pairs
   frf::Features features;
   MatchOutcome r0;
   try {

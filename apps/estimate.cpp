@@ -217,20 +217,19 @@ void note_units(const EstimateFlags& f, LoadNotes& notes) {
 // done in the FRF's lpm_poles_from and the summary.
 frf::Frf refine(const match::PoleEstimator& estimate, frf::Frf first, LoadNotes& notes) {
   match::RefinedEstimate r = match::refine_by_poles(std::move(first), estimate);
-  std::ostringstream s;
   if (r.passes == 0) {
-    s << "none: " << r.note;
-  } else {
-    s << r.model << " fit, " << r.passes << (r.passes == 1 ? " pass" : " passes") << ", " << r.note;
-    std::string poles;
-    for (const frf::Mode& p : r.poles) {
-      poles += (poles.empty() ? "" : ", ") + frf::num(p.omega_rad_s / (2.0 * std::numbers::pi)) +
-               " Hz ζ " + frf::num(p.zeta);
-    }
-    notes.summary += "  LPM with the poles of its own " + r.model + " fit (" + poles + "; " +
-                     std::to_string(r.passes) + (r.passes == 1 ? " pass" : " passes") + ")\n";
+    r.frf.set_meta("lpm_poles_from", "none: " + r.note);
+    return std::move(r.frf);
   }
-  r.frf.set_meta("lpm_poles_from", s.str());
+  const std::string passes = std::to_string(r.passes) + (r.passes == 1 ? " pass" : " passes");
+  r.frf.set_meta("lpm_poles_from", r.model + " fit, " + passes + ", " + r.note);
+  std::string poles;
+  for (const frf::Mode& p : r.poles) {
+    poles += (poles.empty() ? "" : ", ") + frf::num(p.omega_rad_s / (2.0 * std::numbers::pi)) +
+             " Hz ζ " + frf::num(p.zeta);
+  }
+  notes.summary +=
+      "  LPM with the poles of its own " + r.model + " fit (" + poles + "; " + passes + ")\n";
   return std::move(r.frf);
 }
 
@@ -506,8 +505,9 @@ EstimatedFrf estimate_records(std::vector<Record>& records, const std::vector<st
     frf::Frf g = per_record ? per_record_frf(records, logs, chosen, fs, poles)
                             : welch_frf(records, logs, chosen, fs);
     to_acceleration(g, order, records.front().hold, fs);
-    if (output_name != "acc_m" && output_name != "acc_l")
+    if (output_name != "acc_m" && output_name != "acc_l") {
       g.set_meta("measured_output", output_name);
+    }
     g.set_meta("input", f.input);
     set_units(f, g);
     g.set_meta("output", side == "link" ? "acc_l" : "acc_m");

@@ -3,6 +3,8 @@
 // truth that measured pairs (frf::Features) are compared with (docs/MATH.md §7).
 #pragma once
 
+#include <cmath>
+#include <complex>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,6 +17,11 @@ namespace frf {
 struct Mode {
   double omega_rad_s = 0.0;  ///< |s| [rad/s]
   double zeta = 0.0;         ///< −Re s / |s|
+
+  /// The pole itself, s = −ζω + jω√(1 − ζ²) (the one with Im s ≥ 0; 0 ≤ ζ ≤ 1).
+  std::complex<double> s() const {
+    return {-zeta * omega_rad_s, omega_rad_s * std::sqrt(1.0 - zeta * zeta)};
+  }
 };
 
 /// The oscillatory poles of `sys`: the eigenvalues of A with Im s > 0, sorted by |s|. Real

@@ -244,10 +244,7 @@ std::vector<cd> pole_factor(std::span<const Mode> poles, std::size_t M, int k_ma
   if (poles.empty()) return {};
   const double T = 1.0 / sample_rate_hz;
   std::vector<cd> z_p;
-  for (const Mode& p : poles) {
-    const cd s(-p.zeta * p.omega_rad_s, p.omega_rad_s * std::sqrt(1.0 - p.zeta * p.zeta));
-    z_p.push_back(std::exp(s * T));
-  }
+  for (const Mode& p : poles) z_p.push_back(std::exp(p.s() * T));
   std::vector<cd> den(static_cast<std::size_t>(k_max) + 1);
   for (std::size_t k = 0; k < den.size(); ++k) {
     const cd z =

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -26,10 +25,6 @@ constexpr double kPoleTolerance = 0.01;
 /// A refined estimate whose fit's rms log error exceeds the first's by more is not kept.
 constexpr double kWorseFactor = 1.1;
 
-std::complex<double> pole_of(const frf::Mode& m) {
-  return {-m.zeta * m.omega_rad_s, m.omega_rad_s * std::sqrt(1.0 - m.zeta * m.zeta)};
-}
-
 /// The lightly damped modes of a fitted model (0 < ζ < 1, as frf::LpmOptions::poles takes them).
 std::vector<frf::Mode> model_poles(const InverseModel& m) {
   std::vector<frf::Mode> modes = frf::poles(frf::physical_state_space(chain(m)));
@@ -41,7 +36,7 @@ bool converged(const std::vector<frf::Mode>& a, const std::vector<frf::Mode>& b)
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double width = a[i].zeta * a[i].omega_rad_s;
-    if (std::abs(pole_of(a[i]) - pole_of(b[i])) > kPoleTolerance * width) return false;
+    if (std::abs(a[i].s() - b[i].s()) > kPoleTolerance * width) return false;
   }
   return true;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -30,9 +31,12 @@ namespace {
 using Flags = EstimateFlags;
 
 // One record: input and output in SI, the output the quantity logged (angle, speed or
-// acceleration).
+// acceleration). u, y and r view the columns of `log` (a file's, which the record owns), of the
+// caller's arrays (estimate_frf of LogViews, which outlive the estimate) or of `derived`.
 struct Record {
-  std::vector<double> u, y, r;
+  std::shared_ptr<const frf::TimeLog> log;
+  std::vector<std::vector<double>> derived;  // a rescaled or differenced column
+  std::span<const double> u, y, r;
   double fs = 0.0;
   std::string hold = "zoh";
   // The excited band [Hz]: the excitation metadata's, else read from the input's spectrum
@@ -43,6 +47,11 @@ struct Record {
   // read from the excitation itself; nullopt when neither finds two whole periods.
   std::optional<std::size_t> period;
   std::string period_source;  // "excitation metadata" or "input"
+
+  // Makes `values` one of the record's own columns and returns its view.
+  std::span<const double> own(std::vector<double> values) {
+    return derived.emplace_back(std::move(values));
+  }
 };
 
 // What reading the logs of one experiment gathers beside the records.
@@ -53,7 +62,7 @@ struct LoadNotes {
 
 // The output column when --output is not given: the acceleration, else the angle (exact
 // through (jω)², docs/MATH.md §6), else the speed, which drives often log filtered.
-std::string default_output(const frf::TimeLog& log) {
+std::string default_output(const LogView& log) {
   for (const char* c : {"acc_m", "pos_m", "vel_m"}) {
     if (log.has(c)) return c;
   }
@@ -95,9 +104,68 @@ void set_period(const frf::Metadata& metadata, const Flags& f, Record& rec) {
   }
 }
 
-/// The record of `log` (named `path` in messages), read or made in memory.
-Record record_of(frf::TimeLog log, const std::string& path, const Flags& f, LoadNotes& notes) {
+// The sample rate of `log` (named `path` in messages): its time column's, else its
+// sample_rate_hz; --fs gives the rate of a log that states none, and one that does must agree
+// (docs/FORMATS.md §1).
+double sample_rate(const LogView& log, const std::string& path, const Flags& f) {
+  double fs = 0.0;
+  const auto rate = frf::meta_number(log.metadata, "sample_rate_hz");
+  if (log.has("t")) {
+    const std::span<const double> t = log.column("t");
+    fs = static_cast<double>(t.size() - 1) / (t.back() - t.front());
+    if (rate && std::abs(*rate - fs) <= 1e-6 * *rate) fs = *rate;
+  } else if (rate) {
+    fs = *rate;
+  }
+  if (f.sample_rate_hz) {
+    if ((log.has("t") || rate) && std::abs(*f.sample_rate_hz - fs) > 1e-6 * fs) {
+      throw frf::InputError("", 0, "--fs",
+                            frf::format_double(*f.sample_rate_hz) + " Hz disagrees with the " +
+                                (log.has("t") ? "time column" : "sample_rate_hz") + " of " + path +
+                                " (" + frf::format_double(fs) + " Hz)");
+    }
+    fs = *f.sample_rate_hz;
+  }
+  return fs;
+}
+
+/// The record of `log` (named `path` in messages): views of its columns, rescaled copies where
+/// a scale is not 1.
+Record record_of(const LogView& log, const std::string& path, const Flags& f, LoadNotes& notes) {
   std::string& output_name = notes.output_name;
+  Record rec;
+  rec.fs = sample_rate(log, path, f);
+  auto column = [&](const std::string& name, const char* flag) {
+    if (!log.has(name)) {
+      std::string names;
+      for (const auto& c : log.columns) names += (names.empty() ? "" : ", ") + c.first;
+      throw frf::InputError(path, 0, flag,
+                            "column '" + name + "' is not in the log (it has " + names + ")");
+    }
+    return log.column(name);
+  };
+  auto scaled = [&rec](std::span<const double> values, double scale) {
+    if (scale == 1.0) return values;
+    std::vector<double> copy(values.size());
+    std::transform(values.begin(), values.end(), copy.begin(),
+                   [scale](double v) { return v * scale; });
+    return rec.own(std::move(copy));
+  };
+  if (output_name.empty()) output_name = f.output.empty() ? default_output(log) : f.output;
+  const std::string& ref = f.reference.empty() ? std::string("ref") : f.reference;
+  if (!f.reference.empty()) column(ref, "--reference");
+  rec.u = scaled(column(f.input, "--input"), f.input_scale);
+  rec.y = scaled(column(output_name, "--output"), f.output_scale);
+  if (log.has(ref)) rec.r = log.column(ref);
+  if (const auto hold = frf::find_meta(log.metadata, "hold")) rec.hold = *hold;
+  set_excited_band(log.metadata, rec);
+  set_period(log.metadata, f, rec);
+  return rec;
+}
+
+/// The record of a log read from `path` (or made in memory), which it owns: resampled when
+/// --resample asks, and holding only the columns it views.
+Record owning_record(frf::TimeLog log, const std::string& path, const Flags& f, LoadNotes& notes) {
   if (f.resample && log.has("t")) {
     frf::ResampleReport rep;
     log = frf::resample_to_mean_step(log, &rep);
@@ -107,55 +175,14 @@ Record record_of(frf::TimeLog log, const std::string& path, const Flags& f, Load
       << rep.worst_row << ")\n";
     notes.summary += s.str();
   }
-  Record rec;
-  const auto rate = frf::meta_number(log.metadata, "sample_rate_hz");
-  if (log.has("t")) {
-    const auto& t = log.column("t");
-    rec.fs = static_cast<double>(t.size() - 1) / (t.back() - t.front());
-    if (rate && std::abs(*rate - rec.fs) <= 1e-6 * *rate) rec.fs = *rate;
-  } else if (rate) {
-    rec.fs = *rate;
-  }
-  // --fs gives the rate of a log that states none; one that does must agree (docs/FORMATS.md §1).
-  if (f.sample_rate_hz) {
-    if ((log.has("t") || rate) && std::abs(*f.sample_rate_hz - rec.fs) > 1e-6 * rec.fs) {
-      throw frf::InputError("", 0, "--fs",
-                            frf::format_double(*f.sample_rate_hz) + " Hz disagrees with the " +
-                                (log.has("t") ? "time column" : "sample_rate_hz") + " of " + path +
-                                " (" + frf::format_double(rec.fs) + " Hz)");
+  auto owned = std::make_shared<frf::TimeLog>(std::move(log));
+  Record rec = record_of(view_of(*owned), path, f, notes);
+  for (std::vector<double>& c : owned->columns) {
+    if (c.data() != rec.u.data() && c.data() != rec.y.data() && c.data() != rec.r.data()) {
+      std::vector<double>().swap(c);  // 80 MB a column at 1e7 samples
     }
-    rec.fs = *f.sample_rate_hz;
   }
-  auto column = [&](const std::string& name, const char* flag) -> const std::vector<double>& {
-    if (!log.has(name)) {
-      std::string names;
-      for (const auto& n : log.names) names += (names.empty() ? "" : ", ") + n;
-      throw frf::InputError(path, 0, flag,
-                            "column '" + name + "' is not in the log (it has " + names + ")");
-    }
-    return log.column(name);
-  };
-  if (output_name.empty()) output_name = f.output.empty() ? default_output(log) : f.output;
-  // The log is not used after this: its columns are moved out rather than copied (80 MB each
-  // at 1e7 samples), except a column that is taken again below.
-  auto take = [&](const std::string& name, const char* flag, bool again) -> std::vector<double> {
-    const std::vector<double>& values = column(name, flag);
-    if (again) return values;
-    const auto i = static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), name) -
-                                            log.names.begin());
-    return std::move(log.columns[i]);
-  };
-  const std::string& ref = f.reference.empty() ? std::string("ref") : f.reference;
-  if (!f.reference.empty()) column(ref, "--reference");
-  const bool has_ref = log.has(ref);
-  rec.u = take(f.input, "--input", f.input == output_name || (has_ref && f.input == ref));
-  rec.y = take(output_name, "--output", has_ref && output_name == ref);
-  for (double& v : rec.u) v *= f.input_scale;
-  for (double& v : rec.y) v *= f.output_scale;
-  if (has_ref) rec.r = take(ref, "--reference", false);
-  if (const auto hold = log.meta("hold")) rec.hold = *hold;
-  set_excited_band(log.metadata, rec);
-  set_period(log.metadata, f, rec);
+  rec.log = std::move(owned);
   return rec;
 }
 
@@ -494,7 +521,7 @@ EstimatedFrf estimate_records(std::vector<Record>& records, const std::vector<st
   // A position is estimated through its second difference, which the rigid-body drift does not
   // flood with leakage, and converted back exactly (docs/MATH.md §6.5).
   if (order == 2) {
-    for (Record& rec : records) rec.y = frf::second_difference(rec.y, fs);
+    for (Record& rec : records) rec.y = rec.own(frf::second_difference(rec.y, fs));
   }
   Flags chosen = f;
   chosen.estimator = choose_estimator(f, records);
@@ -539,12 +566,12 @@ EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFl
   std::vector<Record> records;
   records.reserve(logs.size());
   for (const std::string& path : logs) {
-    records.push_back(record_of(frf::read_log(path, opts), path, f, notes));
+    records.push_back(owning_record(frf::read_log(path, opts), path, f, notes));
   }
   return estimate_records(records, logs, f, notes);
 }
 
-EstimatedFrf estimate_frf(std::vector<frf::TimeLog> logs, const std::vector<std::string>& names,
+EstimatedFrf estimate_frf(const std::vector<LogView>& logs, const std::vector<std::string>& names,
                           const EstimateFlags& f) {
   check_flags(f);
   if (logs.empty() || names.size() != logs.size()) {
@@ -554,7 +581,19 @@ EstimatedFrf estimate_frf(std::vector<frf::TimeLog> logs, const std::vector<std:
   std::vector<Record> records;
   records.reserve(logs.size());
   for (std::size_t i = 0; i < logs.size(); ++i) {
-    records.push_back(record_of(std::move(logs[i]), names[i], f, notes));
+    const LogView& log = logs[i];
+    for (const auto& [name, values] : log.columns) {
+      if (values.size() != log.columns.front().second.size()) {
+        throw frf::InputError(names[i], 0, name,
+                              "has " + std::to_string(values.size()) + " samples, '" +
+                                  log.columns.front().first + "' " +
+                                  std::to_string(log.columns.front().second.size()));
+      }
+    }
+    // Resampling makes new columns; the views are used as they are otherwise.
+    records.push_back(f.resample && log.has("t")
+                          ? owning_record(time_log_of(log), names[i], f, notes)
+                          : record_of(log, names[i], f, notes));
   }
   return estimate_records(records, names, f, notes);
 }

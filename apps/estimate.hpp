@@ -11,6 +11,7 @@
 
 #include "frf/frf.hpp"
 #include "frf/time_log.hpp"
+#include "log_view.hpp"
 
 namespace frfkit::cli {
 
@@ -56,10 +57,11 @@ struct EstimatedFrf {
 /// does. Throws frf::InputError naming the log or the flag.
 EstimatedFrf estimate_frf(const std::vector<std::string>& logs, const EstimateFlags& flags);
 
-/// estimate_frf of logs already in memory (the Python module's arrays), each named for the
-/// messages by `names`. Throws as the other does; std::invalid_argument unless there is one name
-/// per log and at least one log.
-EstimatedFrf estimate_frf(std::vector<frf::TimeLog> logs, const std::vector<std::string>& names,
+/// estimate_frf of logs already in memory, each named for the messages by `names`. Copies no
+/// column unless a scale or the output's quantity needs a new one. Throws as the other does
+/// (InputError for columns of different lengths too); std::invalid_argument unless there is one
+/// name per log and at least one log.
+EstimatedFrf estimate_frf(const std::vector<LogView>& logs, const std::vector<std::string>& names,
                           const EstimateFlags& flags);
 
 }  // namespace frfkit::cli

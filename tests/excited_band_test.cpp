@@ -2,6 +2,7 @@
 // The excited band read from an input's own spectrum (docs/MATH.md §6.1).
 #include "frf/excited_band.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <random>
 #include <vector>
@@ -32,6 +33,24 @@ TEST(ExcitedBand, ALinearChirpWithNoiseOutsideItsBandGivesItsBand) {
   EXPECT_NEAR(band->lo_hz, 0.1, 6 * df);
   EXPECT_NEAR(band->hi_hz, 20.0, 30 * df);
   EXPECT_GT(band->fill, 0.95);
+}
+
+TEST(ExcitedBand, ARecordLongerThanOnePeriodogramIsReadInSegments) {
+  // A 30 min 2–20 Hz chirp with 10 s fades (1.8e6 samples) is read as five Hann segments of
+  // 2^20 samples overlapping by half (docs/MATH.md §6.1), on their grid of kFs / 2^20. The
+  // band matches the whole record's periodogram, numpy's on the same samples (u written out):
+  //   P = abs(rfft(u - u.mean()))**2 on lines 1 … (N−1)/2, excited P ≥ 0.01 × the 900th largest
+  // → 1.97111 … 20.0294 Hz; the segments give 1.97124 … 20.0157 Hz.
+  const std::vector<double> u = with_noise(
+      frf::chirp({.f0_hz = 2.0, .f1_hz = 20.0, .duration_s = 1800.0, .fade_s = 10.0}, kFs), 0.35e-2,
+      11);
+  const auto band = frf::excited_band(u, kFs, {});
+  ASSERT_TRUE(band.has_value());
+  EXPECT_NEAR(band->lo_hz, 1.97111, 0.001);
+  EXPECT_NEAR(band->hi_hz, 20.0294, 0.02);
+  EXPECT_GT(band->fill, 0.999);
+  const double df = kFs / static_cast<double>(std::size_t{1} << 20);
+  EXPECT_NEAR(band->lo_hz / df, std::round(band->lo_hz / df), 1e-9);
 }
 
 TEST(ExcitedBand, WhiteNoiseExcitesTheWholeBand) {

@@ -10,6 +10,7 @@
 #include <complex>
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -111,23 +112,27 @@ py::dict estimate_logs(const std::vector<std::string>& logs, const std::vector<s
   return estimated_dict(std::move(est));
 }
 
-/// One record in memory: named columns (copied from the arrays) and metadata.
+/// One record in memory: named columns and metadata. A float64 array with unit stride is
+/// read where it is; any other is converted once (numpy's rules), and the converted arrays are
+/// kept alive here for the call.
 py::dict estimate_arrays(const py::dict& columns,
                          const std::vector<std::pair<std::string, std::string>>& metadata,
                          const std::vector<std::string>& args) {
   const IdentifyFlags f = frfkit::cli::parse_identify_flags(args);
-  frf::TimeLog log;
-  for (const auto& [key, value] : metadata) log.set_meta(key, value);
+  frfkit::cli::LogView log;
+  for (const auto& [key, value] : metadata) frf::set_meta(log.metadata, key, value);
+  std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> held;
   for (const auto& [name, values] : columns) {
-    log.add_column(name.cast<std::string>(),
-                   to_vector(values.cast<py::array_t<double, py::array::forcecast>>()));
+    auto& a = held.emplace_back(
+        values.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>());
+    if (a.ndim() != 1) throw frf::InputError("", 0, "array", "must be one-dimensional");
+    log.columns.emplace_back(name.cast<std::string>(),
+                             std::span<const double>(a.data(), static_cast<std::size_t>(a.size())));
   }
   frfkit::cli::EstimatedFrf est;
   {
     const py::gil_scoped_release free;
-    std::vector<frf::TimeLog> logs;
-    logs.push_back(std::move(log));
-    est = frfkit::cli::estimate_frf(std::move(logs), {"<arrays>"}, f.estimate);
+    est = frfkit::cli::estimate_frf({log}, {"<arrays>"}, f.estimate);
   }
   return estimated_dict(std::move(est));
 }

@@ -82,6 +82,24 @@ def test_estimate_of_arrays_equals_the_command_line_on_the_log(tmp_path):
     assert not frf.G.flags.writeable  # a view of the library's buffer
 
 
+def test_estimate_reads_any_layout_and_dtype_as_float64():
+    # float64 with unit stride is read in place; a strided or float32 array is converted once,
+    # to the same samples (float32 rounded), so the same FRF.
+    columns, metadata = frfkit.read_log(FIG_2_7)
+    fs = float(metadata["sample_rate_hz"])
+    u, y = columns["tau_m"], columns["acc_m"]
+    options = dict(hold=metadata["hold"], metadata=metadata, estimator="h1")
+    base = frfkit.estimate(u, y, fs, **options)
+    doubled = np.repeat(u, 2)[::2]  # a strided view of the same values
+    assert not doubled.flags.c_contiguous
+    np.testing.assert_array_equal(frfkit.estimate(doubled, y, fs, **options).G, base.G)
+    single = frfkit.estimate(u.astype(np.float32).astype(np.float64), y, fs, **options)
+    np.testing.assert_array_equal(frfkit.estimate(u.astype(np.float32), y, fs, **options).G,
+                                  single.G)
+    with pytest.raises(frfkit.InputError, match="samples"):
+        frfkit.estimate(u[:-1], y, fs, **options)
+
+
 def test_features_and_match_equal_the_command_line(tmp_path):
     frf_file = tmp_path / "g.frf"
     assert cli("estimate", FIG_2_7, "-o", str(frf_file)).returncode == 0

@@ -103,11 +103,10 @@ py::dict estimated_dict(frfkit::cli::EstimatedFrf est) {
 }
 
 py::dict estimate_logs(const std::vector<std::string>& logs, const std::vector<std::string>& args) {
-  const IdentifyFlags f = frfkit::cli::parse_identify_flags(args);
   frfkit::cli::EstimatedFrf est;
   {
     const py::gil_scoped_release free;
-    est = frfkit::cli::estimate_frf(logs, f.estimate);
+    est = frfkit::cli::estimate_frf(logs, frfkit::cli::parse_identify_flags(args).estimate);
   }
   return estimated_dict(std::move(est));
 }
@@ -118,7 +117,6 @@ py::dict estimate_logs(const std::vector<std::string>& logs, const std::vector<s
 py::dict estimate_arrays(const py::dict& columns,
                          const std::vector<std::pair<std::string, std::string>>& metadata,
                          const std::vector<std::string>& args) {
-  const IdentifyFlags f = frfkit::cli::parse_identify_flags(args);
   frfkit::cli::LogView log;
   for (const auto& [key, value] : metadata) frf::set_meta(log.metadata, key, value);
   std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> held;
@@ -132,7 +130,8 @@ py::dict estimate_arrays(const py::dict& columns,
   frfkit::cli::EstimatedFrf est;
   {
     const py::gil_scoped_release free;
-    est = frfkit::cli::estimate_frf({log}, {"<arrays>"}, f.estimate);
+    est = frfkit::cli::estimate_frf({log}, {"<arrays>"},
+                                    frfkit::cli::parse_identify_flags(args).estimate);
   }
   return estimated_dict(std::move(est));
 }
@@ -176,33 +175,45 @@ py::dict features_of(const py::dict& frf_in, double band_lo_hz, double band_hi_h
 
 /// A match's outcome: the status, the summary's reason, and the model file's JSON text (empty
 /// when nothing would be written).
-py::dict matched_dict(const frfkit::cli::MatchedModel& m) {
+/// What the Python side makes a Model of: the chosen candidate's status and message, and the
+/// model file's text (empty when none would be written). Needs no GIL.
+struct Matched {
+  std::string status, message, model_json;
+};
+
+Matched matched(const frfkit::cli::MatchedModel& m) {
   const match::Candidate& chosen = m.choice.candidates[m.choice.chosen];
+  return {.status = std::string(match::to_string(chosen.outcome.status)),
+          .message = chosen.outcome.message,
+          .model_json = m.file ? frf::model_file_text("<model>", *m.file) : std::string()};
+}
+
+py::dict matched_dict(const Matched& m) {
   py::dict d;
-  d["status"] = std::string(match::to_string(chosen.outcome.status));
-  d["message"] = chosen.outcome.message;
-  d["model_json"] = m.file ? frf::model_file_text("<model>", *m.file) : std::string();
+  d["status"] = m.status;
+  d["message"] = m.message;
+  d["model_json"] = m.model_json;
   return d;
 }
 
 py::dict match_frf(const py::dict& frf_in, const std::vector<std::string>& args) {
-  const IdentifyFlags f = frfkit::cli::parse_identify_flags(args);
   const frf::Frf frf = frf_of(frf_in);
-  frfkit::cli::MatchedModel m;
+  Matched m;
   {
     const py::gil_scoped_release free;
-    m = frfkit::cli::match_model(frf, f.match, {"match", ""});
+    const IdentifyFlags f = frfkit::cli::parse_identify_flags(args);
+    m = matched(frfkit::cli::match_model(frf, f.match, {"match", ""}));
   }
   return matched_dict(m);
 }
 
 py::dict identify(const std::string& log, const std::vector<std::string>& args) {
-  const IdentifyFlags f = frfkit::cli::parse_identify_flags(args);
-  frfkit::cli::MatchedModel m;
+  Matched m;
   {
     const py::gil_scoped_release free;
+    const IdentifyFlags f = frfkit::cli::parse_identify_flags(args);
     const frfkit::cli::EstimatedFrf est = frfkit::cli::estimate_frf({log}, f.estimate);
-    m = frfkit::cli::match_model(est.frf, f.match, {"identify", log});
+    m = matched(frfkit::cli::match_model(est.frf, f.match, {"identify", log}));
   }
   return matched_dict(m);
 }

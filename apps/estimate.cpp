@@ -88,7 +88,8 @@ void set_excited_band(const frf::Metadata& metadata, Record& rec) {
 
 // The period of `rec`'s excitation (the reference, when the log has one, else the input): the
 // --period-samples flag's, else the excitation metadata's, else detect_period's (docs/MATH.md
-// §6.3). Looked for only when the estimator may use it (auto or periodic).
+// §6.3), unless the metadata states a sweep without a period. Looked for only when the
+// estimator may use it (auto or periodic).
 void set_period(const frf::Metadata& metadata, const Flags& f, Record& rec) {
   if (f.estimator != "auto" && f.estimator != "periodic") return;
   if (f.period_samples != 0) {
@@ -98,6 +99,8 @@ void set_period(const frf::Metadata& metadata, const Flags& f, Record& rec) {
              stated && rec.u.size() / *stated >= 2) {
     rec.period = stated;
     rec.period_source = "excitation metadata";
+  } else if (rec.band_source == "excitation metadata") {
+    return;  // a stated sweep that states no period: one sweep, nothing to look for
   } else if (const auto found = frf::detect_period(rec.r.empty() ? rec.u : rec.r)) {
     rec.period = found->samples;
     rec.period_source = rec.r.empty() ? "input" : "reference";

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // frfkit: the command line (docs/FORMATS.md §5). Thin: every subcommand lives in its own file.
+#include <malloc.h>
+
 #include <exception>
 #include <iostream>
 #include <vector>
@@ -45,6 +47,11 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Freed memory stays with the process for the next allocation instead of going back to the
+  // kernel and faulting in again page by page (glibc's defaults return blocks above 128 KiB):
+  // 5 % of an identify on a 60 s log (docs/PERFORMANCE.md).
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   // execute() reports a subcommand's own errors; this is for one that escapes the set-up.
   try {
     return run(argc, argv);

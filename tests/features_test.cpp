@@ -317,7 +317,7 @@ TEST(Features, ResolvesTwoModesTwoPercentApart) {
   EXPECT_TRUE(has_warning(f, "close pair")) << warnings_of(f);
 }
 
-TEST(Features, BandRestrictionKeepsOnlyThePairInsideIt) {
+TEST(Features, BandRestrictionFindsThePairInsideIt) {
   std::vector<Truth> zeros;
   std::vector<Truth> poles;
   three_mass_truth(zeros, poles);
@@ -330,11 +330,19 @@ TEST(Features, BandRestrictionKeepsOnlyThePairInsideIt) {
   ASSERT_EQ(f.status, frf::Features::Status::ok) << f.message;
   EXPECT_EQ(f.band_lo_hz, 0.1);
   EXPECT_EQ(f.band_hi_hz, hi);
-  ASSERT_EQ(f.anti_resonances.size(), 1U);
-  ASSERT_EQ(f.resonances.size(), 1U);
-  // One pair fitted where two are: a model error, so only near the truth.
-  EXPECT_NEAR(f.anti_resonances[0].omega_rad_s / zeros[0].omega, 1.0, 0.05);
-  EXPECT_NEAR(f.resonances[0].omega_rad_s / poles[0].omega, 1.0, 0.05);
+  // Exact lines determine the whole three-mass FRF, the second pair's rise towards z2 included:
+  // the one-pair fit misses (rms log error 0.12) and the two-pair fit from its residual is exact
+  // (2.4e-14), its second pair above the band (docs/MATH.md §7.5's search finds it; on all the
+  // lines that fit stopped short before). Either way the first pair is the truth's.
+  ASSERT_GE(f.anti_resonances.size(), 1U);
+  ASSERT_GE(f.resonances.size(), 1U);
+  EXPECT_NEAR(f.anti_resonances[0].omega_rad_s / zeros[0].omega, 1.0, 1e-6);
+  EXPECT_NEAR(f.resonances[0].omega_rad_s / poles[0].omega, 1.0, 1e-6);
+  for (const auto* sections : {&f.anti_resonances, &f.resonances}) {
+    for (std::size_t i = 1; i < sections->size(); ++i) {
+      EXPECT_GT((*sections)[i].freq_hz, hi) << "only the first pair lies in the band";
+    }
+  }
   // The whole FRF gives two.
   EXPECT_EQ(frf::extract_features(exact_frf(three_mass(), log_grid()), {}).resonances.size(), 2U);
 }

@@ -126,10 +126,12 @@ TEST_F(RealLogsCli, TheInputsUnitAndTorqueConstantAreRecorded) {
 // start) come out up to 24 times too large with a small std. Weighted by that std
 // (docs/MATH.md §8), the fit runs off to J_m ≈ 1e-45 and is `diverged` (more than 1000× from
 // its closed-form start); with the coherence weights it stopped at rms log error 0.99 against
-// the estimate's noise 0.48 and the sanity gate gave poor_fit (docs/MATH.md §8.3). Either way
-// identify writes nothing and exits 1. (With the angle estimated directly, as before the second
-// difference, a model 4.6 % off was written; an encoder's angle, whose noise is its
-// quantisation, now gives parameters within 0.1 %, RealisticLogs.)
+// the estimate's noise 0.48 and the sanity gate gave poor_fit (docs/MATH.md §8.3). Since the
+// features' count search runs on fewer lines (docs/MATH.md §7.5), every pair count's fit on
+// this log is rejected before the match (an anti-resonance at 0.44 Hz with ζ 1.39):
+// no_pair_in_band. Any way, identify writes nothing and exits 1. (With the angle estimated
+// directly, as before the second difference, a model 4.6 % off was written; an encoder's angle,
+// whose noise is its quantisation, now gives parameters within 0.1 %, RealisticLogs.)
 TEST_F(RealLogsCli, ANoisyPositionLogIsRefusedNotWrittenAsAWrongModel) {
   const std::string plant = std::string(FRFKIT_DATASETS) + "/plants/thesis_appendix_b_kg32.json";
   ASSERT_EQ(run("simulate --plant " + plant +
@@ -141,8 +143,8 @@ TEST_F(RealLogsCli, ANoisyPositionLogIsRefusedNotWrittenAsAWrongModel) {
   const CliRun r = run("identify " + path("pos.csv").string() + " --model two_mass -o " +
                        path("m.json").string());
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find("frfkit identify: diverged: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("the fit is not credible: J_m went from"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("frfkit identify: no_pair_in_band: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("every fit was rejected as spurious"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("m.json")));
 }
 

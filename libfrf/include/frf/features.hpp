@@ -22,6 +22,10 @@ struct FeatureOptions {
   /// command has a flag for it (every command uses 6), though validate() names it `--max-pairs`
   /// in its message.
   int max_pairs = 6;
+  /// Whether each reported section gets its evidence (Section::evidence, a refit without it,
+  /// docs/MATH.md §7.3). The model commands, which report no evidence, leave it out: a third of
+  /// the features' time on a three-mass log.
+  bool evidence = true;
 
   /// Throws InputError("", 0, FLAG, REASON) naming the flag and the rule, e.g.
   /// "--min-coherence: must be between 0 and 1, got 2" or, for max_pairs,
@@ -38,7 +42,9 @@ struct Section {
   /// How much the fit needs the section: the rise of RSS/(ĉ L), the BIC's data term, when it is
   /// removed and the rest refitted (docs/MATH.md §7.3). Compare with ln(n/L) per parameter.
   double evidence = 0.0;
-  int evidence_rank = 0;  ///< 1 for the largest evidence among all reported sections, 2, …
+  /// 1 for the largest evidence among all reported sections, 2, …; 0 when not computed
+  /// (FeatureOptions::evidence false).
+  int evidence_rank = 0;
 };
 
 /// Resonances and anti-resonances of an FRF: of a collocated one (motor acceleration over

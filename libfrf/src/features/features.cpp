@@ -78,6 +78,10 @@ constexpr double kNearMin = 0.02;
 // away, a spurious pair in a gap 12 ζ ω (244 spacings).
 constexpr double kGapSpacings = 2.0;
 constexpr double kNotchReach = 10.0;
+// The count search runs on at most this many lines per decade where Ĝ is smooth, every line
+// where log Ĝ moves by more than kSearchStep from the last line kept (docs/MATH.md §7.5).
+constexpr double kSearchLinesPerDecade = 300.0;
+constexpr double kSearchStep = 0.05;
 
 /// A local extremum of log|G| at line `index` of the gated lines.
 struct Extremum {
@@ -460,6 +464,22 @@ struct FitLines {
   double n_res() const { return 2.0 * static_cast<double>(lines.size()); }
 };
 
+/// The lines of `all` the count search fits (docs/MATH.md §7.5): a line is kept when it lies a
+/// 1/kSearchLinesPerDecade decade above the last one kept, or when log Ĝ has moved by more than
+/// kSearchStep from it (a peak or notch keeps every line), and the last line always.
+FitLines search_lines(const FitLines& all) {
+  const double ratio = std::pow(10.0, 1.0 / kSearchLinesPerDecade);
+  std::vector<Line> kept{all.lines.front()};
+  for (std::size_t i = 1; i < all.lines.size(); ++i) {
+    const Line& l = all.lines[i];
+    if (l.omega >= kept.back().omega * ratio ||
+        std::abs(l.log_g - kept.back().log_g) > kSearchStep || i + 1 == all.lines.size()) {
+      kept.push_back(l);
+    }
+  }
+  return {std::move(kept), all.band_omega};
+}
+
 /// Fits a candidate from its start model and records why it is rejected, if it is. The fit is
 /// given up once it has been rejectable for kRejectedPatience accepted steps in a row.
 void fit(Candidate& c, const FitLines& d) {
@@ -806,9 +826,9 @@ double evidence(const Candidate& best, const Found& f, const FitLines& d, const 
 }
 
 /// The chosen fit's sections that the gated lines support, sorted by frequency, with their
-/// evidence; a warning for each that lies in a gap of the lines.
+/// evidence if `with_evidence`; a warning for each that lies in a gap of the lines.
 std::vector<Found> found_sections(const Candidate& best, const FitLines& d, const CriterionScale& s,
-                                  std::vector<std::string>& warnings) {
+                                  bool with_evidence, std::vector<std::string>& warnings) {
   const Model& m = best.model;
   std::vector<Found> all;
   all.reserve(static_cast<std::size_t>(m.n_z) + static_cast<std::size_t>(m.n_p));
@@ -825,14 +845,15 @@ std::vector<Found> found_sections(const Candidate& best, const FitLines& d, cons
                          ") lies in a gap of the lines used: not reported");
       continue;
     }
-    f.evidence = evidence(best, f, d, s);
+    if (with_evidence) f.evidence = evidence(best, f, d, s);
     kept.push_back(f);
   }
   return kept;
 }
 
-/// Fills the features' sections from `kept`, with the rank of their evidence (1: the most).
-void add_sections(const std::vector<Found>& kept, Features& out) {
+/// Fills the features' sections from `kept`, with the rank of their evidence (1: the most) if
+/// `ranked`.
+void add_sections(const std::vector<Found>& kept, bool ranked, Features& out) {
   std::vector<double> by_evidence;
   by_evidence.reserve(kept.size());
   for (const Found& f : kept) by_evidence.push_back(f.evidence);
@@ -840,8 +861,10 @@ void add_sections(const std::vector<Found>& kept, Features& out) {
   for (const Found& f : kept) {
     Section sec = make_section(f.omega, f.zeta);
     sec.evidence = f.evidence;
-    sec.evidence_rank = static_cast<int>(
-        std::find(by_evidence.begin(), by_evidence.end(), f.evidence) - by_evidence.begin() + 1);
+    sec.evidence_rank =
+        ranked ? static_cast<int>(std::find(by_evidence.begin(), by_evidence.end(), f.evidence) -
+                                  by_evidence.begin() + 1)
+               : 0;
     (f.is_zero ? out.anti_resonances : out.resonances).push_back(sec);
   }
 }
@@ -861,14 +884,14 @@ std::string noncollocated_warning(const Model& m, const Features& out) {
 
 /// Step 4: the chosen fit's sections, gains and error, and the warnings about it.
 void report(const Candidate& best, const std::vector<Candidate>& candidates, const FitLines& d,
-            const CriterionScale& s, Features& out) {
+            const CriterionScale& s, bool with_evidence, Features& out) {
   const Model& m = best.model;
   double ratio = 1.0;
   for (int p = 0; p < m.paired(); ++p) {
     ratio *= (m.omega_p(p) * m.omega_p(p)) / (m.omega_z(p) * m.omega_z(p));
   }
   std::vector<std::string> gaps;
-  add_sections(found_sections(best, d, s, gaps), out);
+  add_sections(found_sections(best, d, s, with_evidence, gaps), with_evidence, out);
   const double j_tot = std::exp(m.theta(0));
   out.dc_gain = 1.0 / j_tot;
   // With fewer zeros than poles |G| falls off above the last pole: its limit is 0.
@@ -918,6 +941,26 @@ void run_fits(const FitLines& d, int max_pairs, bool weighted, Fits& f) {
   if (f.collocated.empty() && f.noncollocated.empty()) return;
   f.selection = select_count(f.collocated, scale, d);
   choose_family(f.selection, f.noncollocated, f.scale, d);
+}
+
+/// The chosen fit refitted on all the gated lines (docs/MATH.md §7.5), or, if that fit would be
+/// rejected, the search's model with its RSS on them.
+Candidate on_all_lines(const Candidate& chosen, const FitLines& all) {
+  Candidate c = chosen;
+  fit(c, all);
+  if (c.rejected.empty()) return c;
+  c = chosen;
+  Eigen::VectorXd r;
+  detail::residuals(c.model, all.lines, r, nullptr);
+  c.rss = r.squaredNorm();
+  return c;
+}
+
+/// The criterion's scale on all the lines for the evidence: the correlation length of `best`'s
+/// residuals there, the search's dispersion (a variance per residual, the same on any lines).
+CriterionScale scale_on(const Candidate& best, const FitLines& all, const CriterionScale& search) {
+  return {.corr_length = correlation_length(best.model, all.lines),
+          .dispersion = search.dispersion};
 }
 
 /// Lines gated out by coherence around a section: what it reports there is less certain.
@@ -990,12 +1033,13 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
                   " lines have coherence >= " + num(options.min_coherence);
     return out;
   }
-  const FitLines d(std::move(gated.lines), std::move(gated.band_omega));
+  const FitLines all(std::move(gated.lines), std::move(gated.band_omega));
+  const FitLines d = search_lines(all);
   Fits fits;
   run_fits(d, options.max_pairs, !frf.coherence.empty(), fits);
   if (fits.collocated.empty() && fits.noncollocated.empty()) {
     out.message = none + "|G| has no local minimum and maximum on the " +
-                  std::to_string(d.lines.size()) + " lines used";
+                  std::to_string(all.lines.size()) + " lines used";
     return out;
   }
   out.model_selection = fits.selection.text;
@@ -1005,8 +1049,8 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
     out.message = none + "every fit was rejected as spurious (" + last.rejected + ")";
     return out;
   }
-  const Candidate& best = *fits.selection.best;
-  report(best, fits.collocated, d, fits.scale, out);
+  const Candidate best = on_all_lines(*fits.selection.best, all);
+  report(best, fits.collocated, all, scale_on(best, all, fits.scale), options.evidence, out);
   if (!frf.coherence.empty()) add_coherence_warnings(frf, band, options.min_coherence, out);
   add_excitation_end_warnings(frf, out);
   if (best.noncollocated) {

@@ -280,6 +280,7 @@ frf::Features match_features(const frf::Frf& frf, const MatchOptions& options) {
   fo.band_hi_hz = options.band_hi_hz;
   fo.min_coherence = options.min_coherence;
   fo.max_pairs = options.max_pairs;
+  fo.evidence = false;  // a model reports none
   return frf::extract_features(frf, fo);
 }
 

@@ -117,12 +117,13 @@ ValidationResult validate_tracking(const frf::StateSpace& plant,
                                    const std::optional<InverseModel>& inverse,
                                    const ValidationOptions& options);
 
-/// A plant discretised at the servo's rate (zoh, with the rows a run reads) and the state
-/// bounds of its rigid-body nominal run (docs/FORMATS.md §6): what every run of that plant on
-/// one trajectory and servo rate shares, whatever the inverse.
+/// A plant discretised at the servo's rate (zoh, with the rows a run reads) and the held torques
+/// of its rigid-body nominal run (docs/FORMATS.md §6), whose state bounds a run steps as far as
+/// its instability test needs them: what every run of that plant on one trajectory and servo
+/// rate shares, whatever the inverse.
 struct SampledPlant {
   frf::DiscreteStateSpace d;
-  Eigen::VectorXd bound;
+  std::vector<double> nominal_torque;
 };
 
 /// validate_tracking of one inverse model and one set of options, made ready for many plants:

@@ -78,8 +78,8 @@ Eigen::VectorXd open_loop_bound(const frf::DiscreteStateSpace& d, const std::vec
   });
 }
 
-/// `plant` discretised at the servo period T, and its bounds from the rigid-body nominal run under
-/// the torque J_m q̈ of `link_mid`, the rigid-body reference mid-interval (held torque).
+/// `plant` discretised at the servo period T, and the torques of its rigid-body nominal run:
+/// J_m q̈ of `link_mid`, the rigid-body reference mid-interval (held torque).
 SampledPlant sample_plant(const frf::StateSpace& plant, const std::vector<MotorReference>& link_mid,
                           double T) {
   plant.check_dimensions();
@@ -97,12 +97,10 @@ SampledPlant sample_plant(const frf::StateSpace& plant, const std::vector<MotorR
   frf::StateSpace s{plant.A, plant.B, Eigen::MatrixXd(5, plant.states()), Eigen::VectorXd(5)};
   s.C << plant.C.row(kPosM), plant.C.row(kVelM), c_l, c_l * plant.A, c_l * plant.A * plant.A;
   s.D << plant.D(kPosM), plant.D(kVelM), plant.D(kPosL), c_l.dot(plant.B), c_l * plant.A * plant.B;
-  SampledPlant out{frf::discretise(s, T, frf::Hold::zoh), Eigen::VectorXd::Zero(plant.states())};
-  std::vector<double> tau(link_mid.size());
-  for (std::size_t k = 0; k < tau.size(); ++k) tau[k] = link_mid[k].acceleration / d_acc;
-  out.bound = open_loop_bound(out.d, tau);
-  const double floor = kBoundFloor * out.bound.maxCoeff();
-  out.bound = out.bound.cwiseMax(floor > 0.0 ? floor : 1.0);
+  SampledPlant out{frf::discretise(s, T, frf::Hold::zoh), std::vector<double>(link_mid.size())};
+  for (std::size_t k = 0; k < link_mid.size(); ++k) {
+    out.nominal_torque[k] = link_mid[k].acceleration / d_acc;
+  }
   return out;
 }
 
@@ -121,25 +119,60 @@ struct Run {
 /// feed-forward that excites modes the rigid-body torque leaves alone (a compensated inverse steps
 /// its torque where the trajectory's highest derivative jumps) is not an instability. The second
 /// run is made only once a state leaves the first bound: the torques are known for the whole run,
-/// so the bound is the same as if it had been run first.
+/// so the bound is the same as if it had been run first. The first is stepped only as far as the
+/// test needs: its bound so far is at most the whole run's, so a state within kUnstableFactor of
+/// it is within kUnstableFactor of the whole run's too, and a state beyond it steps it on (to the
+/// end, if need be). A stable run's states stay within a few times the nominal's, which its first
+/// hundreds of samples already reach: identify's prediction of 200 plants spent a quarter of its
+/// time on the whole nominal runs.
+template <int N>
 class StateBound {
  public:
+  using State = typename Stepper<N>::State;
+
   StateBound(const SampledPlant& plant, const std::vector<MotorReference>& mid)
-      : plant_(plant), mid_(mid), bound_(plant.bound), limit_(kUnstableFactor * bound_) {}
+      : plant_(plant),
+        mid_(mid),
+        nominal_(plant.d),
+        x_(State::Zero(plant.d.Phi.rows())),
+        raw_(State::Zero(plant.d.Phi.rows())),
+        bound_(State::Zero(plant.d.Phi.rows())),
+        limit_(State::Zero(plant.d.Phi.rows())) {}
 
   /// The first state of x beyond kUnstableFactor × its bound, or not finite; −1 when none is.
-  template <class State>
   Eigen::Index beyond(const State& x) {
-    if ((x.array().abs() <= limit_.array()).all()) return -1;
+    if (within(x)) return -1;
+    while (next_ < plant_.nominal_torque.size() && !within(x)) step_nominal();
+    if (within(x)) return -1;
     if (!with_feedforward_) widen();
     for (Eigen::Index i = 0; i < x.size(); ++i) {
       if (!(std::abs(x(i)) <= limit_(i))) return i;
     }
     return -1;
   }
+  /// The bound of state i; the whole nominal run's once beyond() has found a state beyond it.
   double operator()(Eigen::Index i) const { return bound_(i); }
 
  private:
+  static constexpr std::size_t kChunk = 64;  // nominal samples stepped at a time
+
+  bool within(const State& x) const { return (x.array().abs() <= limit_.array()).all(); }
+
+  // The nominal run kChunk samples on, and the limits of its bound so far: kBoundFloor of the
+  // largest bound as the least, and once the run is whole, 1 for a run that never moved.
+  void step_nominal() {
+    const std::size_t end = std::min(next_ + kChunk, plant_.nominal_torque.size());
+    for (; next_ < end; ++next_) {
+      nominal_.step(x_, plant_.nominal_torque[next_]);
+      raw_ = raw_.cwiseMax(x_.cwiseAbs());
+    }
+    const double floor = kBoundFloor * raw_.maxCoeff();
+    const bool whole = next_ == plant_.nominal_torque.size();
+    bound_ =
+        floor > 0.0 ? raw_.cwiseMax(floor).eval() : State::Constant(raw_.size(), whole ? 1.0 : 0.0);
+    limit_ = kUnstableFactor * bound_;
+  }
+
   void widen() {
     std::vector<double> tau_ff(mid_.size());
     for (std::size_t k = 0; k < mid_.size(); ++k) tau_ff[k] = mid_[k].torque;
@@ -150,8 +183,12 @@ class StateBound {
 
   const SampledPlant& plant_;
   const std::vector<MotorReference>& mid_;
-  Eigen::VectorXd bound_;
-  Eigen::VectorXd limit_;
+  Stepper<N> nominal_;
+  State x_;    // the nominal run's state after next_ samples
+  State raw_;  // its largest |x_i| so far
+  State bound_;
+  State limit_;
+  std::size_t next_ = 0;
   bool with_feedforward_ = false;
 };
 
@@ -237,7 +274,7 @@ Run run_loop_with(const SampledPlant& plant, const RunReferences& refs, const Va
   r.duration_s = static_cast<double>(samples) * T;
   reserve(run, samples, calibrate, o.record);
   Stepper<N> d(plant.d);
-  StateBound bound(plant, mid);
+  StateBound<N> bound(plant, mid);
   Servo servo(o.servo);
   typename Stepper<N>::State x = Stepper<N>::State::Zero(plant.d.Phi.rows());
   Outputs y;

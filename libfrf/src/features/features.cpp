@@ -825,10 +825,18 @@ double evidence(const Candidate& best, const Found& f, const FitLines& d, const 
   return std::max(0.0, rss - best.rss) / (s.dispersion * s.corr_length);
 }
 
-/// The chosen fit's sections that the gated lines support, sorted by frequency, with their
-/// evidence if `with_evidence`; a warning for each that lies in a gap of the lines.
-std::vector<Found> found_sections(const Candidate& best, const FitLines& d, const CriterionScale& s,
-                                  bool with_evidence, std::vector<std::string>& warnings) {
+/// Where the evidence is measured (docs/MATH.md §7.5): on the search's lines and criterion
+/// scale, from the reported fit's parameters, with its RSS on those lines; no lines, no evidence.
+struct EvidenceBasis {
+  Candidate best;
+  const FitLines* lines = nullptr;
+  CriterionScale scale;
+};
+
+/// The chosen fit's sections that the gated lines `d` support, sorted by frequency, with their
+/// evidence on `basis`; a warning for each that lies in a gap of the lines.
+std::vector<Found> found_sections(const Candidate& best, const FitLines& d,
+                                  const EvidenceBasis& basis, std::vector<std::string>& warnings) {
   const Model& m = best.model;
   std::vector<Found> all;
   all.reserve(static_cast<std::size_t>(m.n_z) + static_cast<std::size_t>(m.n_p));
@@ -845,7 +853,7 @@ std::vector<Found> found_sections(const Candidate& best, const FitLines& d, cons
                          ") lies in a gap of the lines used: not reported");
       continue;
     }
-    if (with_evidence) f.evidence = evidence(best, f, d, s);
+    if (basis.lines != nullptr) f.evidence = evidence(basis.best, f, *basis.lines, basis.scale);
     kept.push_back(f);
   }
   return kept;
@@ -884,14 +892,14 @@ std::string noncollocated_warning(const Model& m, const Features& out) {
 
 /// Step 4: the chosen fit's sections, gains and error, and the warnings about it.
 void report(const Candidate& best, const std::vector<Candidate>& candidates, const FitLines& d,
-            const CriterionScale& s, bool with_evidence, Features& out) {
+            const EvidenceBasis& basis, Features& out) {
   const Model& m = best.model;
   double ratio = 1.0;
   for (int p = 0; p < m.paired(); ++p) {
     ratio *= (m.omega_p(p) * m.omega_p(p)) / (m.omega_z(p) * m.omega_z(p));
   }
   std::vector<std::string> gaps;
-  add_sections(found_sections(best, d, s, with_evidence, gaps), with_evidence, out);
+  add_sections(found_sections(best, d, basis, gaps), basis.lines != nullptr, out);
   const double j_tot = std::exp(m.theta(0));
   out.dc_gain = 1.0 / j_tot;
   // With fewer zeros than poles |G| falls off above the last pole: its limit is 0.
@@ -956,11 +964,16 @@ Candidate on_all_lines(const Candidate& chosen, const FitLines& all) {
   return c;
 }
 
-/// The criterion's scale on all the lines for the evidence: the correlation length of `best`'s
-/// residuals there, the search's dispersion (a variance per residual, the same on any lines).
-CriterionScale scale_on(const Candidate& best, const FitLines& all, const CriterionScale& search) {
-  return {.corr_length = correlation_length(best.model, all.lines),
-          .dispersion = search.dispersion};
+/// The evidence's basis for the reported fit `best`: the search's lines `d` and `scale`, and
+/// `best`'s RSS on them; none unless `with_evidence`.
+EvidenceBasis evidence_basis(const Candidate& best, const FitLines& d, const CriterionScale& scale,
+                             bool with_evidence) {
+  if (!with_evidence) return {};
+  EvidenceBasis basis{.best = best, .lines = &d, .scale = scale};
+  Eigen::VectorXd r;
+  detail::residuals(best.model, d.lines, r, nullptr);
+  basis.best.rss = r.squaredNorm();
+  return basis;
 }
 
 /// Lines gated out by coherence around a section: what it reports there is less certain.
@@ -1050,7 +1063,7 @@ Features extract_features(const Frf& frf, const FeatureOptions& options) {
     return out;
   }
   const Candidate best = on_all_lines(*fits.selection.best, all);
-  report(best, fits.collocated, all, scale_on(best, all, fits.scale), options.evidence, out);
+  report(best, fits.collocated, all, evidence_basis(best, d, fits.scale, options.evidence), out);
   if (!frf.coherence.empty()) add_coherence_warnings(frf, band, options.min_coherence, out);
   add_excitation_end_warnings(frf, out);
   if (best.noncollocated) {

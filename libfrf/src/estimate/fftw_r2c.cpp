@@ -63,14 +63,4 @@ std::size_t fast_fft_length(std::size_t n) {
   return best;
 }
 
-std::vector<std::complex<double>> real_dft(const std::vector<double>& x) {
-  const std::size_t lines = x.size() / 2 + 1;
-  const RealBuffer in = real_buffer(x.size());
-  const ComplexBuffer out = complex_buffer(lines);
-  const R2cPlan plan(x.size(), in.get(), out.get(), FFTW_ESTIMATE);
-  std::copy(x.begin(), x.end(), in.get());
-  plan.execute(in.get(), out.get());
-  return {out.get(), out.get() + lines};
-}
-
 }  // namespace frf::detail

@@ -47,7 +47,4 @@ class R2cPlan {
 /// with a large prime factor (2 · 60 001 = 2 · 29 · 2069) takes several times as long.
 std::size_t fast_fft_length(std::size_t n);
 
-/// DFT lines 0 … M/2 of x (M = x.size()) by one FFTW_ESTIMATE plan.
-std::vector<std::complex<double>> real_dft(const std::vector<double>& x);
-
 }  // namespace frf::detail

@@ -138,15 +138,24 @@ struct Spectra {
   std::size_t M = 0;
 };
 
+// NOLINTNEXTLINE(bugprone-easily-swappable-parameters): input then output, as every estimator
 Spectra padded_spectra(std::span<const double> u, std::span<const double> y, std::size_t pad) {
   Spectra out;
   out.M = u.size() + pad;
-  std::vector<double> record(out.M, 0.0);
-  std::copy(u.begin(), u.end(), record.begin() + static_cast<std::ptrdiff_t>(pad));
-  out.U = detail::real_dft(record);
-  std::fill(record.begin(), record.end(), 0.0);
-  std::copy(y.begin(), y.end(), record.begin() + static_cast<std::ptrdiff_t>(pad));
-  out.Y = detail::real_dft(record);
+  const std::size_t lines = out.M / 2 + 1;
+  // One plan and one pair of buffers for both transforms (planning an FFT of a length with large
+  // prime factors costs as much as running it).
+  const detail::RealBuffer in = detail::real_buffer(out.M);
+  const detail::ComplexBuffer spectrum = detail::complex_buffer(lines);
+  const detail::R2cPlan plan(out.M, in.get(), spectrum.get(), FFTW_ESTIMATE);
+  std::fill(in.get(), in.get() + pad, 0.0);
+  const auto dft = [&](std::span<const double> x) {
+    std::copy(x.begin(), x.end(), in.get() + pad);
+    plan.execute(in.get(), spectrum.get());
+    return std::vector<cd>(spectrum.get(), spectrum.get() + lines);
+  };
+  out.U = dft(u);
+  out.Y = dft(y);
   return out;
 }
 

@@ -253,6 +253,44 @@ TEST(Validate, AnUnstableGainSetIsReportedAndTheRunStoppedWithoutNaN) {
             match::ffw::ValidationStatus::ok);
 }
 
+// TrackingRun::run_for_max_angle stops once the settled loop's bounds (docs/MATH.md §14) say no
+// later sample can change the result: the same status and max angle error as the whole run, to
+// the bit, on matched and mismatched inverses of the four plants and on the unstable gain set.
+TEST(Validate, ARunForTheMaxAngleErrorStopsEarlyWithTheWholeRunsResult) {
+  struct Case {
+    const char* name;
+    frf::StateSpace sys;
+    match::InverseModel inverse;
+    match::ffw::ServoGains gains;
+  };
+  match::ThreeMassParams off = kFig210;
+  off.k_g *= 1.05;
+  off.J_l *= 0.97;
+  const match::ffw::ServoGains thesis{};
+  const std::vector<Case> cases{{"Fig 2.7", plant(kFig27), kFig27, thesis},
+                                {"Fig 2.10", plant(kFig210), kFig210, thesis},
+                                {"Fig 2.10, 5 % off", plant(kFig210), off, thesis},
+                                {"App B k_g 32", plant(kAppB32), kFig27, thesis},
+                                {"App C on Fig 2.10", plant(kAppC32), kFig210, thesis},
+                                {"unstable gains", plant(kFig210), kFig27, {0.75, 15.0, 0.25}}};
+  for (const Case& c : cases) {
+    const match::ffw::TrackingRun run(c.inverse, {.servo = {.gains = c.gains}});
+    const match::ffw::SampledPlant sampled = run.sample(c.sys);
+    const match::ffw::ValidationResult whole = run.run(sampled);
+    const match::ffw::ValidationResult early = run.run_for_max_angle(sampled);
+    EXPECT_EQ(early.status, whole.status) << c.name;
+    EXPECT_EQ(early.max_error.angle_rad, whole.max_error.angle_rad) << c.name;
+    if (whole.status == match::ffw::ValidationStatus::ok) {
+      EXPECT_EQ(whole.samples, 6000U) << c.name;
+      // The move ends at 1.5 s; the bounds held after 1664–1792 samples here (1536–1856 in the
+      // bundled logs' predictions).
+      EXPECT_LE(early.samples, 1900U) << c.name;
+    } else {
+      EXPECT_EQ(early.samples, whole.samples) << c.name;
+    }
+  }
+}
+
 // The Fig 2.10 inverse on the two-resonance beam: the compensated inverse (γ = α ≈ −0.71 from
 // the calibration) needs the trajectory's 8th derivative, so its torque steps at t = 0 and
 // excites beam modes the rigid-body torque leaves alone. The loop is stable (the gains are the

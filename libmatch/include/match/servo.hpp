@@ -51,6 +51,8 @@ class Servo {
     return in.torque_ff + k_v_ * (e_v + integral_ / T_i_);
   }
   void reset() { integral_ = 0.0; }
+  /// I, the integrator's sum so far.
+  double integral() const { return integral_; }
 
  private:
   double k_p_, k_v_, T_i_, period_;

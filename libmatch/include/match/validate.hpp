@@ -140,6 +140,10 @@ class TrackingRun {
   SampledPlant sample(const frf::StateSpace& plant) const;
   ValidationResult run(const SampledPlant& plant) const;
   ValidationResult run(const frf::StateSpace& plant) const { return run(sample(plant)); }
+  /// run(plant)'s status and max angle error, the same to the bit, and nothing else (the other
+  /// errors 0): without compensation the run stops once the settled loop's bounds say that no
+  /// later sample can change them (docs/MATH.md §14), which identify's prediction reads.
+  ValidationResult run_for_max_angle(const SampledPlant& plant) const;
 
  private:
   ValidationOptions options_;
@@ -148,6 +152,7 @@ class TrackingRun {
   /// The references on the servo's grid: the motor's at the sample and mid-interval, the link's
   /// at the sample and mid-interval.
   std::vector<MotorReference> at_sample_, mid_, link_, link_mid_;
+  std::size_t settled_from_ = 0;  ///< the first sample from which the references stay put
 };
 
 }  // namespace match::ffw

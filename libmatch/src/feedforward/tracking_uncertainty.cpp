@@ -153,7 +153,7 @@ std::vector<TrackingSpread> predicted_tracking(const InverseModel& reference,
   for (const InverseModel& plant : draw_models(reference, covariance, draw)) {
     if (runs.empty()) break;
     const SampledPlant sampled = runs.front().sample(frf::decoupled_state_space(chain(plant)));
-    for (std::size_t i = 0; i < runs.size(); ++i) q[i].add(runs[i].run(sampled));
+    for (std::size_t i = 0; i < runs.size(); ++i) q[i].add(runs[i].run_for_max_angle(sampled));
   }
   std::vector<TrackingSpread> out;
   out.reserve(q.size());

@@ -3,11 +3,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "common/enum_names.hpp"
 #include "frf/error.hpp"
@@ -17,6 +22,9 @@ namespace {
 
 constexpr double kUnstableFactor = 1e3;  // docs/FORMATS.md §6
 constexpr double kBoundFloor = 1e-9;     // of the largest nominal bound
+// References within this of their peak magnitude from one sample to the last count as settled
+// (SettledLoop): far below what moves a bound kept with SettledLoop's margin.
+constexpr double kSettledTolerance = 1e-14;
 
 // Rows of frf::kChainOutputs.
 constexpr Eigen::Index kPosM = 0, kVelM = 1, kAccM = 2, kPosL = 3;
@@ -152,6 +160,8 @@ class StateBound {
   }
   /// The bound of state i; the whole nominal run's once beyond() has found a state beyond it.
   double operator()(Eigen::Index i) const { return bound_(i); }
+  /// kUnstableFactor × the bounds so far: at most the whole nominal run's.
+  const State& limit() const { return limit_; }
 
  private:
   static constexpr std::size_t kChunk = 64;  // nominal samples stepped at a time
@@ -257,6 +267,128 @@ struct RunReferences {
   const std::vector<MotorReference>& at_sample;
   const std::vector<MotorReference>& mid;
   const std::vector<MotorReference>& link;
+  /// For a run that needs only its status and max angle error: the first sample from which the
+  /// references stay as they are (SettledStop); none: the run goes to the end.
+  std::optional<std::size_t> settled_from = std::nullopt;
+};
+
+/// The loop once its references have settled (docs/MATH.md §14): with z = (x, I), the plant's
+/// state and the servo's integral before sample k, z_{k+1} = A z_k + b and the angle error
+/// e_k = g·z_k + h (ServoOptions' loop, the references of one settled sample). With
+/// A = V Λ V⁻¹, every |λ_i| < 1, and w = z − z* from the fixed point z*,
+/// e_{k+j} = e* + Σ_i (g·v_i) (V⁻¹ w_k)_i λ_i^j, so no sample after k has |e| above
+/// |e*| + Σ_i |g·v_i| |(V⁻¹ w_k)_i|, nor a state |x_i| above |z*_i| + Σ_l |V_il| |(V⁻¹ w_k)_l|.
+/// A run that needs only its max angle error stops once these bounds say nothing later can
+/// raise it or trip the instability test. Unusable (usable() false) for a loop that is not
+/// stable or whose eigenvectors are too ill-conditioned to bound with.
+template <int N>
+class SettledLoop {
+ public:
+  static constexpr int Z = N == Eigen::Dynamic ? Eigen::Dynamic : N + 1;
+  using State = typename Stepper<N>::State;
+
+  /// The loop at the references of settled sample `at` of `refs`.
+  SettledLoop(const Stepper<N>& d, const ServoOptions& servo, const RunReferences& refs,
+              std::size_t at) {
+    const MotorReference& ref = refs.at_sample[at];
+    const MotorReference& mid = refs.mid[at];
+    const MotorReference& link = refs.link[at];
+    const Eigen::Index n = d.Phi.rows();
+    const double T = servo.period_s();
+    const ServoGains& k = servo.gains;
+    // e_v = a x + c0; u = τ_ffw + α e_v + β I; I' = I + T e_v (Servo::step).
+    const Eigen::Matrix<double, 1, N> a = -(k.k_p * d.C.row(kOutPosM) + d.C.row(kOutVelM));
+    const double c0 = k.k_p * ref.position + ref.velocity;
+    const double alpha = k.k_v * (1.0 + T / k.T_i);
+    const double beta = k.k_v / k.T_i;
+    const double u0 = mid.torque + alpha * c0;
+    Eigen::Matrix<double, Z, Z> A(n + 1, n + 1);
+    A.topLeftCorner(n, n) = d.Phi + alpha * d.Gamma0 * a;
+    A.topRightCorner(n, 1) = beta * d.Gamma0;
+    A.bottomLeftCorner(1, n) = T * a;
+    A(n, n) = 1.0;
+    Eigen::Matrix<double, Z, 1> b(n + 1);
+    b.head(n) = d.Gamma0 * u0;
+    b(n) = T * c0;
+    g_.resize(n + 1);
+    g_.head(n) = -(d.C.row(kOutPosL) + alpha * d.D(kOutPosL) * a).transpose();
+    g_(n) = -beta * d.D(kOutPosL);
+    const double h = link.position - d.D(kOutPosL) * u0;
+    const Eigen::EigenSolver<Eigen::Matrix<double, Z, Z>> eig(A);
+    if (eig.info() != Eigen::Success || !(eig.eigenvalues().array().abs() < kStableRadius).all()) {
+      return;
+    }
+    V_ = eig.eigenvectors();
+    const Eigen::PartialPivLU<Complex> lu(V_);
+    V_inverse_ = lu.inverse();
+    if (!(V_.norm() * V_inverse_.norm() < kMaxCondition)) return;
+    fixed_ = (Eigen::Matrix<double, Z, Z>::Identity(n + 1, n + 1) - A).partialPivLu().solve(b);
+    error_at_fixed_ = std::abs(g_.dot(fixed_) + h);
+    gain_ = (V_.transpose() * g_.template cast<std::complex<double>>()).cwiseAbs();
+    usable_ = fixed_.allFinite() && gain_.allFinite() && std::isfinite(error_at_fixed_);
+  }
+
+  bool usable() const { return usable_; }
+
+  /// Whether no sample from the one with plant state x and `servo`'s integral before it on can
+  /// raise `max_angle` or put a state beyond `limit` (with a relative margin for the rounding).
+  bool settled(const State& x, const Servo& servo, double max_angle, const State& limit) const {
+    const double integral = servo.integral();
+    const Eigen::Index n = x.size();
+    Eigen::Matrix<double, Z, 1> w(n + 1);
+    w.head(n) = x - fixed_.head(n);
+    w(n) = integral - fixed_(n);
+    const Eigen::Matrix<double, Z, 1> modes =
+        (V_inverse_ * w.template cast<std::complex<double>>()).cwiseAbs();
+    if (!((error_at_fixed_ + gain_.dot(modes)) * kMargin < max_angle)) return false;
+    const State states = fixed_.head(n).cwiseAbs() + (V_.topRows(n).cwiseAbs() * modes);
+    return (states.array() * kMargin < limit.array()).all();
+  }
+
+ private:
+  using Complex = Eigen::Matrix<std::complex<double>, Z, Z>;
+  static constexpr double kStableRadius = 1.0 - 1e-9;
+  static constexpr double kMaxCondition = 1e8;  // ‖V‖ ‖V⁻¹‖, Frobenius
+  static constexpr double kMargin = 1.0 + 1e-6;
+
+  Eigen::Matrix<double, Z, 1> g_;
+  Complex V_;
+  Complex V_inverse_;
+  Eigen::Matrix<double, Z, 1> fixed_;
+  Eigen::Matrix<double, Z, 1> gain_;
+  double error_at_fixed_ = 0.0;
+  bool usable_ = false;
+};
+
+/// When a run for its max angle error may stop (SettledLoop): checked every kEvery samples once
+/// the references have settled, the loop's bounds made at the first check.
+template <int N>
+class SettledStop {
+ public:
+  SettledStop(const Stepper<N>& d, const ServoOptions& servo, const RunReferences& refs)
+      : d_(d), servo_(servo), refs_(refs) {}
+
+  /// Whether no sample from `next` on can raise `max_angle` or trip `bound`, x and `servo`
+  /// being the plant's state and the servo before sample `next`.
+  bool done(std::size_t next, const typename Stepper<N>::State& x, const Servo& servo,
+            double max_angle, const StateBound<N>& bound) {
+    if (!refs_.settled_from || next < *refs_.settled_from || next >= refs_.at_sample.size() ||
+        next % kEvery != 0) {
+      return false;
+    }
+    if (!loop_) {
+      loop_.emplace(d_, servo_, refs_, next);
+    }
+    return loop_->usable() && loop_->settled(x, servo, max_angle, bound.limit());
+  }
+
+ private:
+  static constexpr std::size_t kEvery = 64;
+
+  const Stepper<N>& d_;
+  const ServoOptions& servo_;
+  const RunReferences& refs_;
+  std::optional<SettledLoop<N>> loop_;
 };
 
 template <int N>
@@ -275,6 +407,7 @@ Run run_loop_with(const SampledPlant& plant, const RunReferences& refs, const Va
   reserve(run, samples, calibrate, o.record);
   Stepper<N> d(plant.d);
   StateBound<N> bound(plant, mid);
+  SettledStop<N> stop(d, o.servo, refs);
   Servo servo(o.servo);
   typename Stepper<N>::State x = Stepper<N>::State::Zero(plant.d.Phi.rows());
   Outputs y;
@@ -300,6 +433,10 @@ Run run_loop_with(const SampledPlant& plant, const RunReferences& refs, const Va
                  " (nominal bound " + frf::format_double(bound(i)) +
                  ") at t = " + frf::format_double(static_cast<double>(k + 1) * T) + " s";
       r.max_error = r.rms_error = {};
+      return run;
+    }
+    if (stop.done(k + 1, x, servo, r.max_error.angle_rad, bound)) {
+      r.max_error = {.angle_rad = r.max_error.angle_rad};  // the only figure it ran for
       return run;
     }
   }
@@ -405,6 +542,26 @@ TrackingRun::TrackingRun(const std::optional<InverseModel>& inverse,
   const Feedforward link(trajectory_, TwoMassParams{}, {.kind = FeedforwardKind::none});
   link_ = sampled(link, 0.0, T, samples);
   link_mid_ = sampled(link, 0.5 * T, T, samples);
+  // The first sample from which the references SettledLoop reads stay as they are: to within
+  // kSettledTolerance of each one's largest magnitude over the run (the feed-forward's filters
+  // decay exponentially, 1e-36 of their peak half a second after the move).
+  const auto settled = [](const std::vector<MotorReference>& refs, double MotorReference::*field) {
+    double peak = 0.0;
+    for (const MotorReference& r : refs) peak = std::max(peak, std::abs(r.*field));
+    const double last = refs.back().*field;
+    std::size_t from = refs.size();
+    while (from > 0 && std::abs(refs[from - 1].*field - last) <= kSettledTolerance * peak) --from;
+    return from;
+  };
+  settled_from_ =
+      std::max({settled(at_sample_, &MotorReference::position),
+                settled(at_sample_, &MotorReference::velocity),
+                settled(mid_, &MotorReference::torque), settled(link_, &MotorReference::position)});
+}
+
+ValidationResult TrackingRun::run_for_max_angle(const SampledPlant& plant_T) const {
+  if (options_.compensation != CompensationMode::none || options_.record) return run(plant_T);
+  return run_loop(plant_T, {at_sample_, mid_, link_, settled_from_}, options_, false).result;
 }
 
 SampledPlant TrackingRun::sample(const frf::StateSpace& plant) const {

@@ -52,6 +52,13 @@ struct Record {
   std::span<const double> own(std::vector<double> values) {
     return derived.emplace_back(std::move(values));
   }
+
+  Record() = default;
+  Record(Record&&) = default;
+  Record& operator=(Record&&) = default;
+  Record(const Record&) = delete;  // a copy would view the original's derived columns
+  Record& operator=(const Record&) = delete;
+  ~Record() = default;
 };
 
 // What reading the logs of one experiment gathers beside the records.
@@ -88,8 +95,7 @@ void set_excited_band(const frf::Metadata& metadata, Record& rec) {
 
 // The period of `rec`'s excitation (the reference, when the log has one, else the input): the
 // --period-samples flag's, else the excitation metadata's, else detect_period's (docs/MATH.md
-// §6.3), unless the metadata states a sweep without a period. Looked for only when the
-// estimator may use it (auto or periodic).
+// §6.3). Looked for only when the estimator may use it (auto or periodic).
 void set_period(const frf::Metadata& metadata, const Flags& f, Record& rec) {
   if (f.estimator != "auto" && f.estimator != "periodic") return;
   if (f.period_samples != 0) {
@@ -99,8 +105,6 @@ void set_period(const frf::Metadata& metadata, const Flags& f, Record& rec) {
              stated && rec.u.size() / *stated >= 2) {
     rec.period = stated;
     rec.period_source = "excitation metadata";
-  } else if (rec.band_source == "excitation metadata") {
-    return;  // a stated sweep that states no period: one sweep, nothing to look for
   } else if (const auto found = frf::detect_period(rec.r.empty() ? rec.u : rec.r)) {
     rec.period = found->samples;
     rec.period_source = rec.r.empty() ? "input" : "reference";

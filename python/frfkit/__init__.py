@@ -111,7 +111,9 @@ def estimate(u, y, fs, reference=None, hold="zoh", input="tau_m", output="acc_m"
     with columns ``input`` (u) and ``output`` (y; its name says the quantity: acc_m, vel_m,
     pos_m, or any name with ``output_quantity``) and ``ref`` (``reference``), under ``hold``,
     with the log's ``metadata`` (dict; e.g. the excitation's, as read_log gives it) if any.
-    ``options``: the estimation flags (estimator, segment_samples, input_scale, …)."""
+    ``options``: the estimation flags (estimator, segment_samples, input_scale, …). Aligned
+    float64 arrays with unit stride are read in place, without the GIL: do not write them from
+    another thread meanwhile."""
     columns = {input: u, output: y}
     if reference is not None:
         columns["ref"] = reference

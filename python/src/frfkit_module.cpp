@@ -9,6 +9,7 @@
 
 #include <complex>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <sstream>
@@ -111,9 +112,9 @@ py::dict estimate_logs(const std::vector<std::string>& logs, const std::vector<s
   return estimated_dict(std::move(est));
 }
 
-/// One record in memory: named columns and metadata. A float64 array with unit stride is
-/// read where it is; any other is converted once (numpy's rules), and the converted arrays are
-/// kept alive here for the call.
+/// One record in memory: named columns and metadata. An aligned float64 array with unit stride
+/// is read where it is, without the GIL (so no other thread may write it meanwhile); any other is
+/// converted once (numpy's rules), and the converted arrays are kept alive here for the call.
 py::dict estimate_arrays(const py::dict& columns,
                          const std::vector<std::pair<std::string, std::string>>& metadata,
                          const std::vector<std::string>& args) {
@@ -124,6 +125,9 @@ py::dict estimate_arrays(const py::dict& columns,
     auto& a = held.emplace_back(
         values.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>());
     if (a.ndim() != 1) throw frf::InputError("", 0, "array", "must be one-dimensional");
+    if (reinterpret_cast<std::uintptr_t>(a.data()) % alignof(double) != 0) {
+      a = py::array_t<double>(a.size(), a.data());  // a misaligned buffer (np.frombuffer), copied
+    }
     log.columns.emplace_back(name.cast<std::string>(),
                              std::span<const double>(a.data(), static_cast<std::size_t>(a.size())));
   }

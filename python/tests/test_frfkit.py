@@ -96,6 +96,11 @@ def test_estimate_reads_any_layout_and_dtype_as_float64():
     single = frfkit.estimate(u.astype(np.float32).astype(np.float64), y, fs, **options)
     np.testing.assert_array_equal(frfkit.estimate(u.astype(np.float32), y, fs, **options).G,
                                   single.G)
+    misaligned = np.frombuffer(bytearray(8 * u.size + 3), dtype=np.float64, offset=3,
+                               count=u.size)
+    assert misaligned.ctypes.data % 8 != 0
+    np.copyto(misaligned, u)
+    np.testing.assert_array_equal(frfkit.estimate(misaligned, y, fs, **options).G, base.G)
     with pytest.raises(frfkit.InputError, match="samples"):
         frfkit.estimate(u[:-1], y, fs, **options)
 
